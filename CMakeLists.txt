@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(tightfit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TIGHTFIT_WERROR "Treat warnings as errors" OFF)
+option(TIGHTFIT_BUILD_TESTS "Build the tests" ON)
+option(TIGHTFIT_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+set(TIGHTFIT_WARNINGS -Wall -Wextra -Wpedantic)
+if(TIGHTFIT_WERROR)
+  list(APPEND TIGHTFIT_WARNINGS -Werror)
+endif()
+
+# The library: one source file per pipeline stage (scene -> cover -> cell -> lp -> search -> path ->
+# validate -> render).  Globbed so that adding a stage does not touch this file.
+file(GLOB TIGHTFIT_SOURCES CONFIGURE_DEPENDS src/*.cpp src/detail/*.cpp)
+add_library(tightfit_lib STATIC ${TIGHTFIT_SOURCES})
+target_include_directories(tightfit_lib PUBLIC include PRIVATE src)
+target_link_libraries(tightfit_lib PUBLIC nlohmann_json::nlohmann_json)
+target_compile_options(tightfit_lib PRIVATE ${TIGHTFIT_WARNINGS})
+set_target_properties(tightfit_lib PROPERTIES OUTPUT_NAME tightfit)
+
+add_executable(tightfit app/main.cpp)
+target_link_libraries(tightfit PRIVATE tightfit_lib CLI11::CLI11)
+target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
+set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(TIGHTFIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TIGHTFIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# Benchmark programs print tables; they are never run as tests.
+file(GLOB TIGHTFIT_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+foreach(src ${TIGHTFIT_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE tightfit_lib)
+  target_compile_options(${name} PRIVATE ${TIGHTFIT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()

@@ -1,0 +1,83 @@
+// The overlapping free-space cover (paper section 4.1), computed from the scene's polygons.
+//
+// Free space F = interior of the boundary minus the union of the obstacles.  The cover is the union of
+// two trapezoidal decompositions of F -- one with vertical walls, one with horizontal walls -- so that
+// every point of F that is not on an obstacle lies in at least two convex regions, and a point on an
+// artificial wall of one region lies inside a region of the other family.  The paper assumes the cover
+// is given; tightfit builds it.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "tightfit/geometry.hpp"
+#include "tightfit/scene.hpp"
+
+namespace tightfit {
+
+/// The closed half-plane { x : dot(normal, x) + offset <= 0 } bounding a convex region; `normal` is the
+/// outward unit normal of the region edge.
+struct HalfPlane {
+  Vec2 normal;
+  double offset = 0.0;
+  double eval(Vec2 p) const { return dot(normal, p) + offset; }  ///< <= 0 inside
+};
+
+/// One convex region of the cover.
+struct Region {
+  enum class Family { vertical, horizontal };
+  Family family = Family::vertical;
+  Polygon vertices;                  ///< convex, counter-clockwise, 3 or 4 vertices (a trapezoid)
+  std::vector<HalfPlane> edges;      ///< edges[i] supports the edge vertices[i] -> vertices[i+1]
+  /// Per edge: the sub-segments of that edge that are artificial (free space on both sides), as pairs
+  /// of end points.  An edge lying on an obstacle or the boundary has none; a wall can be part obstacle,
+  /// part artificial, so this is decided per point, not per edge.
+  std::vector<std::vector<std::pair<Vec2, Vec2>>> artificial;
+  Box box;
+  bool edge_is_artificial(std::size_t i) const { return !artificial[i].empty(); }
+};
+
+struct CoverOptions {
+  /// Regions thinner than this fraction of the scene diameter are dropped when the other family
+  /// covers them (they would only slow the search down); 0 keeps every region.
+  double min_region_width_fraction = 0.0;
+};
+
+class FreeSpaceCover {
+ public:
+  /// Builds the cover.  Precondition: `scene` passed parse_scene.  O(m log m) for m polygon edges plus
+  /// the size of the output.  Throws std::logic_error (with a reproducer) if an invariant fails.
+  explicit FreeSpaceCover(const Scene& scene, const CoverOptions& options = {});
+
+  const std::vector<Region>& regions() const { return regions_; }
+  /// Regions whose closure meets region r's closure (the overlap graph used for point location).
+  const std::vector<int>& neighbors(int r) const { return neighbors_[static_cast<std::size_t>(r)]; }
+
+  /// Indices of all regions containing p (every edge evaluates <= tol).  Sorted ascending.
+  void regions_containing(Vec2 p, double tol, std::vector<int>& out) const;
+  /// The region containing p (within tol) whose artificial walls are farthest from p -- the region a
+  /// robot point migrates to (section 4.6).  `hint` (a region p was in before) speeds the search up by
+  /// looking at its neighbours first.  -1 when no region contains p.
+  int deepest_region(Vec2 p, double tol, int hint = -1) const;
+  /// Distance from p to the artificial parts of region r's boundary; +inf when r has none.
+  double depth(int r, Vec2 p) const;
+
+  /// Every vertex of the forbidden set's boundary: obstacle and boundary vertices and the points where
+  /// edges of different polygons cross.  The planner keeps each of them outside the robot (the paper's
+  /// moving-edge / fixed-vertex contacts, section 6).
+  const std::vector<Vec2>& obstacle_vertices() const { return obstacle_vertices_; }
+
+  /// Self-check of the cover's invariants (convexity, regions free); throws std::logic_error.
+  void check_invariants(const Scene& scene) const;
+
+ private:
+  std::vector<Region> regions_;
+  std::vector<std::vector<int>> neighbors_;
+  std::vector<Vec2> obstacle_vertices_;
+  // point location: a uniform grid of region indices
+  Box grid_box_;
+  int grid_nx_ = 1, grid_ny_ = 1;
+  std::vector<std::vector<int>> grid_;
+};
+
+}  // namespace tightfit

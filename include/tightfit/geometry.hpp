@@ -1,0 +1,90 @@
+// Planar geometry shared by every stage: vectors, poses, polygons and the predicates on them.
+//
+// Predicates (orientation, containment, crossing) are kept apart from constructions (intersection
+// points, distances), as in CGAL: a predicate answers a question with a sign; a construction builds a
+// number.  Predicates here use double arithmetic with an explicit error bound on orient2d, so that a
+// near-zero answer is reported as zero (collinear) rather than with a random sign.
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+namespace tightfit {
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+  friend constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+  friend constexpr Vec2 operator-(Vec2 a) { return {-a.x, -a.y}; }
+  friend constexpr Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+  friend constexpr Vec2 operator*(Vec2 a, double s) { return {s * a.x, s * a.y}; }
+  friend constexpr bool operator==(Vec2 a, Vec2 b) = default;
+};
+
+constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+/// a rotated by +90 degrees: the derivative of Rot(theta) a with respect to theta at 0.
+constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
+inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+inline Vec2 rotate(Vec2 a, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
+}
+
+/// A configuration (x, y, theta): robot point r is placed at Rot(theta) r + (x, y).
+struct Pose {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+  friend constexpr bool operator==(const Pose&, const Pose&) = default;
+};
+
+inline Vec2 place(const Pose& q, Vec2 r) { return rotate(r, q.theta) + Vec2{q.x, q.y}; }
+/// Linear interpolation of x, y and theta (theta not wrapped) -- the path contract.
+inline Pose interpolate(const Pose& a, const Pose& b, double t) {
+  return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
+}
+
+/// A simple polygon as its vertex ring, without a repeated closing vertex.  After scene loading every
+/// polygon is counter-clockwise, without duplicate consecutive vertices or collinear runs.
+using Polygon = std::vector<Vec2>;
+
+struct Box {
+  Vec2 lo{INFINITY, INFINITY};
+  Vec2 hi{-INFINITY, -INFINITY};
+  void add(Vec2 p) {
+    lo = {std::fmin(lo.x, p.x), std::fmin(lo.y, p.y)};
+    hi = {std::fmax(hi.x, p.x), std::fmax(hi.y, p.y)};
+  }
+  bool empty() const { return lo.x > hi.x; }
+};
+
+// ---- predicates -------------------------------------------------------------------------------
+
+/// Sign of the turn a -> b -> c: +1 left (counter-clockwise), -1 right, 0 collinear within the
+/// floating-point error bound of the determinant (Shewchuk's first-stage bound).
+int orient2d(Vec2 a, Vec2 b, Vec2 c);
+
+/// True when segments [a,b] and [c,d] cross at a single point interior to both (a proper crossing).
+bool segments_cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+/// True when the closed segments [a,b] and [c,d] share at least one point.
+bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+
+/// +1 strictly inside, 0 on the boundary (within tol), -1 strictly outside.  O(n).
+int point_in_polygon(const Polygon& poly, Vec2 p, double tol = 0.0);
+
+// ---- constructions ----------------------------------------------------------------------------
+
+double signed_area(const Polygon& poly);  ///< positive for counter-clockwise rings
+Box bounding_box(const Polygon& poly);
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
+double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+/// Intersection point of the lines through [a,b] and [c,d]; precondition: not parallel.
+Vec2 line_intersection(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+
+/// Places every vertex of `robot` at pose q.
+Polygon place(const Pose& q, const Polygon& robot);
+
+}  // namespace tightfit

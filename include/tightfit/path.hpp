@@ -1,0 +1,25 @@
+// The path file: the planner's answer as JSON (a fixed contract, extended only compatibly).
+//   { "status": "solved" | "no_path" | "limit" | "invalid_start" | "invalid_goal",
+//     "reason": "...", "path": [[x, y, theta], ...],
+//     "stats": { "opened_nodes": N, "closed_nodes": N, "steps": N, "cells": N, "lps": N, "time_s": T, ... } }
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "tightfit/planner.hpp"
+
+namespace tightfit {
+
+nlohmann::json path_to_json(const PlanResult& result);
+/// Reads the "path" array of a path file; throws SceneError naming the entry at fault.
+std::vector<Pose> parse_path(const nlohmann::json& j);
+std::vector<Pose> load_path(const std::string& file);
+
+/// Writes `text` to `file` atomically: a temporary file in the same folder, flushed, then renamed over
+/// the target, so that a reader never sees half a file.  Throws std::runtime_error on failure.
+void write_file_atomically(const std::string& file, const std::string& text);
+
+}  // namespace tightfit

@@ -1,0 +1,108 @@
+// CellPlanner: A* over linearized configuration-space cells (paper sections 4.3-4.8).
+//
+// The contract follows OMPL's: the problem (a Scene) is apart from the planner; setup() builds what
+// does not depend on the query (the free-space cover), solve(termination) plans, clear() forgets the
+// search so that the planner can be reused.  Planning outcomes are values (PlanStatus), never
+// exceptions; misuse and malformed input throw at the boundary.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tightfit/geometry.hpp"
+#include "tightfit/scene.hpp"
+
+namespace tightfit {
+
+class FreeSpaceCover;
+
+enum class PlanStatus { solved, no_path, limit, invalid_start, invalid_goal };
+/// "solved", "no_path", "limit", "invalid_start", "invalid_goal" -- the path file's status strings.
+const char* to_string(PlanStatus s);
+
+/// Planner settings with their defaults in place (Box2D style).  A scene's "tightfit" key may set the
+/// same fields by name (see options_from_scene).
+struct PlannerOptions {
+  /// Robot points (section 4.1): the robot's vertices, plus samples on its edges so that there are at
+  /// least this many points.  0 = the robot's vertices only; the cells are exact for the polygon
+  /// either way (robot vertices stay in free regions, obstacle vertices outside robot edges).
+  int robot_points = 0;
+  /// Largest rotation of one step, radians (section 4.6).  0 = automatic: sqrt(clearance / R)-like,
+  /// min(0.2, max(0.02, sqrt(gap / R))) from the narrowest gap the cover sees.
+  double alpha_max = 0.0;
+  /// Weight of the heuristic in f = g + w h (1 = A*, the paper's choice).
+  double heuristic_weight = 1.0;
+  double time_limit_s = 60.0;   ///< wall-clock limit of solve(); <= 0 means none
+  long max_nodes = 2'000'000;   ///< limit on opened nodes (cells constructed)
+  bool certify = true;          ///< run validate_path on the result before calling it solved
+};
+
+/// Reads the scene's "tightfit" settings over `base` (unknown keys are rejected with SceneError).
+PlannerOptions options_from_scene(const Scene& scene, PlannerOptions base = {});
+
+struct PlanStats {
+  long opened_nodes = 0;  ///< cells constructed (pushed on the open list)
+  long closed_nodes = 0;  ///< cells expanded
+  long steps = 0;         ///< motion steps in the returned path
+  long cells = 0;         ///< distinct cells named
+  long lps = 0;           ///< linear programs / polytope constructions solved
+  long robot_points = 0;
+  long cover_regions = 0;
+  double alpha_max = 0.0;
+  double time_s = 0.0;
+  double cover_time_s = 0.0;
+  double validate_time_s = 0.0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_path;
+  std::string reason;       ///< human-readable detail
+  std::vector<Pose> path;   ///< when solved: starts exactly at the start, ends exactly at the goal
+  PlanStats stats;
+};
+
+/// Stops a solve() from outside: a deadline, a node budget (checked by the planner) and a flag that
+/// another thread (or a signal handler) may raise.  Modelled on OMPL's PlannerTerminationCondition.
+class Termination {
+ public:
+  Termination() = default;
+  explicit Termination(double seconds);  ///< <= 0: no deadline
+  void request_stop() { stop_.store(true, std::memory_order_relaxed); }
+  bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
+  bool expired() const;  ///< deadline passed or stop requested
+ private:
+  std::atomic<bool> stop_{false};
+  bool has_deadline_ = false;
+  std::chrono::steady_clock::time_point deadline_{};
+};
+
+class CellPlanner {
+ public:
+  /// The planner keeps a reference: `scene` must outlive it.  Throws SceneError for bad options.
+  explicit CellPlanner(const Scene& scene, PlannerOptions options = {});
+  ~CellPlanner();
+  CellPlanner(const CellPlanner&) = delete;
+  CellPlanner& operator=(const CellPlanner&) = delete;
+
+  /// Builds the free-space cover (once; solve() calls it if needed).
+  void setup();
+  /// Forgets the last search; the cover is kept.
+  void clear();
+  /// Plans from scene.start to scene.goal.  Never throws for a planning outcome.
+  PlanResult solve(const Termination& termination);
+  PlanResult solve();  ///< with options.time_limit_s
+
+  const FreeSpaceCover* cover() const;  ///< null before setup()
+  const PlannerOptions& options() const { return options_; }
+
+ private:
+  const Scene& scene_;
+  PlannerOptions options_;
+  std::unique_ptr<FreeSpaceCover> cover_;
+  double cover_time_s_ = 0.0;
+};
+
+}  // namespace tightfit

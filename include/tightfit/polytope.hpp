@@ -1,0 +1,59 @@
+// Convex polytopes in the 3-D step space (eps_x, eps_y, beta) and the linear programs over them
+// (paper sections 4.5 and 4.6).
+//
+// A linearized cell is a set of half-spaces a.x <= b.  Its canonical form (section 4.5) is the
+// non-redundant subset: one half-space per facet of the polytope, with the facet's vertices.  The
+// planner's linear programs maximize a facet normal over the cell.
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+namespace tightfit {
+
+using Vec3 = std::array<double, 3>;
+
+/// { x : dot(a, x) <= b }.  `tag` is the caller's label (which robot point and wall it came from).
+struct HalfSpace {
+  Vec3 a{};
+  double b = 0.0;
+  int tag = -1;
+};
+
+/// A bounded convex polytope with its facets: the canonical, non-redundant form of a half-space set.
+struct Polytope {
+  struct Facet {
+    int constraint = -1;        ///< index into the input half-spaces of the facet's (first) support
+    Vec3 normal{};              ///< unit outward normal
+    std::vector<int> vertices;  ///< indices into `vertices`, in cyclic order around the facet
+  };
+  std::vector<Vec3> vertices;
+  std::vector<Facet> facets;
+  bool empty() const { return vertices.empty(); }
+  /// Centroid of a facet's vertex loop (area-weighted): a point in the facet's relative interior.
+  Vec3 facet_centroid(std::size_t f) const;
+};
+
+/// Intersection of the axis-aligned box [lo, hi] with the half-spaces, by successive clipping.
+/// Facets of the box itself carry constraint = -1 - axis*2 - (0 for lo, 1 for hi).
+/// `tol` is the absolute distance below which a vertex counts as on a plane.  Complexity
+/// O(n * F) for n half-spaces and F = the largest intermediate face count (small for cells).
+/// Returns an empty polytope when the intersection has no interior (thinner than ~tol).
+Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, const Vec3& hi,
+                              double tol = 1e-12);
+
+struct LpSolution {
+  enum class Status { optimal, infeasible };
+  Status status = Status::infeasible;
+  Vec3 x{};
+  double value = 0.0;
+};
+
+/// maximize dot(c, x) subject to hs and lo <= x <= hi, by Seidel's randomized incremental algorithm
+/// (expected O(n) for 3 variables).  Deterministic: the shuffle uses a fixed seed.  Among optimal
+/// points, returns the one that is lexicographically largest in the directions (c, tie1, tie2) where
+/// tie1, tie2 complete c to a basis -- so the answer is unique.
+LpSolution solve_lp(std::span<const HalfSpace> hs, const Vec3& c, const Vec3& lo, const Vec3& hi);
+
+}  // namespace tightfit

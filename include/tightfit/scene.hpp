@@ -1,0 +1,69 @@
+// The scene: robot polygon, obstacles, boundary, start and goal -- and its JSON contract.
+//
+// Scene file (a fixed contract, extended only compatibly):
+//   { "name": "wrench",
+//     "robot": [[x, y], ...],            simple polygon in the robot frame, either orientation
+//     "obstacles": [[[x, y], ...], ...], simple polygons; may overlap (their union is forbidden)
+//     "boundary": [[x, y], ...],         optional simple polygon the robot must stay inside
+//     "start": [x, y, theta], "goal": [x, y, theta],
+//     "tightfit": { ... }                optional planner settings, see PlannerOptions }
+// Only interiors are forbidden: touching is allowed.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "tightfit/geometry.hpp"
+
+namespace tightfit {
+
+/// Malformed or unusable input.  what() is one line naming the field, polygon and vertex at fault,
+/// e.g. "scene.obstacles[3][7]: not a finite number".
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Documented limits that keep the geometry's tolerances meaningful and memory bounded.
+struct SceneLimits {
+  static constexpr double max_abs_coordinate = 1e6;
+  static constexpr double max_abs_theta = 1e3;  ///< radians
+  static constexpr std::size_t max_vertices_total = 1'000'000;
+  static constexpr std::size_t max_file_bytes = 64u << 20;
+};
+
+struct Scene {
+  std::string name;
+  Polygon robot;                   ///< counter-clockwise, in the robot frame
+  std::vector<Polygon> obstacles;  ///< counter-clockwise; their union is forbidden
+  Polygon boundary;                ///< counter-clockwise; the robot stays inside it
+  bool boundary_given = false;     ///< false: `boundary` is the documented default (see default_boundary)
+  Pose start;
+  Pose goal;
+  nlohmann::json settings = nlohmann::json::object();  ///< the scene's "tightfit" key, verbatim
+
+  /// Largest distance of a robot vertex from the robot-frame origin (the paper's rotation lever R).
+  double robot_radius() const;
+  /// Largest distance between two robot vertices.
+  double robot_diameter() const;
+};
+
+/// Parses and validates a scene.  Polygons are normalized: orientation made counter-clockwise,
+/// duplicate consecutive vertices, a repeated closing vertex and collinear runs removed.  Rejects
+/// (SceneError) non-finite or out-of-range numbers, fewer than three vertices, zero area and
+/// self-intersecting polygons.  Without a boundary, uses default_boundary().
+Scene parse_scene(const nlohmann::json& j);
+Scene parse_scene_text(std::string_view text);
+/// Reads and parses a file; the error names the file.
+Scene load_scene(const std::string& path);
+
+/// The default boundary when the scene has none: the bounding box of the obstacles, start and goal
+/// robot placements, enlarged on every side by one robot diameter.
+Polygon default_boundary(const Scene& scene);
+
+nlohmann::json scene_to_json(const Scene& scene);
+
+}  // namespace tightfit

@@ -1,0 +1,69 @@
+// Certified validity of a path for the whole robot polygon (not its samples), continuously along
+// every segment.
+//
+// At a pose, d = the distance from the placed robot polygon to the obstacles and the boundary ring.
+// Over a sub-interval [a, b] of a segment no robot point moves more than L * (b - a), with
+// L = |dp| + R * |dtheta| and R = the largest distance of a robot vertex from the robot-frame origin.
+// So an interval whose end poses are collision-free with d(a) + d(b) + 2 tol >= L (b - a) cannot
+// penetrate deeper than tol anywhere inside; otherwise it is bisected.  A pose in collision (interiors
+// overlap deeper than tol) makes the path invalid.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <span>
+#include <string>
+
+#include "tightfit/geometry.hpp"
+#include "tightfit/scene.hpp"
+
+namespace tightfit {
+
+/// What the robot at one pose touches or enters.
+struct PoseCheck {
+  bool collision = false;   ///< interiors overlap deeper than the tolerance
+  double clearance = 0.0;   ///< distance to the obstacles and boundary (0 when in collision)
+  /// One line naming the robot edge/vertex and the obstacle (index) or "boundary" at fault, e.g.
+  /// "robot edge 2 crosses obstacle 5 edge 1"; empty when free.
+  std::string what;
+  int obstacle = -1;        ///< index of the obstacle hit, -1 for none or the boundary
+};
+
+/// Checks the robot placed at q.  tol: allowed penetration (contact); 0 means 1e-9 * robot diameter.
+/// O(n m) for n robot edges and m obstacle edges.
+PoseCheck check_pose(const Scene& scene, const Pose& q, double tol = 0.0);
+
+struct ValidationOptions {
+  double tolerance = 0.0;             ///< allowed penetration; 0 means 1e-9 * robot diameter
+  long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)
+};
+
+struct Validation {
+  bool valid = false;
+  std::size_t segments = 0;
+  std::size_t collisions = 0;        ///< colliding segments
+  std::size_t unresolved = 0;        ///< segments that hit max_checks_per_segment
+  long checks = 0;                   ///< pose evaluations
+  double min_clearance = INFINITY;   ///< smallest distance seen at evaluated poses
+  bool start_ok = false;             ///< first pose equals the scene start (1e-9 relative)
+  bool goal_ok = false;              ///< last pose equals the scene goal (1e-9 relative)
+  struct Hit {
+    std::size_t segment = 0;
+    double t = 0.0;
+    Pose pose;
+    std::string what;
+  };
+  std::optional<Hit> first_collision;
+  std::string reason;                ///< one line: why invalid, or "ok"
+  double time_s = 0.0;
+  nlohmann::json to_json() const;    ///< the one-line verdict printed by `tightfit validate`
+};
+
+/// Certified check of `path` (poses joined by linear interpolation of x, y, theta).  The path must
+/// start at scene.start and end at scene.goal.  Cost: O(n m) per evaluated pose; the number of poses
+/// grows with length / clearance, and with length / tol where the robot slides in contact.
+Validation validate_path(const Scene& scene, std::span<const Pose> path,
+                         const ValidationOptions& options = {});
+
+}  // namespace tightfit

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+find_package(Qhull REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(GoogleTest)
+
+# One test program; the folders say what kind of test each file is (unit, property, e2e, cli).
+# TIGHTFIT_TEST_GLOB narrows the program to some files while one stage is being worked on.
+set(TIGHTFIT_TEST_GLOB "unit/*.cpp;property/*.cpp;e2e/*.cpp;cli/*.cpp" CACHE STRING "test sources")
+file(GLOB TIGHTFIT_TEST_SOURCES CONFIGURE_DEPENDS ${TIGHTFIT_TEST_GLOB})
+add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
+target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR})
+target_link_libraries(tightfit_tests PRIVATE tightfit_lib GTest::gtest_main
+                      Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY})
+target_compile_options(tightfit_tests PRIVATE ${TIGHTFIT_WARNINGS})
+target_compile_definitions(tightfit_tests PRIVATE
+  TIGHTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
+  TIGHTFIT_CLI="$<TARGET_FILE:tightfit>"
+  TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py"
+  TIGHTFIT_PYTHON="${Python3_EXECUTABLE}")
+add_dependencies(tightfit_tests tightfit)
+gtest_discover_tests(tightfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
