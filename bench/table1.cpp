@@ -1,0 +1,93 @@
+// Reproduces the paper's Table I (and Table II's rail clearances) beside tightfit's figures, and the
+// clearance table of the two parametric families.  Run: build/bench/table1 [SCENES_DIR]
+// Prints markdown tables; every figure is measured on this machine by this program.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tightfit/planner.hpp"
+#include "tightfit/scene.hpp"
+
+using namespace tightfit;
+
+namespace {
+
+struct PaperRow {
+  const char* scene;
+  const char* label;
+  long opened, closed, steps;
+  double time_s;
+};
+
+// Table I and Table II (planner B) of the paper, SGI O2 180 MHz.
+const PaperRow kPaper[] = {
+    {"wrench", "wrench 5%", 2091, 1406, 756, 366},  {"feeder", "feeder 3%", 775, 487, 426, 13},
+    {"rail", "rail 3%", 1161, 1032, 426, 28},       {"fish", "fish 5%", 372252, 360914, 124, 8900},
+    {"rail_6", "rail 6% (T.II)", 809, 399, 351, 17}, {"rail_2", "rail 2% (T.II)", 508, 378, 366, 10},
+};
+
+std::size_t edge_count(const Scene& s) {
+  std::size_t m = s.boundary_given ? s.boundary.size() : 0;
+  for (const Polygon& o : s.obstacles) m += o.size();
+  return m;
+}
+
+struct Run {
+  PlanResult result;
+  std::size_t edges = 0;
+  bool ok = false;
+};
+
+Run plan(const std::string& file) {
+  Run r;
+  try {
+    const Scene scene = load_scene(file);
+    r.edges = edge_count(scene);
+    CellPlanner planner(scene, options_from_scene(scene));
+    r.result = planner.solve();
+    r.ok = true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
+  }
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : TIGHTFIT_SCENES_DIR;
+  std::printf("## Table I / II: paper (SGI O2, 180 MHz) | tightfit (this machine)\n\n");
+  std::printf("| example | edges | points | paper opened | paper closed | paper steps | paper s |"
+              " opened | closed | steps | time s | status |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const PaperRow& p : kPaper) {
+    const std::string file = dir + "/" + p.scene + ".json";
+    if (!std::filesystem::exists(file)) continue;
+    const Run r = plan(file);
+    if (!r.ok) continue;
+    const PlanStats& s = r.result.stats;
+    std::printf("| %s | %zu | %ld | %ld | %ld | %ld | %.0f | %ld | %ld | %ld | %.3f | %s |\n", p.label,
+                r.edges, s.robot_points, p.opened, p.closed, p.steps, p.time_s, s.opened_nodes,
+                s.closed_nodes, s.steps, s.time_s, to_string(r.result.status));
+    std::fflush(stdout);
+  }
+  const char* clearances[] = {"10", "5", "3", "2", "1", "0.5"};
+  for (const char* family : {"peg_slot", "bend"}) {
+    std::printf("\n## %s family: clearance sweep\n\n", family);
+    std::printf("| clearance %% | opened | closed | steps | lps | time s | status |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
+    for (const char* c : clearances) {
+      const std::string file = dir + "/" + family + "_" + c + ".json";
+      if (!std::filesystem::exists(file)) continue;
+      const Run r = plan(file);
+      if (!r.ok) continue;
+      const PlanStats& s = r.result.stats;
+      std::printf("| %s | %ld | %ld | %ld | %ld | %.3f | %s |\n", c, s.opened_nodes, s.closed_nodes,
+                  s.steps, s.lps, s.time_s, to_string(r.result.status));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

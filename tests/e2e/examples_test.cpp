@@ -1,0 +1,114 @@
+// End to end: every shipped example is solved, and every returned path passes tightfit's certified
+// validate and, as a differential oracle, the independent Python checker (tests/oracle).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tightfit/path.hpp"
+#include "tightfit/planner.hpp"
+#include "tightfit/scene.hpp"
+#include "tightfit/validate.hpp"
+
+using namespace tightfit;
+
+namespace {
+
+std::string scene_file(const std::string& name) {
+  return std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json";
+}
+
+/// Runs the independent checker; returns its exit code (0 valid, 1 invalid, 2 bad input).
+int oracle(const std::string& scene, const PlanResult& r, const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() / "tightfit_e2e";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (tag + ".path.json")).string();
+  write_file_atomically(path, path_to_json(r).dump());
+  const std::string cmd = std::string(TIGHTFIT_PYTHON) + " " + TIGHTFIT_ORACLE + " " + scene + " " +
+                          path + " > " + (dir / (tag + ".oracle.json")).string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class Example : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Example, SolvedAndCertified) {
+  const std::string file = scene_file(GetParam());
+  const Scene scene = load_scene(file);
+  CellPlanner planner(scene, options_from_scene(scene));
+  const PlanResult r = planner.solve(Termination(120.0));
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_EQ(r.path.front(), scene.start);
+  EXPECT_EQ(r.path.back(), scene.goal);
+  const Validation v = validate_path(scene, r.path);
+  EXPECT_TRUE(v.valid) << v.to_json().dump();
+  EXPECT_EQ(oracle(file, r, GetParam()), 0) << "the independent checker rejects the path";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Example,
+                         ::testing::Values("wrench", "feeder", "rail", "rail_6", "rail_2", "fish",
+                                           "peg_slot_10", "peg_slot_5", "peg_slot_3", "peg_slot_2",
+                                           "peg_slot_1", "peg_slot_0.5", "bend_10", "bend_5",
+                                           "bend_3", "bend_2", "bend_1", "bend_0.5"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '.') c = '_';
+                           return n;
+                         });
+
+TEST(Infeasible, ExhaustsCellsAndSaysNoPath) {
+  const Scene scene = load_scene(scene_file("infeasible"));
+  CellPlanner planner(scene, options_from_scene(scene));
+  const PlanResult r = planner.solve(Termination(120.0));
+  EXPECT_EQ(r.status, PlanStatus::no_path) << r.reason;
+  EXPECT_GT(r.stats.closed_nodes, 0);
+  EXPECT_TRUE(r.path.empty());
+}
+
+TEST(InvalidStart, StartInCollisionIsNamed) {
+  Scene scene = load_scene(scene_file("peg_slot_10"));
+  // Put the robot's origin on the first vertex of obstacle 0: the robot then overlaps it.
+  scene.start.x = scene.obstacles[0][0].x;
+  scene.start.y = scene.obstacles[0][0].y;
+  CellPlanner planner(scene);
+  const PlanResult r = planner.solve();
+  EXPECT_EQ(r.status, PlanStatus::invalid_start);
+  EXPECT_NE(r.reason.find("obstacle"), std::string::npos) << r.reason;
+}
+
+TEST(InvalidGoal, GoalInCollisionIsNamed) {
+  Scene scene = load_scene(scene_file("peg_slot_10"));
+  scene.goal.x = scene.obstacles[0][0].x;
+  scene.goal.y = scene.obstacles[0][0].y;
+  CellPlanner planner(scene);
+  const PlanResult r = planner.solve();
+  EXPECT_EQ(r.status, PlanStatus::invalid_goal);
+  EXPECT_NE(r.reason.find("obstacle"), std::string::npos) << r.reason;
+}
+
+TEST(Limits, NodeLimitGivesLimitStatus) {
+  const Scene scene = load_scene(scene_file("fish"));
+  PlannerOptions o = options_from_scene(scene);
+  o.max_nodes = 5;
+  CellPlanner planner(scene, o);
+  const PlanResult r = planner.solve();
+  EXPECT_EQ(r.status, PlanStatus::limit) << r.reason;
+  EXPECT_LE(r.stats.opened_nodes, 5);
+}
+
+TEST(Reuse, SolveTwiceGivesTheSamePath) {
+  const Scene scene = load_scene(scene_file("peg_slot_5"));
+  CellPlanner planner(scene, options_from_scene(scene));
+  const PlanResult a = planner.solve();
+  planner.clear();
+  const PlanResult b = planner.solve();
+  ASSERT_EQ(a.status, PlanStatus::solved);
+  EXPECT_EQ(a.path, b.path);
+}
+
+}  // namespace
