@@ -54,6 +54,13 @@ struct LpSolution {
 /// (expected O(n) for 3 variables).  Deterministic: the shuffle uses a fixed seed.  Among optimal
 /// points, returns the one that is lexicographically largest in the directions (c, tie1, tie2) where
 /// tie1, tie2 complete c to a basis -- so the answer is unique.
+/// The tolerance is 1e-11 of the box's coordinate scale (a distance: constraints are normalized);
+/// a half-space violated by less counts as satisfied, a cell thinner than that as feasible.
 LpSolution solve_lp(std::span<const HalfSpace> hs, const Vec3& c, const Vec3& lo, const Vec3& hi);
+
+/// The lexicographic objectives solve_lp maximizes in turn: c / |c|, then tie1, tie2 = the two unit
+/// coordinate axes other than c's dominant axis (largest |c[k]|, first on ties), in increasing axis
+/// order.  For c = 0: the x, y, z axes.
+std::array<Vec3, 3> lp_objectives(const Vec3& c);
 
 }  // namespace tightfit
