@@ -1,0 +1,110 @@
+// The path file: PlanResult -> JSON, JSON -> poses, and atomic file writes.
+#include "tightfit/path.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fcntl.h>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+namespace tightfit {
+
+using nlohmann::json;
+
+namespace detail {
+// Defined in scene.cpp (shared JSON-input checks); keep in sync.
+std::string describe(const json& v);
+double get_number(const json& v, const std::string& path);
+json parse_json_checked(std::string_view text, const std::string& root);
+std::string read_text_file(const std::string& file);
+}  // namespace detail
+
+json path_to_json(const PlanResult& result) {
+  json poses = json::array();
+  for (const Pose& q : result.path) poses.push_back(json::array({q.x, q.y, q.theta}));
+  const PlanStats& s = result.stats;
+  json stats = {
+      {"opened_nodes", s.opened_nodes},   {"closed_nodes", s.closed_nodes},
+      {"steps", s.steps},                 {"cells", s.cells},
+      {"lps", s.lps},                     {"time_s", s.time_s},
+      {"robot_points", s.robot_points},   {"cover_regions", s.cover_regions},
+      {"alpha_max", s.alpha_max},         {"cover_time_s", s.cover_time_s},
+      {"validate_time_s", s.validate_time_s},
+  };
+  json j = json::object();
+  j["status"] = to_string(result.status);
+  j["reason"] = result.reason;
+  j["path"] = std::move(poses);
+  j["stats"] = std::move(stats);
+  return j;
+}
+
+std::vector<Pose> parse_path(const json& j) {
+  if (!j.is_object()) throw SceneError("path: expected an object, got " + detail::describe(j));
+  if (!j.contains("path")) throw SceneError("path: missing key \"path\"");
+  const json& a = j.at("path");
+  if (!a.is_array()) throw SceneError("path.path: expected an array of poses, got " + detail::describe(a));
+  std::vector<Pose> out;
+  out.reserve(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string p = "path.path[" + std::to_string(i) + "]";
+    const json& e = a[i];
+    if (!e.is_array() || e.size() != 3)
+      throw SceneError(p + ": expected [x, y, theta], got " + detail::describe(e));
+    out.push_back({detail::get_number(e[0], p + "[0]"), detail::get_number(e[1], p + "[1]"),
+                   detail::get_number(e[2], p + "[2]")});
+  }
+  return out;
+}
+
+std::vector<Pose> load_path(const std::string& file) {
+  const std::string text = detail::read_text_file(file);  // its errors name the file already
+  try {
+    return parse_path(detail::parse_json_checked(text, "path"));
+  } catch (const SceneError& e) {
+    throw SceneError(file + ": " + e.what());
+  }
+}
+
+void write_file_atomically(const std::string& file, const std::string& text) {
+  const std::string tmp = file + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  auto fail = [&](const char* what, int err) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + file + ": " + what + ": " + std::strerror(err));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;
+    throw std::runtime_error("cannot write " + file + ": " + std::strerror(err));
+  }
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      fail("write", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail("fsync", err);
+  }
+  if (::close(fd) != 0) fail("close", errno);
+  if (::rename(tmp.c_str(), file.c_str()) != 0) fail("rename", errno);
+  // Make the rename durable too (best effort: not every file system lets a folder be fsync'ed).
+  const std::size_t slash = file.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : file.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    (void)::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace tightfit
