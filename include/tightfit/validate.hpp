@@ -34,6 +34,29 @@ struct PoseCheck {
 /// O(n m) for n robot edges and m obstacle edges.
 PoseCheck check_pose(const Scene& scene, const Pose& q, double tol = 0.0);
 
+/// check_pose with the per-scene work (bounding boxes, the robot's deepest point) done once: use it
+/// when many poses of one scene are checked.  Holds a reference to `scene`, which must outlive it.
+class PoseChecker {
+ public:
+  explicit PoseChecker(const Scene& scene, double tol = 0.0);
+  /// As check_pose.  The clearance is exact when below `cap`; otherwise some value >= cap is reported
+  /// (obstacles farther than cap are not looked at -- the certification needs no more).
+  PoseCheck check(const Pose& q, double cap = INFINITY) const;
+  /// The robot at orientation `theta`, translated from (a.x, a.y) to (b.x, b.y): true when no pose of
+  /// that translation penetrates deeper than `tol`; `clearance` gets a lower bound of the distance of
+  /// the swept region to the obstacles and boundary (0 in contact).  About 6 pose checks of work.
+  bool translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
+                        double& clearance) const;
+  double tolerance() const { return tol_; }
+
+ private:
+  const Scene& scene_;
+  double tol_ = 0.0;
+  std::vector<Box> obstacle_boxes_;
+  Box boundary_box_;
+  Vec2 robot_pole_;  ///< a point deep inside the robot (robot frame), a witness for containment
+};
+
 struct ValidationOptions {
   double tolerance = 0.0;             ///< allowed penetration; 0 means 1e-9 * robot diameter
   long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)

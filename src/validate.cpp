@@ -1,0 +1,637 @@
+// Certified path validation: an exact-distance pose check plus conservative advancement along each
+// segment (see validate.hpp for the motion bound).
+//
+// What a pose check guarantees
+// ----------------------------
+// For the placed robot R and one forbidden set F (an obstacle, or the outside of the boundary), the
+// check reports a collision when one of these holds:
+//   (a) a robot edge and an F edge cross with every end point farther than tol from the other edge's
+//       line (a deep crossing: the edges really pass through each other);
+//   (b) a point of a robot edge (vertices included) lies in F farther than tol from F's boundary;
+//   (c) a point of an F edge (vertices included) lies inside R farther than tol from R's boundary;
+//   (d) the robot's deepest point (precomputed) lies in F farther than tol from F's boundary.
+// (b) and (c) are exact, not sampled: for each edge we compute the parameter intervals that lie within
+// tol of the other polygon's edges (a segment meets a tol-capsule in an interval) and test one point of
+// every uncovered gap for containment -- a gap cannot cross the other boundary, so one point decides it.
+// The plain vertex tests of the textbook criterion are not enough: two equal squares offset by half a
+// side along a shared line have all vertices on each other's boundary and no proper crossing, yet
+// overlap by half their area -- (b) finds the uncovered middle of a robot edge inside the obstacle.
+//
+// Completeness: if some robot point lies in F deeper than tol, then either a robot boundary point does
+// ((b) finds it) or a whole component of F eroded by tol lies inside R with R's boundary hugging F's
+// boundary within tol.  In the latter case F's boundary inside R is either deeper than tol in R ((c)),
+// or R and F coincide up to slivers thinner than tol -- then R's deepest point is deep in F ((d)).
+// The remaining gap is shapes with necks thinner than tol (not produced by scene normalization at the
+// default tol of 1e-9 robot diameters).  Soundness: every reported collision has robot and forbidden set
+// overlapping by more than tol in the named feature, so mere touching (distance 0) never collides.
+//
+// What the segment certification guarantees
+// ------------------------------------------
+// The signed distance of a point to F is 1-Lipschitz, so between two checked poses with distances d(a),
+// d(b) >= 0 and d(a) + d(b) + 2 tol >= L (b - a), every robot point stays within tol of F's boundary
+// when inside F.  Where an end pose is itself in (allowed, <= tol) contact the bound degrades to 2 tol.
+// Obstacles are treated one at a time: a robot point on the seam of two overlapping obstacles is measured
+// against each, not against their union.
+#include "tightfit/validate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tightfit {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Lower bound of the distance between two boxes (the larger axis gap): cheap, and safe for pruning.
+double box_gap(const Box& a, const Box& b) {
+  const double gx = std::max(a.lo.x - b.hi.x, b.lo.x - a.hi.x);
+  const double gy = std::max(a.lo.y - b.hi.y, b.lo.y - a.hi.y);
+  return std::max({gx, gy, 0.0});
+}
+
+bool in_box(const Box& b, Vec2 p) {
+  return p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y;
+}
+
+Box segment_box(Vec2 a, Vec2 b) {
+  return {{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}};
+}
+
+/// Crossing-number containment.  Only called for points farther than tol from the polygon's boundary,
+/// so the parity is not disturbed by rounding near edges.
+bool contains(const Polygon& poly, Vec2 p) {
+  bool inside = false;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2 a = poly[j], b = poly[i];
+    if ((a.y > p.y) != (b.y > p.y)) {
+      const double x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+      if (p.x < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+double boundary_distance(const Polygon& poly, Vec2 p) {
+  double d = kInf;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) d = std::min(d, point_segment_distance(p, poly[j], poly[i]));
+  return d;
+}
+
+/// The parameter interval [lo, hi] within [0, 1] of the points p0 + u dp that are within r of the
+/// segment [c0, c1].  The capsule is convex, so this is the hull of the intervals cut by its two end
+/// disks and its rectangle; taking the hull (not the union) avoids rounding slivers between the pieces.
+bool capsule_interval(Vec2 p0, Vec2 dp, Vec2 c0, Vec2 c1, double r, double& lo, double& hi) {
+  lo = kInf;
+  hi = -kInf;
+  const double a = dot(dp, dp);
+  if (a == 0.0) return false;
+  auto disk = [&](Vec2 c) {
+    const Vec2 w = p0 - c;
+    const double cr = cross(dp, w);
+    // a r^2 - cross^2 instead of b^2 - a (|w|^2 - r^2): no cancellation between near-equal terms.
+    const double disc = a * r * r - cr * cr;
+    if (disc < 0.0) return;
+    const double b = dot(dp, w), sq = std::sqrt(disc);
+    lo = std::min(lo, (-b - sq) / a);
+    hi = std::max(hi, (-b + sq) / a);
+  };
+  disk(c0);
+  disk(c1);
+  const Vec2 dc = c1 - c0;
+  const double l2 = dot(dc, dc);
+  if (l2 > 0.0) {
+    double s_lo = -kInf, s_hi = kInf;
+    auto clip = [&](double f0, double f1, double fl, double fh) {
+      if (f1 == 0.0) {
+        if (f0 < fl || f0 > fh) s_lo = kInf, s_hi = -kInf;
+        return;
+      }
+      double x = (fl - f0) / f1, y = (fh - f0) / f1;
+      if (x > y) std::swap(x, y);
+      s_lo = std::max(s_lo, x);
+      s_hi = std::min(s_hi, y);
+    };
+    const Vec2 w = p0 - c0;
+    clip(dot(w, dc), dot(dp, dc), 0.0, l2);
+    const double rl = r * std::sqrt(l2);
+    clip(cross(dc, w), cross(dc, dp), -rl, rl);
+    if (s_lo <= s_hi) {
+      lo = std::min(lo, s_lo);
+      hi = std::max(hi, s_hi);
+    }
+  }
+  lo = std::max(lo, 0.0);
+  hi = std::min(hi, 1.0);
+  return lo <= hi;
+}
+
+struct Cover {
+  int edge;
+  double lo, hi;
+  friend bool operator<(const Cover& x, const Cover& y) {
+    return x.edge != y.edge ? x.edge < y.edge : x.lo < y.lo;
+  }
+};
+
+/// Scratch buffers reused across checks: a pose check is called millions of times per validation.
+struct Scratch {
+  std::vector<Cover> cover_a, cover_b;
+  std::vector<int> near_b;
+};
+
+thread_local Scratch scratch;
+
+/// A moving polygon A (the placed robot, or a piece of its swept region) against one fixed polygon B.
+struct PairQuery {
+  const Polygon* a = nullptr;
+  Box box_a;
+  const Vec2* pole = nullptr;  ///< a deep point of A, or null
+  const Polygon* b = nullptr;
+  Box box_b;
+  bool b_is_boundary = false;  ///< forbidden: outside B (else inside B)
+  int obstacle = -1;
+  double tol = 0.0;
+  double thresh = kInf;  ///< edges farther apart than this are not looked at
+};
+
+struct PairResult {
+  bool collision = false;
+  double dist = kInf;  ///< smallest edge-edge distance among the edges looked at
+  std::string what;
+};
+
+std::string b_name(const PairQuery& q) {
+  return q.b_is_boundary ? std::string("boundary") : "obstacle " + std::to_string(q.obstacle);
+}
+
+// The gaps of an edge's coverage, in order; `status(u)` classifies the midpoint of a gap.  Returns
+// the first gap that is forbidden (lo, hi) or false.
+template <class Classify>
+bool forbidden_gap(const Cover* first, const Cover* last, Classify&& forbidden, double& g_lo, double& g_hi) {
+  double cur = 0.0;
+  for (const Cover* c = first; c != last; ++c) {
+    if (c->lo > cur && forbidden(cur, c->lo)) {
+      g_lo = cur, g_hi = c->lo;
+      return true;
+    }
+    cur = std::max(cur, c->hi);
+    if (cur >= 1.0) return false;
+  }
+  if (cur < 1.0 && forbidden(cur, 1.0)) {
+    g_lo = cur, g_hi = 1.0;
+    return true;
+  }
+  return false;
+}
+
+void check_pair(const PairQuery& q, PairResult& out) {
+  const Polygon& A = *q.a;
+  const Polygon& B = *q.b;
+  const std::size_t n = A.size(), m = B.size();
+  const double tol = q.tol;
+  Scratch& s = scratch;
+  s.cover_a.clear();
+  s.cover_b.clear();
+  s.near_b.clear();
+  // B edges near A's box: for a large obstacle only a few edges are worth the n x m loop.
+  for (std::size_t j = 0; j < m; ++j) {
+    if (box_gap(segment_box(B[j], B[(j + 1) % m]), q.box_a) <= q.thresh) s.near_b.push_back(static_cast<int>(j));
+  }
+  int cross_i = -1, cross_j = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a0 = A[i], a1 = A[(i + 1) % n], da = a1 - a0;
+    const Box ea = segment_box(a0, a1);
+    const double la = norm(da);
+    for (const int jj : s.near_b) {
+      const std::size_t j = static_cast<std::size_t>(jj);
+      const Vec2 b0 = B[j], b1 = B[(j + 1) % m], db = b1 - b0;
+      if (box_gap(ea, segment_box(b0, b1)) > q.thresh) continue;
+      const double o1 = cross(db, a0 - b0), o2 = cross(db, a1 - b0);
+      const double o3 = cross(da, b0 - a0), o4 = cross(da, b1 - a0);
+      double d;
+      if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
+        d = 0.0;
+        const double lb = norm(db);
+        if (cross_i < 0 && std::min(std::fabs(o1), std::fabs(o2)) > tol * lb &&
+            std::min(std::fabs(o3), std::fabs(o4)) > tol * la) {
+          cross_i = static_cast<int>(i), cross_j = jj;
+        }
+      } else {
+        d = std::min({point_segment_distance(a0, b0, b1), point_segment_distance(a1, b0, b1),
+                      point_segment_distance(b0, a0, a1), point_segment_distance(b1, a0, a1)});
+      }
+      out.dist = std::min(out.dist, d);
+      if (d <= tol) {
+        double lo, hi;
+        if (capsule_interval(a0, da, b0, b1, tol, lo, hi)) s.cover_a.push_back({static_cast<int>(i), lo, hi});
+        if (capsule_interval(b0, db, a0, a1, tol, lo, hi)) s.cover_b.push_back({jj, lo, hi});
+      }
+    }
+  }
+  std::sort(s.cover_a.begin(), s.cover_a.end());
+  std::sort(s.cover_b.begin(), s.cover_b.end());
+
+  auto a_forbidden = [&](Vec2 p) {
+    const bool inside = in_box(q.box_b, p) && contains(B, p);
+    return q.b_is_boundary ? !inside : inside;
+  };
+  // (b) robot edges: the status of the gap touching vertex i+1 carries over to the next edge, so that a
+  // robot far from B's boundary costs one containment test, not one per edge.
+  int carried = -1;  // status of vertex i when known: 0 allowed, 1 forbidden
+  std::string vertex_msg, edge_msg;
+  const std::string bn = b_name(q);
+  {
+    const Cover* c = s.cover_a.data();
+    const Cover* end = c + s.cover_a.size();
+    for (std::size_t i = 0; i < n && vertex_msg.empty(); ++i) {
+      const Cover* first = c;
+      while (c != end && c->edge == static_cast<int>(i)) ++c;
+      const Vec2 a0 = A[i], a1 = A[(i + 1) % n];
+      int next_carried = -1;
+      auto forbidden = [&](double lo, double hi) {
+        int st;
+        if (lo == 0.0 && carried >= 0) {
+          st = carried;
+        } else {
+          st = a_forbidden(a0 + (0.5 * (lo + hi)) * (a1 - a0)) ? 1 : 0;
+        }
+        if (hi == 1.0) next_carried = st;
+        return st == 1;
+      };
+      double g_lo, g_hi;
+      if (forbidden_gap(first, c, forbidden, g_lo, g_hi)) {
+        const std::string where = q.b_is_boundary ? " outside the boundary" : " inside " + bn;
+        if (g_lo == 0.0) {
+          vertex_msg = "robot vertex " + std::to_string(i) + where;
+        } else if (g_hi == 1.0) {
+          vertex_msg = "robot vertex " + std::to_string((i + 1) % n) + where;
+        } else if (edge_msg.empty()) {
+          edge_msg = "robot edge " + std::to_string(i) + (q.b_is_boundary ? " leaves the boundary" : " enters " + bn);
+        }
+      }
+      carried = next_carried;
+    }
+  }
+  // (c) B edges near A: a gap of an edge's coverage inside A means B's boundary is deep in the robot.
+  std::string b_vertex_msg, b_edge_msg;
+  {
+    const Cover* c = s.cover_b.data();
+    const Cover* end = c + s.cover_b.size();
+    for (const int jj : s.near_b) {
+      if (!b_vertex_msg.empty()) break;
+      while (c != end && c->edge < jj) ++c;
+      const Cover* first = c;
+      while (c != end && c->edge == jj) ++c;
+      const std::size_t j = static_cast<std::size_t>(jj);
+      const Vec2 b0 = B[j], b1 = B[(j + 1) % m];
+      auto forbidden = [&](double lo, double hi) {
+        const Vec2 p = b0 + (0.5 * (lo + hi)) * (b1 - b0);
+        return in_box(q.box_a, p) && contains(A, p);
+      };
+      double g_lo, g_hi;
+      if (forbidden_gap(first, c, forbidden, g_lo, g_hi)) {
+        const std::string pre = q.b_is_boundary ? std::string("boundary") : bn;
+        if (g_lo == 0.0) {
+          b_vertex_msg = pre + " vertex " + std::to_string(j) + " inside the robot";
+        } else if (g_hi == 1.0) {
+          b_vertex_msg = pre + " vertex " + std::to_string((j + 1) % m) + " inside the robot";
+        } else if (b_edge_msg.empty()) {
+          b_edge_msg = pre + " edge " + std::to_string(j) + " inside the robot";
+        }
+      }
+    }
+  }
+  std::string msg;
+  if (!vertex_msg.empty()) {
+    msg = vertex_msg;
+  } else if (!b_vertex_msg.empty()) {
+    msg = b_vertex_msg;
+  } else if (cross_i >= 0) {
+    msg = "robot edge " + std::to_string(cross_i) + " crosses " + bn + " edge " + std::to_string(cross_j);
+  } else if (!edge_msg.empty()) {
+    msg = edge_msg;
+  } else if (!b_edge_msg.empty()) {
+    msg = b_edge_msg;
+  } else if (q.pole != nullptr && a_forbidden(*q.pole) && boundary_distance(B, *q.pole) > tol) {
+    // (d): only reached when the boundaries hug each other, e.g. the robot exactly on a copy of itself.
+    msg = q.b_is_boundary ? std::string("robot outside the boundary") : "robot inside " + bn;
+  }
+  if (!msg.empty()) {
+    out.collision = true;
+    out.what = std::move(msg);
+  }
+}
+
+/// A point deep inside the polygon (largest distance to its boundary among a few candidates): the
+/// witness for the containment case (d).  O(n^2) candidates for small polygons, O(n) for large ones.
+Vec2 deep_point(const Polygon& poly) {
+  const std::size_t n = poly.size();
+  std::vector<Vec2> cand;
+  double a = 0.0, cx = 0.0, cy = 0.0;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double c = cross(poly[j], poly[i]);
+    a += c;
+    cx += (poly[j].x + poly[i].x) * c;
+    cy += (poly[j].y + poly[i].y) * c;
+  }
+  if (a != 0.0) cand.push_back({cx / (3.0 * a), cy / (3.0 * a)});
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = poly[(i + n - 1) % n], v = poly[i], w = poly[(i + 1) % n];
+    cand.push_back((1.0 / 3.0) * (p + v + w));
+  }
+  if (n <= 32) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 2; j < n; ++j) cand.push_back(0.5 * (poly[i] + poly[j]));
+  }
+  Vec2 best = n > 0 ? poly[0] : Vec2{};
+  double best_d = -1.0;
+  for (const Vec2 p : cand) {
+    if (!contains(poly, p)) continue;
+    const double d = boundary_distance(poly, p);
+    if (d > best_d) best_d = d, best = p;
+  }
+  return best;
+}
+
+double default_tol(const Scene& scene, double tol) { return tol > 0.0 ? tol : 1e-9 * scene.robot_diameter(); }
+
+/// Runs one moving polygon against the boundary and the obstacles near it.  Returns the collision (with
+/// its message and obstacle) or the clearance, exact below cap.
+PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const Box& boundary_box,
+                        const Polygon& a, const Vec2* pole, double tol, double cap) {
+  PoseCheck res;
+  PairQuery q;
+  q.a = &a;
+  q.box_a = bounding_box(a);
+  q.pole = pole;
+  q.tol = tol;
+  double best = cap;
+  PairResult pr;
+  if (!scene.boundary.empty()) {
+    q.b = &scene.boundary;
+    q.box_b = boundary_box;
+    q.b_is_boundary = true;
+    q.thresh = std::max(best, tol);
+    check_pair(q, pr);
+    if (pr.collision) {
+      res.collision = true;
+      res.what = std::move(pr.what);
+      return res;
+    }
+    best = std::min(best, pr.dist);
+  }
+  // Nearest boxes first, so that the running clearance prunes the far obstacles.
+  thread_local std::vector<std::pair<double, int>> order;
+  order.clear();
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const double g = box_gap(boxes[k], q.box_a);
+    if (g <= std::max(best, tol)) order.push_back({g, static_cast<int>(k)});
+  }
+  std::sort(order.begin(), order.end());
+  q.b_is_boundary = false;
+  for (const auto& [g, k] : order) {
+    if (g > std::max(best, tol)) break;
+    q.b = &scene.obstacles[static_cast<std::size_t>(k)];
+    q.box_b = boxes[static_cast<std::size_t>(k)];
+    q.obstacle = k;
+    q.thresh = std::max(best, tol);
+    pr = PairResult{};
+    check_pair(q, pr);
+    if (pr.collision) {
+      res.collision = true;
+      res.what = std::move(pr.what);
+      res.obstacle = k;
+      return res;
+    }
+    best = std::min(best, pr.dist);
+  }
+  res.clearance = best;
+  return res;
+}
+
+}  // namespace
+
+PoseChecker::PoseChecker(const Scene& scene, double tol) : scene_(scene), tol_(default_tol(scene, tol)) {
+  obstacle_boxes_.reserve(scene.obstacles.size());
+  for (const Polygon& o : scene.obstacles) obstacle_boxes_.push_back(bounding_box(o));
+  boundary_box_ = bounding_box(scene.boundary);
+  robot_pole_ = deep_point(scene.robot);
+}
+
+PoseCheck PoseChecker::check(const Pose& q, double cap) const {
+  const Polygon a = place(q, scene_.robot);
+  const Vec2 pole = place(q, robot_pole_);
+  return check_polygon(scene_, obstacle_boxes_, boundary_box_, a, &pole, tol_, cap);
+}
+
+bool PoseChecker::translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
+                                   double& clearance) const {
+  // The swept region of a translated polygon is the union of its two end copies and the parallelogram
+  // swept by each edge; a parallelogram of an edge parallel to the motion has no area and lies in the
+  // closure of the others, so it is skipped (it would only add rounding noise).
+  clearance = cap;
+  const Vec2 v{b.x - a.x, b.y - a.y};
+  const std::size_t n = scene_.robot.size();
+  Polygon p0(n), p1(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p0[i] = rotate(scene_.robot[i], theta) + Vec2{a.x, a.y};
+    p1[i] = p0[i] + v;
+  }
+  const Vec2 pole0 = rotate(robot_pole_, theta) + Vec2{a.x, a.y}, pole1 = pole0 + v;
+  auto run = [&](const Polygon& poly, const Vec2* pole) {
+    const PoseCheck r = check_polygon(scene_, obstacle_boxes_, boundary_box_, poly, pole, tol, clearance);
+    if (r.collision) return false;
+    clearance = std::min(clearance, r.clearance);
+    return true;
+  };
+  if (!run(p0, &pole0) || !run(p1, &pole1)) return false;
+  if (v.x == 0.0 && v.y == 0.0) return true;
+  Polygon quad(4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 e0 = p0[i], e1 = p0[(i + 1) % n];
+    if (cross(e1 - e0, v) == 0.0) continue;
+    quad[0] = e0, quad[1] = e1, quad[2] = e1 + v, quad[3] = e0 + v;
+    const Vec2 centre = 0.5 * (e0 + e1) + 0.5 * v;
+    if (!run(quad, &centre)) return false;
+  }
+  return true;
+}
+
+PoseCheck check_pose(const Scene& scene, const Pose& q, double tol) { return PoseChecker(scene, tol).check(q); }
+
+namespace {
+
+bool same_value(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max({1.0, std::fabs(a), std::fabs(b)}); }
+bool same_pose(const Pose& a, const Pose& b) {
+  return same_value(a.x, b.x) && same_value(a.y, b.y) && same_value(a.theta, b.theta);
+}
+
+std::string fmt_pose(const Pose& q) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%.17g, %.17g, %.17g)", q.x, q.y, q.theta);
+  return buf;
+}
+
+}  // namespace
+
+Validation validate_path(const Scene& scene, std::span<const Pose> path, const ValidationOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Validation v;
+  const PoseChecker checker(scene, options.tolerance);
+  const double tol = checker.tolerance();
+  const double radius = scene.robot_radius();
+  auto finish = [&]() {
+    v.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return v;
+  };
+  if (path.empty()) {
+    v.reason = "empty path";
+    return finish();
+  }
+  v.segments = path.size() - 1;
+  v.start_ok = same_pose(path.front(), scene.start);
+  v.goal_ok = same_pose(path.back(), scene.goal);
+
+  auto record = [&](std::size_t segment, double t, const Pose& q, const std::string& what) {
+    if (!v.first_collision) v.first_collision = Validation::Hit{segment, t, q, what};
+  };
+  // The path's own poses: exact clearance (no cap), evaluated once and shared by both segments.
+  std::vector<PoseCheck> ends(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    ends[k] = checker.check(path[k]);
+    ++v.checks;
+    v.min_clearance = std::min(v.min_clearance, ends[k].collision ? 0.0 : ends[k].clearance);
+  }
+  if (path.size() == 1 && ends[0].collision) {
+    v.collisions = 1;
+    record(0, 0.0, path[0], ends[0].what);
+  }
+  std::size_t first_unresolved = 0;
+  long first_unresolved_checks = 0;
+
+  struct Item {
+    double s, t, ds, dt;
+    int depth;
+  };
+  std::vector<Item> stack;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Pose& q0 = path[i];
+    const Pose& q1 = path[i + 1];
+    if (ends[i].collision || ends[i + 1].collision) {
+      ++v.collisions;
+      if (ends[i].collision) {
+        record(i, 0.0, q0, ends[i].what);
+      } else {
+        record(i, 1.0, q1, ends[i + 1].what);
+      }
+      continue;
+    }
+    const double dth = q1.theta - q0.theta;
+    const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(dth);
+    if (motion == 0.0) continue;
+    long seg_checks = 0;
+    bool collided = false, unresolved = false;
+    stack.clear();
+    stack.push_back({0.0, 1.0, ends[i].clearance, ends[i + 1].clearance, 0});
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      const double w = it.t - it.s;
+      const double bound = motion * w;
+      // Conservative advancement: no robot point moves farther than `bound` over the interval.
+      if (it.ds + it.dt + 2.0 * tol >= bound) continue;
+      if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
+      // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
+      // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
+      const double rho = 0.5 * radius * std::fabs(dth) * w;
+      const double dmin = std::min(it.ds, it.dt);
+      if (rho <= 2.0 * dmin + 0.5 * tol && bound > 8.0 * (it.ds + it.dt + 2.0 * tol)) {
+        ++seg_checks;
+        double sweep_clear = 0.0;
+        const Pose pa = interpolate(q0, q1, it.s), pb = interpolate(q0, q1, it.t);
+        const double th_mid = q0.theta + 0.5 * (it.s + it.t) * dth;
+        if (checker.translation_free(pa, pb, th_mid, 0.5 * tol, rho + tol, sweep_clear) &&
+            rho <= sweep_clear + 0.5 * tol) {
+          continue;
+        }
+      }
+      if (it.depth >= 200 || seg_checks >= options.max_checks_per_segment) {
+        unresolved = true;
+        break;
+      }
+      // Split inside the part that the end distances leave uncovered.
+      const double ua = it.s + (it.ds + tol) / motion, ub = it.t - (it.dt + tol) / motion;
+      const double m = std::clamp(0.5 * (ua + ub), it.s + 0.25 * w, it.t - 0.25 * w);
+      const Pose qm = interpolate(q0, q1, m);
+      const PoseCheck pm = checker.check(qm, motion);
+      ++seg_checks;
+      if (pm.collision) {
+        collided = true;
+        record(i, m, qm, pm.what);
+        break;
+      }
+      v.min_clearance = std::min(v.min_clearance, pm.clearance);
+      stack.push_back({m, it.t, pm.clearance, it.dt, it.depth + 1});
+      stack.push_back({it.s, m, it.ds, pm.clearance, it.depth + 1});
+    }
+    v.checks += seg_checks;
+    if (collided) {
+      ++v.collisions;
+    } else if (unresolved) {
+      if (v.unresolved == 0) first_unresolved = i, first_unresolved_checks = seg_checks;
+      ++v.unresolved;
+    }
+  }
+  if (v.collisions > 0) v.min_clearance = 0.0;
+  v.valid = v.start_ok && v.goal_ok && v.collisions == 0 && v.unresolved == 0;
+  if (!v.start_ok) {
+    v.reason = "path starts at " + fmt_pose(path.front()) + ", scene start is " + fmt_pose(scene.start);
+  } else if (!v.goal_ok) {
+    v.reason = "path ends at " + fmt_pose(path.back()) + ", scene goal is " + fmt_pose(scene.goal);
+  } else if (v.first_collision) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", v.first_collision->t);
+    v.reason = std::to_string(v.collisions) + " colliding segment(s); first: segment " +
+               std::to_string(v.first_collision->segment) + " at t=" + buf + ": " + v.first_collision->what;
+  } else if (v.unresolved > 0) {
+    v.reason = std::to_string(v.unresolved) + " unresolved segment(s); first: segment " +
+               std::to_string(first_unresolved) + " after " + std::to_string(first_unresolved_checks) + " checks";
+  } else {
+    v.reason = "ok";
+  }
+  return finish();
+}
+
+nlohmann::json Validation::to_json() const {
+  nlohmann::json j;
+  j["valid"] = valid;
+  j["segments"] = segments;
+  j["collisions"] = collisions;
+  j["unresolved"] = unresolved;
+  j["checks"] = checks;
+  j["min_clearance"] = std::isfinite(min_clearance) ? nlohmann::json(min_clearance) : nlohmann::json(nullptr);
+  j["start_ok"] = start_ok;
+  j["goal_ok"] = goal_ok;
+  if (first_collision) {
+    j["first_collision"] = {{"segment", first_collision->segment},
+                            {"t", first_collision->t},
+                            {"pose", {first_collision->pose.x, first_collision->pose.y, first_collision->pose.theta}},
+                            {"what", first_collision->what}};
+  } else {
+    j["first_collision"] = nullptr;
+  }
+  j["reason"] = reason;
+  j["time_s"] = time_s;
+  return j;
+}
+
+}  // namespace tightfit
