@@ -11,6 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -258,6 +261,33 @@ TEST_F(Cli, InfeasibleSceneExit1AndStillWritesThePathFile) {
   const auto lines = r.err_lines();
   ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_TRUE(lines[0].starts_with("tightfit: " + status + "  opened ")) << lines[0];
+}
+
+TEST_F(Cli, SigtermStopsTheSearchAndThePathFileIsStillWritten) {
+  // The enclosed scene with a tiny step rotation takes ~20 s to exhaust; SIGTERM after 0.5 s.
+  const std::string scene = write("enclosed.json", enclosed_scene().dump());
+  const std::string out = path("out.json"), err = path("err.txt");
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (!std::freopen(err.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) std::_Exit(127);
+    ::execl(TIGHTFIT_CLI, TIGHTFIT_CLI, "plan", scene.c_str(), "-o", out.c_str(), "--alpha-max", "1e-6",
+            "--time-limit", "120", static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
+  EXPECT_LT(elapsed, 10.0);
+  ASSERT_TRUE(fs::exists(out)) << slurp(err);
+  const std::string st = json::parse(slurp(out)).at("status").get<std::string>();
+  EXPECT_TRUE(st == "limit" || st == "no_path") << st;  // no_path only if the search beat the signal
+  EXPECT_TRUE(slurp(err).starts_with("tightfit: " + st + "  opened ")) << slurp(err);
 }
 
 TEST_F(Cli, ValidateRejectsAPathThroughAnObstacle) {
