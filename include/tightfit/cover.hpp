@@ -78,6 +78,17 @@ class FreeSpaceCover {
   Box grid_box_;
   int grid_nx_ = 1, grid_ny_ = 1;
   std::vector<std::vector<int>> grid_;
+  /// Regions are filed in the grid by the box of their outward offset by locate_tol_, so one cell
+  /// answers every query with tol <= locate_tol_ exactly; larger tol falls back to a scan of all regions.
+  double locate_tol_ = 0.0;
+  double eps_ = 0.0;  ///< geometric tolerance: 1e-12 of the scene diameter
+  /// Regions whose offset box leaves grid_box_ (needle-like slivers): checked on every query.
+  std::vector<int> always_check_;
+
+  bool contains(int r, Vec2 p, double tol) const;
+  int grid_cell(Vec2 p) const;  ///< -1 outside grid_box_
+  void build_grid();
+  void build_neighbors();
 };
 
 }  // namespace tightfit

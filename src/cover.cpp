@@ -1,0 +1,429 @@
+// The overlapping free-space cover (paper section 4.1): the vertical and the horizontal trapezoidal
+// decomposition of free space, point location on them, and their self-check.
+//
+// The decomposition itself is the slab sweep in detail/cover_sweep.hpp.  The horizontal family is the
+// same sweep run on the scene rotated by -90 degrees, (x, y) -> (y, -x): a rotation keeps rings
+// counter-clockwise and is exact in floating point (a swap and a negation), so the two families are
+// built by literally the same code.
+#include "tightfit/cover.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "detail/cover_sweep.hpp"
+
+namespace tightfit {
+
+// scene_to_json lives in src/scene.cpp.  A weak reference lets the cover's error messages use it when it
+// is linked in, without making the cover depend on the scene parser being built (and a static archive
+// does not pull scene.o in for a weak reference alone -- hence the fallback below).
+#if defined(__GNUC__) && !defined(_WIN32)
+[[gnu::weak]] nlohmann::json scene_to_json(const Scene& scene);
+#endif
+
+namespace {
+
+constexpr double kRelEps = 1e-12;        ///< geometric tolerance, relative to the scene diameter
+constexpr double kRelLocateTol = 1e-6;   ///< largest query tol served by the grid, relative
+constexpr double kRelCheckTol = 1e-9;    ///< "on an edge" tolerance of the self-check, relative
+constexpr std::size_t kMaxGridCells = std::size_t{1} << 20;
+
+Vec2 to_horizontal_frame(Vec2 p) { return {p.y, -p.x}; }
+// + 0.0 turns the -0.0 of negating a zero into +0.0, so that printed reproducers stay clean.
+Vec2 from_horizontal_frame(Vec2 q) { return {-q.y + 0.0, q.x}; }
+
+/// The scene's polygons in the contract's JSON shape, 17 significant digits, for reproducers.
+std::string scene_json_fallback(const Scene& scene) {
+  std::ostringstream os;
+  os.precision(17);
+  const auto ring = [&](const Polygon& p) {
+    os << '[';
+    for (std::size_t i = 0; i < p.size(); ++i) os << (i ? "," : "") << '[' << p[i].x << ',' << p[i].y << ']';
+    os << ']';
+  };
+  os << "{\"name\":\"" << scene.name << "\",\"robot\":";
+  ring(scene.robot);
+  os << ",\"obstacles\":[";
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    if (i) os << ',';
+    ring(scene.obstacles[i]);
+  }
+  os << "],\"boundary\":";
+  ring(scene.boundary);
+  os << ",\"start\":[" << scene.start.x << ',' << scene.start.y << ',' << scene.start.theta << "],\"goal\":["
+     << scene.goal.x << ',' << scene.goal.y << ',' << scene.goal.theta << "]}";
+  return os.str();
+}
+
+std::string scene_json(const Scene& scene) {
+#if defined(__GNUC__) && !defined(_WIN32)
+  if (&scene_to_json != nullptr) return scene_to_json(scene).dump();
+#endif
+  return scene_json_fallback(scene);
+}
+
+HalfPlane supporting_half_plane(Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double len = norm(d);
+  const Vec2 n{d.y / len, -d.x / len};  // outward for a counter-clockwise ring
+  return {n, -dot(n, a)};
+}
+
+/// Turns one sweep trapezoid into a Region in world coordinates.
+Region make_region(const detail::SweepTrapezoid& t, Region::Family family) {
+  const auto to_world = [&](Vec2 q) { return family == Region::Family::vertical ? q : from_horizontal_frame(q); };
+  // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3).
+  struct Corner {
+    Vec2 p;
+    std::vector<std::pair<Vec2, Vec2>> artificial;  ///< of the edge leaving this corner
+  };
+  std::vector<Corner> corners;
+  corners.push_back({{t.x0, t.yb0}, {}});
+  {
+    Corner c{{t.x1, t.yb1}, {}};
+    for (auto [lo, hi] : t.right_artificial) c.artificial.emplace_back(to_world({t.x1, lo}), to_world({t.x1, hi}));
+    corners.push_back(std::move(c));
+  }
+  if (t.yt1 != t.yb1) corners.push_back({{t.x1, t.yt1}, {}});  // else the right wall is a point
+  if (t.yt0 != t.yb0) {
+    Corner c{{t.x0, t.yt0}, {}};
+    for (auto [lo, hi] : t.left_artificial) c.artificial.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
+    corners.push_back(std::move(c));
+  }
+  Region r;
+  r.family = family;
+  for (Corner& c : corners) {
+    r.vertices.push_back(to_world(c.p));
+    r.artificial.push_back(std::move(c.artificial));
+  }
+  for (std::size_t i = 0; i < r.vertices.size(); ++i)
+    r.edges.push_back(supporting_half_plane(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]));
+  r.box = bounding_box(r.vertices);
+  return r;
+}
+
+/// Box of { p : every edge evaluates <= t }, the region grown outwards by t.  Each vertex moves along
+/// the miter direction (n1 + n2) / (1 + n1.n2); at a needle tip (n1 ~ -n2) that is unbounded and the
+/// box is reported as infinite.
+Box offset_box(const Region& r, double t) {
+  Box b;
+  const std::size_t n = r.vertices.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 n1 = r.edges[(i + n - 1) % n].normal, n2 = r.edges[i].normal;
+    const double denom = 1.0 + dot(n1, n2);
+    if (denom < 1e-300) return Box{{-INFINITY, -INFINITY}, {INFINITY, INFINITY}};
+    b.add(r.vertices[i] + (t / denom) * (n1 + n2));
+  }
+  return b;
+}
+
+/// Closures of two convex regions intersect (within eps): no edge of either separates them.
+bool convex_closures_meet(const Region& a, const Region& b, double eps) {
+  const auto separated_by = [eps](const Region& p, const Region& q) {
+    for (const HalfPlane& h : p.edges) {
+      double m = INFINITY;
+      for (const Vec2& v : q.vertices) m = std::fmin(m, h.eval(v));
+      if (m > eps) return true;
+    }
+    return false;
+  };
+  return !separated_by(a, b) && !separated_by(b, a);
+}
+
+bool boxes_meet(const Box& a, const Box& b, double eps) {
+  return a.lo.x <= b.hi.x + eps && b.lo.x <= a.hi.x + eps && a.lo.y <= b.hi.y + eps && b.lo.y <= a.hi.y + eps;
+}
+
+/// Point classification against the scene's polygons for the self-check: horizontal strips of edges, a
+/// ray cast to +x per polygon, and "on the polygon" within tol.  Independent of the sweep on purpose.
+class PointClassifier {
+ public:
+  PointClassifier(const std::vector<Polygon>& polys, const Box& box, double tol) : polys_(polys), tol_(tol) {
+    std::size_t m = 0;
+    for (const Polygon& p : polys) m += p.size();
+    ns_ = static_cast<int>(std::clamp<std::size_t>(m, 1, 1u << 16));
+    lo_ = box.lo.y - tol;
+    h_ = std::fmax(box.hi.y + tol - lo_, 1e-300);
+    strips_.resize(static_cast<std::size_t>(ns_));
+    for (std::size_t pi = 0; pi < polys.size(); ++pi)
+      for (std::size_t i = 0; i < polys[pi].size(); ++i) {
+        const Vec2 a = polys[pi][i], b = polys[pi][(i + 1) % polys[pi].size()];
+        const int s0 = strip(std::fmin(a.y, b.y) - tol), s1 = strip(std::fmax(a.y, b.y) + tol);
+        for (int s = s0; s <= s1; ++s) strips_[static_cast<std::size_t>(s)].push_back({a, b, static_cast<int>(pi)});
+      }
+    parity_.assign(polys.size(), 0);
+    near_.assign(polys.size(), 0);
+  }
+
+  /// Empty when p is free (inside or on the boundary polygon 0, inside no other polygon); else why not.
+  std::string why_not_free(Vec2 p) {
+    const int s = strip(p.y);
+    touched_.clear();
+    for (const StripEdge& e : strips_[static_cast<std::size_t>(s)]) {
+      const auto pi = static_cast<std::size_t>(e.poly);
+      if (!parity_[pi] && !near_[pi]) touched_.push_back(e.poly);
+      if (point_segment_distance(p, e.a, e.b) <= tol_) near_[pi] = 1;
+      if ((e.a.y > p.y) != (e.b.y > p.y)) {
+        const double x = e.a.x + (p.y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
+        if (p.x < x) parity_[pi] ^= 1;
+      }
+    }
+    std::string why;
+    if (polys_.empty() || (!parity_[0] && !near_[0])) why = "outside the boundary";
+    for (int pi : touched_) {
+      const auto i = static_cast<std::size_t>(pi);
+      if (pi != 0 && parity_[i] && !near_[i] && why.empty()) why = "inside obstacle " + std::to_string(pi - 1);
+      parity_[i] = near_[i] = 0;
+    }
+    return why;
+  }
+
+ private:
+  struct StripEdge {
+    Vec2 a, b;
+    int poly;
+  };
+  int strip(double y) const {
+    const double f = std::floor((y - lo_) / h_ * ns_);
+    return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(ns_ - 1)));
+  }
+  const std::vector<Polygon>& polys_;
+  double tol_;
+  int ns_ = 1;
+  double lo_ = 0, h_ = 1;
+  std::vector<std::vector<StripEdge>> strips_;
+  std::vector<unsigned char> parity_, near_;
+  std::vector<int> touched_;
+};
+
+std::vector<Polygon> scene_polygons(const Scene& scene) {
+  std::vector<Polygon> polys;
+  polys.reserve(scene.obstacles.size() + 1);
+  polys.push_back(scene.boundary);
+  for (const Polygon& o : scene.obstacles) polys.push_back(o);
+  return polys;
+}
+
+Box scene_box(const std::vector<Polygon>& polys) {
+  Box b;
+  for (const Polygon& p : polys)
+    for (const Vec2& v : p) b.add(v);
+  if (b.empty()) b.add({0, 0});
+  return b;
+}
+
+double box_diameter(const Box& b) {
+  const double d = norm(b.hi - b.lo);
+  return d > 0 ? d : 1.0;
+}
+
+}  // namespace
+
+FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) {
+  // options.min_region_width_fraction is not implemented yet: every region is kept (the documented
+  // meaning of 0).  Dropping a sliver safely needs a proof that the other family covers it.
+  (void)options;
+  if (scene.boundary.size() < 3)
+    throw std::invalid_argument("FreeSpaceCover: the scene has no boundary polygon (run parse_scene first)");
+  const std::vector<Polygon> polys = scene_polygons(scene);
+  const Box box = scene_box(polys);
+  const double diameter = box_diameter(box);
+  eps_ = kRelEps * diameter;
+  locate_tol_ = kRelLocateTol * diameter;
+
+  // Vertical family.
+  const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_);
+  for (const detail::SweepTrapezoid& t : vertical.trapezoids) regions_.push_back(make_region(t, Region::Family::vertical));
+  // Horizontal family: the same sweep on the rotated scene.
+  std::vector<Polygon> rotated = polys;
+  for (Polygon& p : rotated)
+    for (Vec2& v : p) v = to_horizontal_frame(v);
+  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_);
+  for (const detail::SweepTrapezoid& t : horizontal.trapezoids)
+    regions_.push_back(make_region(t, Region::Family::horizontal));
+
+  // Vertices of the forbidden set's boundary (section 6 contacts): input vertices and crossings.
+  for (const Polygon& p : polys) obstacle_vertices_.insert(obstacle_vertices_.end(), p.begin(), p.end());
+  obstacle_vertices_.insert(obstacle_vertices_.end(), vertical.crossings.begin(), vertical.crossings.end());
+  std::sort(obstacle_vertices_.begin(), obstacle_vertices_.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  obstacle_vertices_.erase(std::unique(obstacle_vertices_.begin(), obstacle_vertices_.end()), obstacle_vertices_.end());
+
+  build_grid();
+  build_neighbors();
+  check_invariants(scene);
+}
+
+void FreeSpaceCover::build_grid() {
+  grid_box_ = Box{};
+  for (const Region& r : regions_) {
+    grid_box_.add(r.box.lo);
+    grid_box_.add(r.box.hi);
+  }
+  if (grid_box_.empty()) {
+    grid_box_.add({0, 0});
+    grid_nx_ = grid_ny_ = 1;
+    grid_.assign(1, {});
+    return;
+  }
+  // A margin well beyond locate_tol_ keeps ordinary regions' offset boxes inside the grid; only
+  // needle-tipped slivers leave it and go to always_check_.
+  const double margin = 1e3 * locate_tol_ + eps_;
+  grid_box_.lo = grid_box_.lo - Vec2{margin, margin};
+  grid_box_.hi = grid_box_.hi + Vec2{margin, margin};
+  const double w = grid_box_.hi.x - grid_box_.lo.x, h = grid_box_.hi.y - grid_box_.lo.y;
+  const std::size_t cells = std::clamp<std::size_t>(4 * regions_.size(), 1, kMaxGridCells);
+  grid_nx_ = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(cells) * w / h))), 1,
+                        static_cast<int>(cells));
+  grid_ny_ = std::max(1, static_cast<int>(cells) / grid_nx_);
+  grid_.assign(static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_), {});
+  always_check_.clear();
+  const auto index = [&](double v, double lo, double extent, int n) {
+    const double f = std::floor((v - lo) / extent * n);
+    return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(n - 1)));
+  };
+  for (std::size_t ri = 0; ri < regions_.size(); ++ri) {
+    const Box b = offset_box(regions_[ri], locate_tol_);
+    if (!(b.lo.x >= grid_box_.lo.x && b.lo.y >= grid_box_.lo.y && b.hi.x <= grid_box_.hi.x && b.hi.y <= grid_box_.hi.y)) {
+      always_check_.push_back(static_cast<int>(ri));
+      continue;
+    }
+    const int x0 = index(b.lo.x, grid_box_.lo.x, w, grid_nx_), x1 = index(b.hi.x, grid_box_.lo.x, w, grid_nx_);
+    const int y0 = index(b.lo.y, grid_box_.lo.y, h, grid_ny_), y1 = index(b.hi.y, grid_box_.lo.y, h, grid_ny_);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix)
+        grid_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(grid_nx_) + static_cast<std::size_t>(ix)]
+            .push_back(static_cast<int>(ri));
+  }
+}
+
+int FreeSpaceCover::grid_cell(Vec2 p) const {
+  if (!(p.x >= grid_box_.lo.x && p.x <= grid_box_.hi.x && p.y >= grid_box_.lo.y && p.y <= grid_box_.hi.y)) return -1;
+  // The same monotone formula as build_grid: a point inside a filed box lands in one of its cells.
+  const double w = grid_box_.hi.x - grid_box_.lo.x, h = grid_box_.hi.y - grid_box_.lo.y;
+  const int ix = static_cast<int>(std::clamp(std::floor((p.x - grid_box_.lo.x) / w * grid_nx_), 0.0, grid_nx_ - 1.0));
+  const int iy = static_cast<int>(std::clamp(std::floor((p.y - grid_box_.lo.y) / h * grid_ny_), 0.0, grid_ny_ - 1.0));
+  return iy * grid_nx_ + ix;
+}
+
+void FreeSpaceCover::build_neighbors() {
+  // Candidate pairs share a grid cell (the offset boxes of two touching regions both hold the touching
+  // point); O(sum over cells of occupancy^2), about O(k) for k regions in ordinary scenes.
+  std::vector<std::uint64_t> pairs;
+  const auto add_pair = [&](int a, int b) {
+    if (a == b) return;
+    if (a > b) std::swap(a, b);
+    const Region &ra = regions_[static_cast<std::size_t>(a)], &rb = regions_[static_cast<std::size_t>(b)];
+    if (!boxes_meet(ra.box, rb.box, eps_)) return;
+    pairs.push_back((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b));
+  };
+  for (const std::vector<int>& cell : grid_)
+    for (std::size_t i = 0; i < cell.size(); ++i)
+      for (std::size_t j = i + 1; j < cell.size(); ++j) add_pair(cell[i], cell[j]);
+  for (int a : always_check_)
+    for (std::size_t b = 0; b < regions_.size(); ++b) add_pair(a, static_cast<int>(b));
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  neighbors_.assign(regions_.size(), {});
+  for (std::uint64_t key : pairs) {
+    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+    if (!convex_closures_meet(regions_[static_cast<std::size_t>(a)], regions_[static_cast<std::size_t>(b)], eps_)) continue;
+    neighbors_[static_cast<std::size_t>(a)].push_back(b);
+    neighbors_[static_cast<std::size_t>(b)].push_back(a);
+  }
+  for (std::vector<int>& n : neighbors_) std::sort(n.begin(), n.end());
+}
+
+bool FreeSpaceCover::contains(int r, Vec2 p, double tol) const {
+  for (const HalfPlane& h : regions_[static_cast<std::size_t>(r)].edges)
+    if (h.eval(p) > tol) return false;
+  return true;
+}
+
+void FreeSpaceCover::regions_containing(Vec2 p, double tol, std::vector<int>& out) const {
+  out.clear();
+  if (tol > locate_tol_) {  // beyond what the grid was filed for: scan everything
+    for (std::size_t r = 0; r < regions_.size(); ++r)
+      if (contains(static_cast<int>(r), p, tol)) out.push_back(static_cast<int>(r));
+    return;
+  }
+  const int cell = grid_cell(p);
+  if (cell >= 0)
+    for (int r : grid_[static_cast<std::size_t>(cell)])
+      if (contains(r, p, tol)) out.push_back(r);
+  for (int r : always_check_)
+    if (contains(r, p, tol)) out.push_back(r);
+  std::sort(out.begin(), out.end());
+}
+
+double FreeSpaceCover::depth(int r, Vec2 p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& segs : regions_[static_cast<std::size_t>(r)].artificial)
+    for (const auto& [a, b] : segs) d = std::fmin(d, point_segment_distance(p, a, b));
+  return d;
+}
+
+int FreeSpaceCover::deepest_region(Vec2 p, double tol, int hint) const {
+  // The hint is not needed: one grid cell already holds every candidate, and ignoring it makes the
+  // answer independent of the robot's history (deterministic, equal to the global answer).
+  (void)hint;
+  int best = -1;
+  double best_depth = -1.0;
+  const auto consider = [&](int r) {
+    if (!contains(r, p, tol)) return;
+    const double d = depth(r, p);
+    if (d > best_depth || (d == best_depth && r < best)) best = r, best_depth = d;
+  };
+  if (tol > locate_tol_) {
+    for (std::size_t r = 0; r < regions_.size(); ++r) consider(static_cast<int>(r));
+    return best;
+  }
+  const int cell = grid_cell(p);
+  if (cell >= 0)
+    for (int r : grid_[static_cast<std::size_t>(cell)]) consider(r);
+  for (int r : always_check_) consider(r);
+  return best;
+}
+
+void FreeSpaceCover::check_invariants(const Scene& scene) const {
+  const std::vector<Polygon> polys = scene_polygons(scene);
+  const Box box = scene_box(polys);
+  const double diameter = box_diameter(box);
+  const auto fail = [&](std::size_t r, const std::string& why) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "FreeSpaceCover invariant failed: region " << r << " ("
+       << (regions_[r].family == Region::Family::vertical ? "vertical" : "horizontal") << ", vertices";
+    for (const Vec2& v : regions_[r].vertices) os << " (" << v.x << ", " << v.y << ")";
+    os << "): " << why << "; scene: " << scene_json(scene);
+    throw std::logic_error(os.str());
+  };
+  PointClassifier classify(polys, box, kRelCheckTol * diameter);
+  for (std::size_t r = 0; r < regions_.size(); ++r) {
+    const Region& reg = regions_[r];
+    const std::size_t n = reg.vertices.size();
+    if (n < 3 || n > 4) fail(r, "not a triangle or quadrilateral");
+    if (reg.edges.size() != n || reg.artificial.size() != n) fail(r, "edges/artificial do not match vertices");
+    for (const Vec2& v : reg.vertices)
+      if (!std::isfinite(v.x) || !std::isfinite(v.y)) fail(r, "non-finite vertex");
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a = reg.vertices[i], b = reg.vertices[(i + 1) % n], c = reg.vertices[(i + 2) % n];
+      if (a == b) fail(r, "duplicate vertex");
+      if (cross(b - a, c - b) < 0) fail(r, "not convex counter-clockwise");
+    }
+    if (!(signed_area(reg.vertices) > 0)) fail(r, "zero area");
+    Vec2 centroid{0, 0};
+    for (const Vec2& v : reg.vertices) centroid = centroid + v;
+    centroid = (1.0 / static_cast<double>(n)) * centroid;
+    std::string why = classify.why_not_free(centroid);
+    for (std::size_t i = 0; i < n && why.empty(); ++i) why = classify.why_not_free(0.5 * (centroid + reg.vertices[i]));
+    if (!why.empty()) fail(r, "an interior point is " + why);
+  }
+}
+
+}  // namespace tightfit

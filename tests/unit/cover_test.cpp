@@ -1,0 +1,138 @@
+// FreeSpaceCover on hand-made degenerate scenes (paper section 4.1): equal coordinates, touching and
+// overlapping obstacles, obstacles crossing the boundary, collinear chains, slivers, non-convex
+// boundaries.  The full property battery is in cover_test_support.hpp.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "cover_test_support.hpp"
+#include "tightfit/cover.hpp"
+
+namespace tightfit {
+namespace {
+
+using cover_test::check_cover;
+using cover_test::CheckOptions;
+using cover_test::make_scene;
+using cover_test::rect;
+
+Scene grid_5x5() {
+  std::vector<Polygon> obs;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) obs.push_back(rect(2 * i + 1, 2 * j + 1, 2 * i + 2, 2 * j + 2));
+  return make_scene("grid5x5", rect(0, 0, 11, 11), obs);
+}
+
+Scene comb() {
+  std::vector<Polygon> obs;
+  for (int i = 0; i < 9; ++i) {
+    obs.push_back(rect(2 * i + 1, 0, 2 * i + 1.5, 8));  // teeth standing on the bottom wall
+    obs.push_back(rect(2 * i + 2, 2, 2 * i + 2.5, 10));  // teeth hanging from the top wall
+  }
+  return make_scene("comb", rect(0, 0, 20, 10), obs);
+}
+
+TEST(Cover, SquareWithOneSquareObstacle) {
+  const Scene s = make_scene("one-square", rect(0, 0, 10, 10), {rect(4, 4, 6, 6)});
+  check_cover(s, {.exact_free_area = 96.0});
+  const FreeSpaceCover cover(s);
+  // The standard trapezoidal map: 4 vertical and 4 horizontal regions.
+  int nv = 0;
+  for (const Region& r : cover.regions()) nv += r.family == Region::Family::vertical ? 1 : 0;
+  EXPECT_EQ(nv, 4);
+  EXPECT_EQ(cover.regions().size(), 8u);
+  EXPECT_EQ(cover.obstacle_vertices().size(), 8u);
+  // The region left of the obstacle has its right wall artificial above and below the obstacle only.
+  for (const Region& r : cover.regions()) {
+    if (r.family != Region::Family::vertical || r.box.hi.x != 4.0) continue;
+    std::size_t walls = 0;
+    for (const auto& a : r.artificial) walls += a.size();
+    EXPECT_EQ(walls, 2u);
+  }
+}
+
+TEST(Cover, TouchingObstacles) {
+  // Sharing part of an edge, sharing a corner, and an obstacle touching the boundary.
+  const Scene s = make_scene("touching", rect(0, 0, 10, 10),
+                             {rect(2, 2, 4, 4), rect(4, 3, 6, 5), rect(6, 5, 7, 6), rect(7, 0, 8, 1), rect(0, 8, 3, 10)});
+  check_cover(s, {.exact_free_area = 100.0 - 4 - 4 - 1 - 1 - 6});
+}
+
+TEST(Cover, OverlappingAndDuplicateObstacles) {
+  const Scene s = make_scene("overlapping", rect(0, 0, 10, 10),
+                             {rect(2, 2, 6, 6), rect(4, 4, 8, 8), rect(4, 4, 8, 8), {{1, 1}, {5, 3}, {3, 5}},
+                              rect(4.5, 4.5, 5.5, 5.5) /* nested */});
+  check_cover(s);
+  const FreeSpaceCover cover(s);
+  const auto& ov = cover.obstacle_vertices();
+  for (Vec2 c : {Vec2{6, 4}, Vec2{4, 6}}) EXPECT_TRUE(std::find(ov.begin(), ov.end(), c) != ov.end()) << c.x << "," << c.y;
+}
+
+TEST(Cover, ObstacleCrossingTheBoundary) {
+  const Scene s = make_scene("crossing-boundary", rect(0, 0, 10, 10),
+                             {rect(-2, 4, 3, 6), rect(8, -1, 12, 2), {{5, 8}, {7, 11}, {3, 11}}, rect(-5, -5, -1, -1)});
+  // Inside parts: 3x2, 2x2, and the triangle's part below y=10 (area 6 - 1/3*... computed: 3 at y<=10).
+  // Triangle (5,8),(7,11),(3,11): width at height y is 4*(y-8)/3, so the part with y<=10 has area
+  // 0.5 * 2 * (8/3) = 8/3.
+  check_cover(s, {.exact_free_area = 100.0 - 6 - 4 - 8.0 / 3.0});
+}
+
+TEST(Cover, GridOfEqualCoordinates) {
+  check_cover(grid_5x5(), {.exact_free_area = 121.0 - 25});
+}
+
+TEST(Cover, CollinearChains) {
+  // Obstacles in a row sharing their bottom and top lines, one standing on the boundary, and a ring with
+  // collinear vertices (parse_scene would remove them; the cover must not care).
+  const Scene s = make_scene("collinear", rect(0, 0, 10, 10),
+                             {rect(1, 2, 2, 3), rect(3, 2, 4, 3), rect(5, 2, 6, 3), rect(2, 0, 4, 1),
+                              {{6, 6}, {7, 6}, {8, 6}, {8, 7}, {8, 8}, {7, 8}, {6, 8}, {6, 7}}});
+  check_cover(s, {.exact_free_area = 100.0 - 3 - 2 - 4});
+  // A boundary with collinear vertices too.
+  const Scene b = make_scene("collinear-boundary", {{0, 0}, {5, 0}, {10, 0}, {10, 5}, {10, 10}, {5, 10}, {0, 10}, {0, 5}},
+                             {rect(2, 2, 3, 3)});
+  check_cover(b, {.exact_free_area = 99.0});
+}
+
+TEST(Cover, RotatedByOneDegreeMakesSliversThatStillWork) {
+  const Scene s = cover_test::rotated(grid_5x5(), std::numbers::pi / 180.0, {5.5, 5.5});
+  check_cover(s, {.samples = 3000, .exact_free_area = 121.0 - 25});
+  const Scene c = cover_test::rotated(comb(), std::numbers::pi / 180.0, {10, 5});
+  check_cover(c, {.exact_free_area = 200.0 - 9 * 4 - 9 * 4});
+}
+
+TEST(Cover, LShapedBoundary) {
+  const Scene s = make_scene("L", {{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}}, {rect(1, 1, 2, 2), rect(6, 1, 8, 3)});
+  check_cover(s, {.exact_free_area = 64.0 - 1 - 4});
+}
+
+TEST(Cover, Comb) { check_cover(comb(), {.exact_free_area = 200.0 - 9 * 4 - 9 * 4}); }
+
+TEST(Cover, EveryFreePointOfAWallIsDeepInTheOtherFamily) {
+  const FreeSpaceCover cover(make_scene("one-square", rect(0, 0, 10, 10), {rect(4, 4, 6, 6)}));
+  // (4, 2) is on the artificial wall x = 4 below the obstacle.
+  const int r = cover.deepest_region({4, 2}, 0.0);
+  ASSERT_GE(r, 0);
+  EXPECT_EQ(cover.regions()[static_cast<std::size_t>(r)].family, Region::Family::horizontal);
+  EXPECT_NEAR(cover.depth(r, {4, 2}), 2.0, 1e-12);  // the bottom horizontal region's wall is at y = 4
+  EXPECT_EQ(cover.deepest_region({5, 5}, 0.0), -1);  // inside the obstacle
+  EXPECT_EQ(cover.deepest_region({-1, 5}, 0.0), -1);  // outside the boundary
+}
+
+TEST(Cover, InvariantFailureCarriesTheScene) {
+  const Scene s = make_scene("one-square", rect(0, 0, 10, 10), {rect(4, 4, 6, 6)});
+  const FreeSpaceCover cover(s);
+  Scene other = s;
+  other.obstacles.push_back(rect(1, 1, 9, 9));
+  try {
+    cover.check_invariants(other);
+    FAIL() << "expected std::logic_error";
+  } catch (const std::logic_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("inside obstacle"), std::string::npos) << what;
+    EXPECT_NE(what.find("\"obstacles\""), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace tightfit
