@@ -1,0 +1,305 @@
+// solve_lp and intersect_halfspaces against GLPK on thousands of random 3-variable LPs.
+//
+// GLPK's primal simplex (bound and reduced-cost tolerances tightened to 1e-10) decides feasibility
+// and the optimum.  Not glp_exact: it is slow for 1500 rows, and GLPK 5.0's glp_exact reported "no
+// feasible" for a speck of width 1e-14 that contains a point.  The polytope is checked through its vertices: the maximum of
+// c.x over them must be the LP optimum.  The canonical facet set (section 4.5) is checked against a
+// brute-force oracle: constraint i is non-redundant iff maximizing a_i.x without it exceeds b_i.
+
+#include "tightfit/polytope.hpp"
+
+#include <glpk.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace tightfit {
+namespace {
+
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+struct GlpkResult {
+  bool feasible = false;
+  double value = 0.0;
+  Vec3 x{};
+};
+
+/// max c.x over lo <= x <= hi and hs (without hs[skip]).  GLPK solves in units of `unit` (x / unit):
+/// its tolerances are relative to 1 + |bound|, and a cell of scale 100 would otherwise get 1e-6.
+GlpkResult glpk_max(const std::vector<HalfSpace>& hs, const Vec3& c, const Vec3& lo, const Vec3& hi,
+                    int skip = -1, double unit = 1.0) {
+  glp_term_out(GLP_OFF);
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MAX);
+  glp_add_cols(lp, 3);
+  for (int j = 0; j < 3; ++j) {
+    glp_set_col_bnds(lp, j + 1, lo[j] == hi[j] ? GLP_FX : GLP_DB, lo[j] / unit, hi[j] / unit);
+    glp_set_obj_coef(lp, j + 1, c[j]);
+  }
+  std::vector<int> ia{0}, ja{0};
+  std::vector<double> ar{0.0};
+  int rows = 0;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
+    ++rows;
+    glp_add_rows(lp, 1);
+    glp_set_row_bnds(lp, rows, GLP_UP, 0.0, hs[i].b / unit);
+    for (int j = 0; j < 3; ++j) {
+      ia.push_back(rows);
+      ja.push_back(j + 1);
+      ar.push_back(hs[i].a[j]);
+    }
+  }
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.tol_bnd = 1e-10;  // GLPK's default 1e-7 is looser than the comparison below
+  parm.tol_dj = 1e-10;
+  glp_simplex(lp, &parm);
+  GlpkResult r;
+  r.feasible = glp_get_status(lp) == GLP_OPT;
+  if (r.feasible) {
+    r.value = glp_get_obj_val(lp) * unit;
+    for (int j = 0; j < 3; ++j) r.x[j] = glp_get_col_prim(lp, j + 1) * unit;
+  }
+  glp_delete_prob(lp);
+  return r;
+}
+
+/// Uniform doubles from raw mt19937_64 bits: reproducible across standard libraries.
+struct Rng {
+  std::mt19937_64 gen;
+  explicit Rng(std::uint64_t seed) : gen(seed) {}
+  double uniform(double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; }
+  int integer(int n) { return static_cast<int>(gen() % static_cast<std::uint64_t>(n)); }
+  Vec3 unit() {
+    for (;;) {
+      const Vec3 v{uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)};
+      const double l = norm(v);
+      if (l > 0.1 && l <= 1.0) return {v[0] / l, v[1] / l, v[2] / l};
+    }
+  }
+};
+
+enum class Kind {
+  interior,    // random half-spaces at a distance from an interior point
+  cone,        // many planes through a common point p (a vertex), plus random ones
+  cone_origin, // the same at p = 0 with b = 0 exactly: the motion cell's base point
+  point,       // planes through p in all directions: the feasible set is {p}
+  infeasible,  // interior + a half-space beyond the polytope's extent in its direction
+  grazing,     // interior + a half-space leaving a slice of width 1% of the scale
+};
+
+struct Case {
+  std::vector<HalfSpace> hs;
+  Vec3 lo{}, hi{}, c{}, p{};
+  double scale = 1.0;
+  Kind kind = Kind::interior;
+};
+
+Case make_case(Rng& rng, Kind kind, int n) {
+  Case k;
+  k.kind = kind;
+  const double scales[] = {1.0, 1e-2, 1e2};
+  k.scale = scales[rng.integer(3)];
+  const double s = k.scale;
+  if (kind != Kind::cone_origin)
+    for (int j = 0; j < 3; ++j) k.p[j] = rng.uniform(-s, s);
+  for (int j = 0; j < 3; ++j) {
+    k.lo[j] = k.p[j] - s * rng.uniform(0.3, 2.0);
+    k.hi[j] = k.p[j] + s * rng.uniform(0.3, 2.0);
+  }
+  k.c = rng.unit();
+  const Vec3 w = rng.unit();  // the cone's axis
+  auto through_p = [&](bool in_cone) {
+    for (;;) {
+      const Vec3 u = rng.unit();
+      if (in_cone && dot(u, w) > -0.3) continue;
+      const double m = rng.uniform(0.1, 10.0);  // unnormalized on purpose
+      const Vec3 a{m * u[0], m * u[1], m * u[2]};
+      // Rounding in a.p could make the planes of `point` miss each other (empty in exact
+      // arithmetic); a 1e-14 slack keeps a speck around p.
+      const double slack = kind == Kind::point ? 1e-14 * m * s : 0.0;
+      return HalfSpace{a, kind == Kind::cone_origin ? 0.0 : dot(a, k.p) + slack, 0};
+    }
+  };
+  auto around_p = [&]() {
+    const Vec3 u = rng.unit();
+    const double m = rng.uniform(0.1, 10.0);
+    const Vec3 a{m * u[0], m * u[1], m * u[2]};
+    return HalfSpace{a, dot(a, k.p) + m * s * rng.uniform(0.02, 1.5), 0};
+  };
+  switch (kind) {
+    case Kind::interior:
+    case Kind::infeasible:
+    case Kind::grazing:
+      for (int i = 0; i < n; ++i) k.hs.push_back(around_p());
+      break;
+    case Kind::cone:
+    case Kind::cone_origin:
+      for (int i = 0; i < n; ++i) k.hs.push_back(rng.integer(3) == 0 ? around_p() : through_p(true));
+      break;
+    case Kind::point:
+      for (int i = 0; i < std::max(n, 30); ++i) k.hs.push_back(through_p(false));
+      break;
+  }
+  if (kind == Kind::infeasible || kind == Kind::grazing) {
+    const Vec3 u = rng.unit();
+    const GlpkResult lowest = glpk_max(k.hs, {-u[0], -u[1], -u[2]}, k.lo, k.hi, -1, s);  // min u.x
+    const double gap = kind == Kind::infeasible ? -s * rng.uniform(0.01, 0.5) : 0.01 * s;
+    k.hs.push_back({u, -lowest.value + gap, 0});
+    // Put the decisive constraint somewhere in the middle, not last.
+    std::swap(k.hs.back(), k.hs[static_cast<std::size_t>(rng.integer(static_cast<int>(k.hs.size())))]);
+  }
+  for (std::size_t i = 0; i < k.hs.size(); ++i) k.hs[i].tag = static_cast<int>(i);
+  return k;
+}
+
+Kind kind_of(int i) {
+  constexpr Kind kinds[] = {Kind::interior, Kind::interior, Kind::cone,       Kind::cone_origin,
+                            Kind::point,    Kind::infeasible, Kind::grazing};
+  return kinds[i % 7];
+}
+
+int size_of(Rng& rng) {
+  constexpr int sizes[] = {1, 3, 6, 12, 25, 50, 100, 200, 400, 1500};
+  const int i = rng.integer(100);
+  return sizes[i < 90 ? i % 8 : 8 + i % 2];  // the big ones rarely: GLPK is the slow part
+}
+
+TEST(LpOracle, SeidelAndClippingMatchGlpk) {
+  Rng rng(20240601);
+  int counts[2] = {0, 0};  // optimal, infeasible
+  for (int t = 0; t < 3000; ++t) {
+    const Case k = make_case(rng, kind_of(t), size_of(rng));
+    SCOPED_TRACE(testing::Message() << "case " << t << " kind " << static_cast<int>(k.kind) << " n "
+                                    << k.hs.size() << " scale " << k.scale);
+    const GlpkResult g = glpk_max(k.hs, k.c, k.lo, k.hi, -1, k.scale);
+    ASSERT_EQ(g.feasible, k.kind != Kind::infeasible);  // the generator is right
+    const LpSolution s = solve_lp(k.hs, k.c, k.lo, k.hi);
+    ASSERT_EQ(s.status == LpSolution::Status::optimal, g.feasible);
+    ++counts[g.feasible ? 0 : 1];
+
+    const Polytope poly = intersect_halfspaces(k.hs, k.lo, k.hi, 1e-12 * k.scale);
+    if (!g.feasible) {
+      EXPECT_TRUE(poly.empty());
+      continue;
+    }
+    const double tol = 1e-7 * k.scale * norm(k.c);
+    EXPECT_NEAR(s.value, g.value, tol);
+    EXPECT_NEAR(s.value, dot(k.c, s.x), 1e-12 * k.scale);
+    // Seidel's point is feasible (within its tolerance).
+    for (const auto& h : k.hs) EXPECT_LE(dot(h.a, s.x) - h.b, 1e-9 * k.scale * norm(h.a));
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_GE(s.x[j], k.lo[j] - 1e-9 * k.scale);
+      EXPECT_LE(s.x[j], k.hi[j] + 1e-9 * k.scale);
+    }
+    if (k.kind == Kind::point) {
+      EXPECT_TRUE(poly.empty()) << "a single point has no interior";
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(s.x[j], k.p[j], 1e-9 * k.scale);
+      continue;
+    }
+    ASSERT_FALSE(poly.empty());
+    double best = -INFINITY;
+    for (const Vec3& v : poly.vertices) best = std::max(best, dot(k.c, v));
+    EXPECT_NEAR(best, g.value, tol);
+  }
+  EXPECT_GT(counts[0], 2000);
+  EXPECT_GT(counts[1], 300);
+}
+
+TEST(LpOracle, TiesAreBrokenLexicographically) {
+  // Objectives that are facet normals, axes, or zero: the optimum is a whole facet or edge, and the
+  // returned point must be GLPK's lexicographic optimum (max c, then tie1 within it, then tie2).
+  Rng rng(99);
+  for (int t = 0; t < 300; ++t) {
+    Case k = make_case(rng, t % 2 ? Kind::interior : Kind::cone, 3 + rng.integer(60));
+    const Polytope poly = intersect_halfspaces(k.hs, k.lo, k.hi, 1e-12 * k.scale);
+    ASSERT_FALSE(poly.empty());
+    const int choice = rng.integer(4);
+    if (choice == 0) {
+      k.c = {0, 0, 0};
+      k.c[rng.integer(3)] = rng.integer(2) ? 1.0 : -1.0;
+    } else if (choice == 1) {
+      k.c = {0, 0, 0};
+    } else {
+      const auto& f = poly.facets[static_cast<std::size_t>(rng.integer(static_cast<int>(poly.facets.size())))];
+      k.c = f.normal;
+    }
+    SCOPED_TRACE(testing::Message() << "case " << t << " c " << k.c[0] << " " << k.c[1] << " " << k.c[2]);
+    const LpSolution s = solve_lp(k.hs, k.c, k.lo, k.hi);
+    ASSERT_EQ(s.status, LpSolution::Status::optimal);
+    std::vector<HalfSpace> hs = k.hs;
+    const auto obj = lp_objectives(k.c);
+    for (std::size_t j = 0; j < obj.size(); ++j) {
+      const Vec3& o = obj[j];
+      const GlpkResult g = glpk_max(hs, o, k.lo, k.hi, -1, k.scale);
+      ASSERT_TRUE(g.feasible);
+      EXPECT_NEAR(dot(o, s.x), g.value, 1e-7 * k.scale) << "objective " << j;
+      // Fix this objective at its optimum for the next one.  The slack lets GLPK gain slack/sin(angle)
+      // in the next objective where the optimal face is nearly parallel to the previous one.
+      hs.push_back({{-o[0], -o[1], -o[2]}, -g.value + 1e-11 * k.scale, 0});
+    }
+  }
+}
+
+TEST(LpOracle, DeterministicAndOrderIndependentValue) {
+  Rng rng(5);
+  for (int t = 0; t < 50; ++t) {
+    Case k = make_case(rng, kind_of(t), 200);
+    const LpSolution a = solve_lp(k.hs, k.c, k.lo, k.hi);
+    const LpSolution b = solve_lp(k.hs, k.c, k.lo, k.hi);
+    EXPECT_EQ(a.x, b.x);
+    std::reverse(k.hs.begin(), k.hs.end());
+    const LpSolution r = solve_lp(k.hs, k.c, k.lo, k.hi);
+    ASSERT_EQ(a.status, r.status);
+    if (a.status == LpSolution::Status::optimal) {
+      EXPECT_NEAR(a.value, r.value, 1e-9 * k.scale);
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(a.x[j], r.x[j], 1e-6 * k.scale);
+    }
+  }
+}
+
+TEST(LpOracle, FacetSetMatchesBruteForceRedundancy) {
+  // Constraint i is a facet iff dropping it lets a_i.x exceed b_i.  GLPK answers exactly, so the
+  // thresholds only separate "macroscopically beyond" from "not beyond"; the in-between band is
+  // ambiguous (a facet thinner than the clipping tolerance) and skipped -- random data avoids it.
+  Rng rng(77);
+  int checked = 0, facets = 0, skipped = 0;
+  for (int t = 0; t < 150; ++t) {
+    const Kind kind = t % 3 == 0 ? Kind::interior : (t % 3 == 1 ? Kind::cone : Kind::cone_origin);
+    const Case k = make_case(rng, kind, 4 + rng.integer(80));
+    const Polytope poly = intersect_halfspaces(k.hs, k.lo, k.hi, 1e-12 * k.scale);
+    ASSERT_FALSE(poly.empty());
+    std::set<int> got;
+    for (const auto& f : poly.facets) {
+      EXPECT_TRUE(got.insert(f.constraint).second) << "constraint " << f.constraint << " twice";
+    }
+    for (std::size_t i = 0; i < k.hs.size(); ++i) {
+      const GlpkResult g = glpk_max(k.hs, k.hs[i].a, k.lo, k.hi, static_cast<int>(i), k.scale);
+      ASSERT_TRUE(g.feasible);
+      const double beyond = (g.value - k.hs[i].b) / norm(k.hs[i].a);  // a distance
+      if (beyond > 1e-9 * k.scale) {
+        EXPECT_EQ(got.count(static_cast<int>(i)), 1u) << "t " << t << " facet " << i << " missing";
+        ++facets;
+      } else if (beyond < 1e-13 * k.scale) {
+        EXPECT_EQ(got.count(static_cast<int>(i)), 0u) << "t " << t << " redundant " << i << " reported";
+      } else {
+        ++skipped;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(facets, 500);
+  EXPECT_LT(skipped, checked / 100);
+}
+
+}  // namespace
+}  // namespace tightfit
