@@ -223,16 +223,18 @@ TEST(ValidatePath, SinglePose) {
 }
 
 TEST(ValidatePath, CheckBudgetExhaustedIsUnresolved) {
-  // Grazing: a translation whose clearance shrinks to 1e-4 in the middle needs many checks.
-  const Scene s = make_scene(rect(-0.5, -0.5, 0.5, 0.5), {{{0, 0.5001}, {1, 2}, {-1, 2}}}, rect(-10, -10, 10, 10),
-                             {-3, 0, 0.3}, {3, 0, -0.3});
+  // A free quarter turn while passing under a ceiling 0.7 away: the end distances cannot cover the
+  // motion and the corner comes within 0.5, so certification needs a few checks.
+  const Scene s = make_scene(rect(-0.5, -0.5, 0.5, 0.5), {rect(-3, 1.2, 3, 2)}, rect(-10, -10, 10, 10),
+                             {-1, 0, 0}, {1, 0, kPi / 2});
+  EXPECT_TRUE(run(s, {s.start, s.goal}).valid);
   ValidationOptions o;
-  o.max_checks_per_segment = 3;
+  o.max_checks_per_segment = 1;
   const Validation v = run(s, {s.start, s.goal}, o);
-  if (v.collisions == 0) {
-    EXPECT_EQ(v.unresolved, 1u);
-    EXPECT_FALSE(v.valid);
-  }
+  EXPECT_FALSE(v.valid);
+  EXPECT_EQ(v.unresolved, 1u);
+  EXPECT_EQ(v.collisions, 0u);
+  EXPECT_NE(v.reason.find("unresolved"), std::string::npos) << v.reason;
 }
 
 // ---- agreement with the Python oracle -----------------------------------------------------------
