@@ -100,6 +100,8 @@ class Clipper {
   }
 
   bool empty() const { return empty_; }
+  /// The vertex centroid: a point inside the current polytope.
+  const Vec3& center() const { return center_; }
 
   /// Cuts the polyhedron with p (constraint id `id`).  Returns false once it is empty.
   bool clip(const Plane& p, int id) {
@@ -112,10 +114,23 @@ class Clipper {
     const int nv = static_cast<int>(pos_.size());
     dist_.resize(nv);
     side_.resize(nv);
+    // Signed distances in a branch-free loop over separate coordinate arrays (vectorizes); most
+    // planes that pass the sphere test still do not cut, and this decides it without classifying.
+    const double nx = p.n[0], ny = p.n[1], nz = p.n[2];
+    const double* xs = xs_.data();
+    const double* ys = ys_.data();
+    const double* zs = zs_.data();
+    double* dist = dist_.data();
+    double max_dist = -std::numeric_limits<double>::infinity();
+    for (int v = 0; v < nv; ++v) {
+      const double s = nx * xs[v] + ny * ys[v] + nz * zs[v] - p.d;
+      dist[v] = s;
+      max_dist = s > max_dist ? s : max_dist;
+    }
+    if (max_dist < -tol_) return true;  // strictly inside: redundant
     int n_out = 0, n_in = 0, n_on = 0;
     for (int v = 0; v < nv; ++v) {
-      const double s = dot3(p.n, pos_[v]) - p.d;
-      dist_[v] = s;
+      const double s = dist[v];
       const signed char c = s > tol_ ? 1 : (s < -tol_ ? -1 : 0);
       side_[v] = c;
       n_out += c > 0;
@@ -179,6 +194,7 @@ class Clipper {
   double tol_;
   bool empty_ = false;
   std::vector<Vec3> pos_;
+  std::vector<double> xs_, ys_, zs_;  // pos_ by coordinate, for the distance loop
   std::vector<Face> faces_;
   std::vector<int> loops_;
   Vec3 center_{};
@@ -192,6 +208,12 @@ class Clipper {
   std::vector<int> cap_;
   std::vector<int> remap_;
   std::vector<Vec3> new_pos_;
+  std::vector<int> merged_loops_;
+  struct P2 {
+    double u, v;
+    int id;
+  };
+  std::vector<P2> pts_, hull_;
 };
 
 void Clipper::cut(const Plane& p, int id) {
@@ -257,8 +279,8 @@ void Clipper::cut(const Plane& p, int id) {
       if (remap_[cap_[i]] == cap_[i]) cap_[k++] = cap_[i];
     cap_.resize(k);
     // Rewrite the loops, dropping repeated consecutive vertices and faces left with < 3 vertices.
-    std::vector<int> loops;
-    loops.reserve(new_loops_.size());
+    std::vector<int>& loops = merged_loops_;
+    loops.clear();
     std::size_t out_f = 0;
     for (Face g : new_faces_) {
       const int begin = static_cast<int>(loops.size());
@@ -284,12 +306,8 @@ void Clipper::cut(const Plane& p, int id) {
   if (cap_.size() >= 3) {
     Vec3 e1, e2;
     plane_basis(p.n, e1, e2);
-    struct P2 {
-      double u, v;
-      int id;
-    };
-    std::vector<P2> pts;
-    pts.reserve(cap_.size());
+    std::vector<P2>& pts = pts_;
+    pts.clear();
     for (int v : cap_) pts.push_back({dot3(pos_[v], e1), dot3(pos_[v], e2), v});
     std::sort(pts.begin(), pts.end(), [](const P2& a, const P2& b) {
       return a.u < b.u || (a.u == b.u && (a.v < b.v || (a.v == b.v && a.id < b.id)));
@@ -297,7 +315,8 @@ void Clipper::cut(const Plane& p, int id) {
     auto turn = [](const P2& o, const P2& a, const P2& b) {
       return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
     };
-    std::vector<P2> hull(2 * pts.size());
+    std::vector<P2>& hull = hull_;
+    hull.resize(2 * pts.size());
     std::size_t k = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {  // Andrew's monotone chain, lower then upper
       while (k >= 2 && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
@@ -343,6 +362,11 @@ void Clipper::cut(const Plane& p, int id) {
 }
 
 void Clipper::update_bounds() {
+  const std::size_t nv = pos_.size();
+  xs_.resize(nv);
+  ys_.resize(nv);
+  zs_.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) xs_[v] = pos_[v][0], ys_[v] = pos_[v][1], zs_[v] = pos_[v][2];
   Vec3 c{};
   for (const Vec3& v : pos_) c = add3(c, v);
   c = mul3(1.0 / static_cast<double>(pos_.size()), c);
@@ -558,22 +582,41 @@ Vec3 Polytope::facet_centroid(std::size_t f) const {
 Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, const Vec3& hi, double tol) {
   Clipper clipper(lo, hi, tol);
   if (clipper.empty()) return {};
-  // Clip with the half-spaces nearest the box center first: they are the likely facets, and once the
-  // polytope is small the bounding-sphere test rejects the rest with a single dot product.
-  const Vec3 center = mul3(0.5, add3(lo, hi));
-  std::vector<std::pair<double, int>> order;
+  // Clip with the half-spaces nearest an interior point first: they are the likely facets, and once
+  // the polytope is small the rest are mostly rejected without cutting.  Two rounds: the nearest to
+  // the box center, then the nearest to the centroid of what is left -- the box center is often the
+  // cell's base point, a vertex, and a poor predictor.  Only these few are ordered (a full sort costs
+  // more than the clipping); the rest follow in input order.  The result does not depend on the
+  // order: duplicates resolve to the smaller index.
   std::vector<Plane> planes(hs.size());
-  order.reserve(hs.size());
+  std::vector<char> pending(hs.size(), 0);
   for (std::size_t i = 0; i < hs.size(); ++i) {
-    if (!normalize(hs[i], planes[i])) {
-      if (hs[i].b < -tol) return {};  // 0 <= b fails everywhere
-      continue;
-    }
-    order.emplace_back(planes[i].d - dot3(planes[i].n, center), static_cast<int>(i));
+    if (normalize(hs[i], planes[i]))
+      pending[i] = 1;
+    else if (hs[i].b < -tol)
+      return {};  // 0 <= b fails everywhere
   }
-  std::sort(order.begin(), order.end());
-  for (const auto& [dist, i] : order)
-    if (!clipper.clip(planes[i], i)) return {};
+  std::vector<std::pair<double, int>> nearest;
+  nearest.reserve(hs.size());
+  auto clip_nearest = [&](const Vec3& ref, std::size_t count) {
+    nearest.clear();
+    for (std::size_t i = 0; i < hs.size(); ++i)
+      if (pending[i]) nearest.emplace_back(planes[i].d - dot3(planes[i].n, ref), static_cast<int>(i));
+    if (nearest.size() > count) {
+      std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(count), nearest.end());
+      nearest.resize(count);
+    }
+    std::sort(nearest.begin(), nearest.end());
+    for (const auto& [dist, i] : nearest) {
+      pending[i] = 0;
+      if (!clipper.clip(planes[i], i)) return false;
+    }
+    return true;
+  };
+  if (!clip_nearest(mul3(0.5, add3(lo, hi)), 12)) return {};
+  if (!clip_nearest(clipper.center(), 12)) return {};
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    if (pending[i] && !clipper.clip(planes[i], static_cast<int>(i))) return {};
   return clipper.result();
 }
 

@@ -6,7 +6,8 @@
 #include <gtest/gtest.h>
 
 extern "C" {
-#include <libqhull_r/qhull_ra.h>
+#include <libqhull_r/libqhull_r.h>
+#include <libqhull_r/mem_r.h>
 }
 
 #include <algorithm>
@@ -253,6 +254,82 @@ TEST(SolveLp, ExactCases) {
   s = solve_lp(std::vector<HalfSpace>{{{1, 1, 1}, 0.0, 0}}, {0, 0, 1}, kLo, kHi);
   ASSERT_EQ(s.status, LpSolution::Status::optimal);
   EXPECT_NEAR(s.x[0] + s.x[1] + s.x[2], 0.0, 1e-12);
+}
+
+/// The non-redundant half-spaces by Qhull's half-space intersection ("H" with an interior point):
+/// Qhull takes the convex hull of the dual points a_i / (b_i - a_i.p); the input half-spaces that are
+/// vertices of that hull are exactly those supporting a facet.  The box sides are passed as six
+/// extra half-spaces and mapped back to the box facet ids.
+std::set<int> qhull_nonredundant(const std::vector<HalfSpace>& hs, const Vec3& lo, const Vec3& hi,
+                                 const Vec3& interior) {
+  std::vector<coordT> rows;
+  for (const auto& h : hs) rows.insert(rows.end(), {h.a[0], h.a[1], h.a[2], -h.b});  // a.x - b <= 0
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e{};
+    e[k] = 1.0;
+    rows.insert(rows.end(), {-e[0], -e[1], -e[2], lo[k]});  // -x_k + lo_k <= 0: id -1 - 2k
+    rows.insert(rows.end(), {e[0], e[1], e[2], -hi[k]});    //  x_k - hi_k <= 0: id -2 - 2k
+  }
+  char cmd[256];
+  std::snprintf(cmd, sizeof cmd, "qhull H%.17g,%.17g,%.17g", interior[0], interior[1], interior[2]);
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  qh_zero(qh, stderr);
+  const int npts = static_cast<int>(rows.size() / 4);
+  const int exitcode = qh_new_qhull(qh, 4, npts, rows.data(), False, cmd, nullptr, stderr);
+  std::set<int> out;
+  if (exitcode == 0) {
+    vertexT* vertex;
+    FORALLvertices {
+      const int id = qh_pointid(qh, vertex->point);
+      const int n = static_cast<int>(hs.size());
+      out.insert(id < n ? id : -1 - (id - n));
+    }
+  } else {
+    out.insert(-1000);  // never equal to a real answer
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return out;
+}
+
+TEST(IntersectHalfspaces, FacetSetMatchesQhull) {
+  // Random cells in general position: half-spaces at distance 0.02..1.5 (times the scale) from an
+  // interior point, some with the box sides as facets, some fully inside the box.
+  std::mt19937_64 gen(2024);
+  auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+  int total_facets = 0, box_facets = 0;
+  for (int t = 0; t < 500; ++t) {
+    const double scale = t % 3 == 0 ? 1.0 : (t % 3 == 1 ? 0.01 : 100.0);
+    const Vec3 p{uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)};
+    const double reach = uniform(0.3, 1.5);
+    Vec3 lo, hi;
+    for (int k = 0; k < 3; ++k) lo[k] = p[k] - scale * uniform(0.2, 2.0), hi[k] = p[k] + scale * uniform(0.2, 2.0);
+    const int n = 4 + static_cast<int>(gen() % 400);
+    std::vector<HalfSpace> hs;
+    for (int i = 0; i < n; ++i) {
+      Vec3 a;
+      double len;
+      do {
+        a = {uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)};
+        len = std::sqrt(dot(a, a));
+      } while (len < 0.1 || len > 1.0);
+      const double m = uniform(0.1, 10.0) / len;
+      a = {a[0] * m, a[1] * m, a[2] * m};
+      hs.push_back({a, dot(a, p) + m * len * scale * uniform(0.02, reach), i});
+    }
+    const Polytope poly = intersect_halfspaces(hs, lo, hi, 1e-12 * scale);
+    ASSERT_FALSE(poly.empty());
+    const std::set<int> got = constraints_of(poly);
+    EXPECT_EQ(got.size(), poly.facets.size()) << "a constraint reported twice";
+    EXPECT_EQ(got, qhull_nonredundant(hs, lo, hi, p)) << "cell " << t;
+    if (t % 10 == 0) expect_well_formed(poly, hs, lo, hi, 1e-12 * scale);
+    total_facets += static_cast<int>(got.size());
+    for (int c : got) box_facets += c < 0;
+  }
+  EXPECT_GT(total_facets, 500 * 10);
+  EXPECT_GT(box_facets, 30);  // box sides do occur as facets (59 with this seed)
 }
 
 }  // namespace
