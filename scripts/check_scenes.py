@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Certify every example scene's reference route with the independent Python checker.
 
-    python3 scripts/check_scenes.py [--scenes DIR] [--python /usr/bin/python3] [--markdown]
+    /usr/bin/python3 scripts/check_scenes.py [--scenes DIR] [--python /usr/bin/python3] [--markdown]
 
 For every examples/scenes/<name>.json:
   * feasible scenes must have routes/<name>.route.json with status "solved", first pose ==

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generate the tightfit example scenes and their hand-constructed reference routes.
 
-    python3 scripts/make_scenes.py            # writes examples/scenes/*.json
+    /usr/bin/python3 scripts/make_scenes.py   # writes examples/scenes/*.json
                                                # and examples/scenes/routes/*.route.json
 
 Deterministic; python3 standard library + numpy only.  Every feasible scene gets a route
@@ -22,11 +22,14 @@ Two kinds of construction are used:
   polygons; the route translates along passage centre lines and rotates in place in rooms.
 * "route first, walls from the swept envelope" (wrench, feeder, rail*): the route is fixed
   first (straight runs along a centre line, circular fillets at bends with the robot tangent
-  to them, or pivots about a foot for the rail); in the straight runs the walls are the exact
-  offset lines at (robot half width + c*D/2); around the bends/pivots ("zones") each wall is
-  an x-monotone polyline kept at least c*D/2 (Chebyshev, hence Euclidean) away from the
-  robot's sampled swept envelope.  So the narrowest passage is the straight run and the bends
-  are exactly as roomy as the route needs (plus the same margin).
+  to them, pivots about a wheel for the rail's hump); along the straight runs the walls are
+  the exact offset lines at (robot half width + c*D/2); around each bend/pivot ("zone") each
+  wall is an x-monotone polyline on the free side of the robot's sampled swept region dilated
+  by a disc of radius c*D/2 (a wall above that envelope keeps >= c*D/2 from every sample;
+  next to a zone end up to 1/4 of that margin is conceded to sampling noise).  Its vertices
+  are placed greedily (Douglas-Peucker) over all zones of both walls until the edge count is
+  exactly the target, then lifted to feasibility.  So the narrowest passage is the straight
+  run and the elbows are only as roomy as the route needs, plus the same margin.
 """
 
 import json
@@ -583,8 +586,8 @@ def rail_scene(name, clearance):
     # side view: the track climbs a 12-degree ramp to a plateau and comes down again; on the
     # plateau the rail has a hump that only fits between the cart's legs
     s = math.tan(math.radians(12.0))
-    yp = 4.5 * s
-    corners = [(-20.0, 0.0), (-11.5, 0.0), (-7.0, yp), (7.0, yp), (11.5, 0.0), (20.0, 0.0)]
+    yp = 5.5 * s
+    corners = [(-20.0, 0.0), (-13.5, 0.0), (-8.0, yp), (8.0, yp), (13.5, 0.0), (20.0, 0.0)]
     shift = -0.5 * yp
     corners = [(x, y + shift) for x, y in corners]
     yp += shift
