@@ -189,6 +189,7 @@ class Clipper {
   }
 
   void cut(const Plane& p, int id);
+  bool chain_cap(const Plane& p, int id);
   void update_bounds();
 
   double tol_;
@@ -214,7 +215,51 @@ class Clipper {
     int id;
   };
   std::vector<P2> pts_, hull_;
+  std::vector<char> is_cap_;
+  std::vector<std::pair<int, int>> cap_edges_, open_edges_;
 };
+
+bool Clipper::chain_cap(const Plane& p, int id) {
+  is_cap_.assign(pos_.size(), 0);
+  for (int v : cap_) is_cap_[v] = 1;
+  cap_edges_.clear();
+  for (const Face& g : new_faces_)
+    for (int j = 0; j < g.count; ++j) {
+      const int u = new_loops_[g.begin + j], w = new_loops_[g.begin + (j + 1 == g.count ? 0 : j + 1)];
+      if (is_cap_[u] && is_cap_[w]) cap_edges_.emplace_back(u, w);
+    }
+  open_edges_.clear();
+  for (const auto& [u, w] : cap_edges_)
+    if (std::find(cap_edges_.begin(), cap_edges_.end(), std::pair<int, int>{w, u}) == cap_edges_.end())
+      open_edges_.emplace_back(w, u);  // the cap traverses it the other way
+  const std::size_t k = open_edges_.size();
+  if (k < 3) return false;
+  // Chain into one cycle: each vertex must start exactly one open edge.
+  Face g;
+  g.constraint = id;
+  g.normal = p.n;
+  g.offset = p.d;
+  g.begin = static_cast<int>(new_loops_.size());
+  int v = open_edges_[0].first;
+  for (std::size_t step = 0; step < k; ++step) {
+    int next = -1, found = 0;
+    for (const auto& [a, b] : open_edges_)
+      if (a == v) next = b, ++found;
+    if (found != 1) {
+      new_loops_.resize(g.begin);
+      return false;
+    }
+    new_loops_.push_back(v);
+    v = next;
+  }
+  if (v != open_edges_[0].first) {
+    new_loops_.resize(g.begin);
+    return false;
+  }
+  g.count = static_cast<int>(k);
+  new_faces_.push_back(g);
+  return true;
+}
 
 void Clipper::cut(const Plane& p, int id) {
   new_faces_.clear();
@@ -300,10 +345,11 @@ void Clipper::cut(const Plane& p, int id) {
     new_loops_.swap(loops);
   }
 
-  // The cap: the convex hull (counter-clockwise around the outward normal, i.e. seen from outside)
-  // of the cap points in the plane's 2-D basis.  A hull rather than an angular sort, so a point that
-  // is on the plane only within tol cannot make the loop non-convex.
-  if (cap_.size() >= 3) {
+  // The cap closes the hole the cut left: its edges are the reverses of the directed edges that have
+  // lost their partner (those of the removed faces).  Built from the topology rather than from the
+  // coordinates, so the surface stays closed even where planes cross at tiny angles and the cap's
+  // points are collinear within rounding.  Falls back to a convex hull if rounding broke the chain.
+  if (cap_.size() >= 3 && !chain_cap(p, id)) {
     Vec3 e1, e2;
     plane_basis(p.n, e1, e2);
     std::vector<P2>& pts = pts_;

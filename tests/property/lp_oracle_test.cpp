@@ -1,8 +1,7 @@
 // solve_lp and intersect_halfspaces against GLPK on thousands of random 3-variable LPs.
 //
 // GLPK's primal simplex (bound and reduced-cost tolerances tightened to 1e-10) decides feasibility
-// and the optimum.  Not glp_exact: it is slow for 1500 rows, and GLPK 5.0's glp_exact reported "no
-// feasible" for a speck of width 1e-14 that contains a point.  The polytope is checked through its vertices: the maximum of
+// and the optimum; glp_exact re-checks only its "infeasible" answers (it is slow for 1500 rows).  The polytope is checked through its vertices: the maximum of
 // c.x over them must be the LP optimum.  The canonical facet set (section 4.5) is checked against a
 // brute-force oracle: constraint i is non-redundant iff maximizing a_i.x without it exceeds b_i.
 
@@ -63,6 +62,9 @@ GlpkResult glpk_max(const std::vector<HalfSpace>& hs, const Vec3& c, const Vec3&
   parm.tol_bnd = 1e-10;  // GLPK's default 1e-7 is looser than the comparison below
   parm.tol_dj = 1e-10;
   glp_simplex(lp, &parm);
+  // With rows at angles of 1e-6 the floating-point simplex has reported "no feasible" for cells with
+  // a deep interior; the exact simplex (rational arithmetic, from the same basis) settles it.
+  if (glp_get_status(lp) != GLP_OPT) glp_exact(lp, &parm);
   GlpkResult r;
   r.feasible = glp_get_status(lp) == GLP_OPT;
   if (r.feasible) {
@@ -95,6 +97,7 @@ enum class Kind {
   point,       // planes through p in all directions: the feasible set is {p}
   infeasible,  // interior + a half-space beyond the polytope's extent in its direction
   grazing,     // interior + a half-space leaving a slice of width 1% of the scale
+  parallel,    // interior, each plane paired with a copy rotated by 1e-10..1e-5 rad about a point on it
 };
 
 struct Case {
@@ -142,6 +145,28 @@ Case make_case(Rng& rng, Kind kind, int n) {
     case Kind::grazing:
       for (int i = 0; i < n; ++i) k.hs.push_back(around_p());
       break;
+    case Kind::parallel:
+      for (int i = 0; i < n; i += 2) {
+        const HalfSpace h = around_p();
+        k.hs.push_back(h);
+        // Rotate the normal by a tiny angle towards a random perpendicular, about the plane's point
+        // nearest to p, so the two planes cross inside the cell.
+        const double len = norm(h.a);
+        const Vec3 u{h.a[0] / len, h.a[1] / len, h.a[2] / len};
+        Vec3 v = rng.unit();
+        const double uv = dot(u, v);
+        v = {v[0] - uv * u[0], v[1] - uv * u[1], v[2] - uv * u[2]};
+        const double lv = norm(v);
+        const double angle = std::pow(10.0, rng.uniform(-10, -5));
+        const Vec3 a{len * (u[0] + angle * v[0] / lv), len * (u[1] + angle * v[1] / lv),
+                     len * (u[2] + angle * v[2] / lv)};
+        const double dist = (h.b - dot(h.a, k.p)) / len;
+        const double along = s * rng.uniform(-0.5, 0.5) / lv;
+        const Vec3 q{k.p[0] + dist * u[0] + along * v[0], k.p[1] + dist * u[1] + along * v[1],
+                     k.p[2] + dist * u[2] + along * v[2]};
+        k.hs.push_back({a, dot(a, q), 0});
+      }
+      break;
     case Kind::cone:
     case Kind::cone_origin:
       for (int i = 0; i < n; ++i) k.hs.push_back(rng.integer(3) == 0 ? around_p() : through_p(true));
@@ -163,9 +188,22 @@ Case make_case(Rng& rng, Kind kind, int n) {
 }
 
 Kind kind_of(int i) {
-  constexpr Kind kinds[] = {Kind::interior, Kind::interior, Kind::cone,       Kind::cone_origin,
-                            Kind::point,    Kind::infeasible, Kind::grazing};
+  constexpr Kind kinds[] = {Kind::interior,   Kind::parallel, Kind::cone,    Kind::cone_origin,
+                            Kind::point,      Kind::infeasible, Kind::grazing};
   return kinds[i % 7];
+}
+
+/// Each directed edge of the facet loops has its opposite: the surface is closed and consistently
+/// oriented, even where many planes meet at one vertex or cross at tiny angles.
+void expect_closed(const Polytope& poly) {
+  std::multiset<std::pair<int, int>> edges;
+  for (const auto& f : poly.facets)
+    for (std::size_t j = 0; j < f.vertices.size(); ++j)
+      edges.insert({f.vertices[j], f.vertices[(j + 1) % f.vertices.size()]});
+  for (const auto& [a, b] : edges) {
+    EXPECT_EQ(edges.count({a, b}), 1u);
+    EXPECT_EQ(edges.count({b, a}), 1u);
+  }
 }
 
 int size_of(Rng& rng) {
@@ -207,6 +245,7 @@ TEST(LpOracle, SeidelAndClippingMatchGlpk) {
       continue;
     }
     ASSERT_FALSE(poly.empty());
+    expect_closed(poly);
     double best = -INFINITY;
     for (const Vec3& v : poly.vertices) best = std::max(best, dot(k.c, v));
     EXPECT_NEAR(best, g.value, tol);
@@ -273,8 +312,9 @@ TEST(LpOracle, FacetSetMatchesBruteForceRedundancy) {
   // ambiguous (a facet thinner than the clipping tolerance) and skipped -- random data avoids it.
   Rng rng(77);
   int checked = 0, facets = 0, skipped = 0;
-  for (int t = 0; t < 150; ++t) {
-    const Kind kind = t % 3 == 0 ? Kind::interior : (t % 3 == 1 ? Kind::cone : Kind::cone_origin);
+  for (int t = 0; t < 200; ++t) {
+    constexpr Kind kinds[] = {Kind::interior, Kind::cone, Kind::cone_origin, Kind::parallel};
+    const Kind kind = kinds[t % 4];
     const Case k = make_case(rng, kind, 4 + rng.integer(80));
     const Polytope poly = intersect_halfspaces(k.hs, k.lo, k.hi, 1e-12 * k.scale);
     ASSERT_FALSE(poly.empty());
@@ -282,17 +322,33 @@ TEST(LpOracle, FacetSetMatchesBruteForceRedundancy) {
     for (const auto& f : poly.facets) {
       EXPECT_TRUE(got.insert(f.constraint).second) << "constraint " << f.constraint << " twice";
     }
+    const double hi_thr = 1e-9 * k.scale, lo_thr = 1e-13 * k.scale;
+    auto beyond = [&](std::size_t i, int skip2) {  // a distance
+      std::vector<HalfSpace> others = k.hs;
+      if (skip2 >= 0) others[static_cast<std::size_t>(skip2)] = {{0, 0, 0}, 1.0, 0};  // dropped
+      const GlpkResult g = glpk_max(others, k.hs[i].a, k.lo, k.hi, static_cast<int>(i), k.scale);
+      EXPECT_TRUE(g.feasible);
+      return (g.value - k.hs[i].b) / norm(k.hs[i].a);
+    };
+    std::vector<double> alone(k.hs.size());
+    for (std::size_t i = 0; i < k.hs.size(); ++i) alone[i] = beyond(i, -1);
     for (std::size_t i = 0; i < k.hs.size(); ++i) {
-      const GlpkResult g = glpk_max(k.hs, k.hs[i].a, k.lo, k.hi, static_cast<int>(i), k.scale);
-      ASSERT_TRUE(g.feasible);
-      const double beyond = (g.value - k.hs[i].b) / norm(k.hs[i].a);  // a distance
-      if (beyond > 1e-9 * k.scale) {
-        EXPECT_EQ(got.count(static_cast<int>(i)), 1u) << "t " << t << " facet " << i << " missing";
+      const int id = static_cast<int>(i);
+      // The parallel family's pairs (2m, 2m + 1) may coincide within the tolerance over their
+      // facet: then each looks redundant alone, and exactly one (the smaller index) is the facet.
+      const std::size_t partner = i ^ 1;
+      const bool paired = kind == Kind::parallel && partner < k.hs.size();
+      if (alone[i] > hi_thr) {
+        EXPECT_EQ(got.count(id), 1u) << "t " << t << " facet " << i << " missing";
         ++facets;
-      } else if (beyond < 1e-13 * k.scale) {
-        EXPECT_EQ(got.count(static_cast<int>(i)), 0u) << "t " << t << " redundant " << i << " reported";
+      } else if (alone[i] >= lo_thr || (paired && alone[partner] >= lo_thr && alone[partner] <= hi_thr)) {
+        // Ambiguous: by design common for the parallel family (pairs at 1e-10 rad are 1e-11 apart).
+        skipped += kind != Kind::parallel;
+      } else if (paired && alone[partner] < lo_thr && beyond(i, static_cast<int>(partner)) > hi_thr) {
+        EXPECT_EQ(got.count(id), i < partner ? 1u : 0u) << "t " << t << " duplicate pair " << i;
+        ++facets;
       } else {
-        ++skipped;
+        EXPECT_EQ(got.count(id), 0u) << "t " << t << " redundant " << i << " reported";
       }
       ++checked;
     }
