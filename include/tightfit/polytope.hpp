@@ -40,6 +40,9 @@ struct Polytope {
 /// `tol` is the absolute distance below which a vertex counts as on a plane.  Complexity
 /// O(n * F) for n half-spaces and F = the largest intermediate face count (small for cells).
 /// Returns an empty polytope when the intersection has no interior (thinner than ~tol).
+/// Several half-spaces supporting one facet (duplicates, within tol): the smallest index is reported,
+/// and an input half-space in preference to a box side it coincides with.  Facets are ordered by
+/// constraint (input indices ascending, then box sides -1, -2, ..., -6).
 Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, const Vec3& hi,
                               double tol = 1e-12);
 
