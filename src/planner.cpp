@@ -94,19 +94,12 @@ double distance(const Pose& a, const Pose& b, double R) {
 
 struct Node {
   Pose pose;
-  std::vector<int> assignment;
-  long bucket = 0;  ///< angle bucket: round(theta / alpha_max)
+  CellName name;
   double g = 0.0;
   double f = 0.0;
   int parent = -1;
   bool closed = false;
 };
-
-std::uint64_t name_hash(const std::vector<int>& a, long bucket) {
-  std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(bucket);
-  for (int r : a) h = (h ^ static_cast<std::uint64_t>(r)) * 1099511628211ull;
-  return h;
-}
 
 class Search {
  public:
@@ -116,10 +109,16 @@ class Search {
     ctx_.scene = &scene;
     ctx_.cover = &cover;
     ctx_.points = robot_points(scene.robot, opt.robot_points);
+    ctx_.pieces = convex_pieces(scene.robot);
     ctx_.radius = scene.robot_radius();
     ctx_.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
+    ctx_.step = opt.step > 0.0 ? opt.step : ctx_.radius;
     ctx_.tol = 1e-12 * std::max(1.0, scene_extent());
-    locate_tol_ = 1e-9 * scene.robot_diameter();
+    ctx_.locate_tol = 1e-9 * scene.robot_diameter();
+    // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
+    // search to one extra turn either way beyond the start and goal so that it is finite.
+    theta_lo_ = std::min(scene.start.theta, scene.goal.theta) - 2.0 * M_PI;
+    theta_hi_ = std::max(scene.start.theta, scene.goal.theta) + 2.0 * M_PI;
   }
 
   PlanResult run() {
@@ -158,8 +157,8 @@ class Search {
     const PoseCheck pc = check_pose(scene_, q);
     std::string why = pc.what;
     if (!pc.collision) {
-      std::vector<int> a;
-      if (assign(q, nullptr, a)) return true;
+      const CellName name = cell_name(ctx_, q);
+      if (std::find(name.regions.begin(), name.regions.end(), -1) == name.regions.end()) return true;
       why = "a robot point lies in no free region";
     }
     res.status = fail;
@@ -167,38 +166,20 @@ class Search {
     return false;
   }
 
-  /// Eager migration (section 4.6): every point to the containing region deepest from artificial
-  /// walls.  `hint` is the previous assignment.  False when a point is in no region.
-  bool assign(const Pose& q, const std::vector<int>* hint, std::vector<int>& out) const {
-    out.resize(ctx_.points.size());
-    for (std::size_t i = 0; i < ctx_.points.size(); ++i) {
-      const int r = cover_.deepest_region(place(q, ctx_.points[i]), locate_tol_,
-                                          hint ? (*hint)[i] : -1);
-      if (r < 0) return false;
-      out[i] = r;
-    }
-    return true;
-  }
-
-  long bucket_of(double theta) const { return std::lround(theta / ctx_.alpha_max); }
-
   /// Adds a node unless a cell of that name exists; returns whether it was added.
-  bool push(const Pose& q, std::vector<int>&& assignment, double g, int parent) {
+  bool push(const Pose& q, double g, int parent) {
     if (static_cast<long>(nodes_.size()) >= opt_.max_nodes) {
       node_limit_hit_ = true;
       return false;
     }
-    const long bucket = bucket_of(q.theta);
-    const std::uint64_t h = name_hash(assignment, bucket);
-    auto& same = names_[h];
+    CellName name = cell_name(ctx_, q);
+    if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
+    auto& same = names_[name.hash()];
     for (int id : same)
-      if (nodes_[static_cast<std::size_t>(id)].bucket == bucket &&
-          nodes_[static_cast<std::size_t>(id)].assignment == assignment)
-        return false;
+      if (nodes_[static_cast<std::size_t>(id)].name == name) return false;
     Node n;
     n.pose = q;
-    n.assignment = std::move(assignment);
-    n.bucket = bucket;
+    n.name = std::move(name);
     n.g = g;
     n.f = g + opt_.heuristic_weight * distance(q, scene_.goal, ctx_.radius);
     n.parent = parent;
@@ -210,9 +191,7 @@ class Search {
   }
 
   void search(PlanResult& res) {
-    std::vector<int> a0;
-    assign(scene_.start, nullptr, a0);
-    push(scene_.start, std::move(a0), 0.0, -1);
+    push(scene_.start, 0.0, -1);
     while (!open_.empty()) {
       if (term_.expired() || node_limit_hit_) {
         res.status = PlanStatus::limit;
@@ -249,9 +228,8 @@ class Search {
   /// Builds the node's cell and generates its neighbours.  True when the goal is in the cell.
   bool expand(int id) {
     const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
-    const std::vector<int> assignment = nodes_[static_cast<std::size_t>(id)].assignment;
     const double g = nodes_[static_cast<std::size_t>(id)].g;
-    const LinearizedCell cell(ctx_, base, assignment);
+    const LinearizedCell cell(ctx_, base);
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(scene_.goal)) return true;
@@ -266,35 +244,25 @@ class Search {
       const double lambda = cell.step_fraction(x);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
-      std::vector<int> next;
-      if (!assign(q, &assignment, next)) continue;
-      push(q, std::move(next), g + distance(base, q, ctx_.radius), id);
+      if (q.theta < theta_lo_ || q.theta > theta_hi_) continue;
+      push(q, g + distance(base, q, ctx_.radius), id);
     }
     return false;
   }
 
-  /// The farthest point of the straight step towards the goal that stays in the cell, when the plane
-  /// it stops at is a crossable one (otherwise the move would end in contact, in the same cell).
+  /// The farthest point of the straight step towards the goal that stays in the cell.  Where it stops
+  /// at a contact the name does not change and push() drops it.
   std::optional<Vec3> goal_ray(const LinearizedCell& cell) const {
     const Vec3 x = cell.step_to(scene_.goal);
     double t = 1.0;
-    int hit = -1;
-    const auto& hs = cell.constraints();
-    for (std::size_t j = 0; j < hs.size(); ++j) {
-      const double ax = hs[j].a[0] * x[0] + hs[j].a[1] * x[1] + hs[j].a[2] * x[2];
-      if (ax > 0.0 && hs[j].b < t * ax) {
-        t = hs[j].b / ax;
-        hit = static_cast<int>(j);
-      }
+    for (const HalfSpace& h : cell.constraints()) {
+      const double ax = h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2];
+      if (ax > 0.0 && h.b < t * ax) t = h.b / ax;
     }
-    const double bmax = ctx_.radius * ctx_.alpha_max;
-    bool rotation_bound = false;
-    if (std::fabs(x[2]) * t > bmax) {
-      t = bmax / std::fabs(x[2]);
-      rotation_bound = true;
-    }
+    const Vec3 range{ctx_.step, ctx_.step, ctx_.radius * ctx_.alpha_max};
+    for (std::size_t d = 0; d < 3; ++d)
+      if (std::fabs(x[d]) * t > range[d]) t = range[d] / std::fabs(x[d]);
     if (t <= 0.0) return std::nullopt;
-    if (!rotation_bound && (hit < 0 || !cell.source(hit).crossable)) return std::nullopt;
     return Vec3{t * x[0], t * x[1], t * x[2]};
   }
 
@@ -322,9 +290,9 @@ class Search {
   const PlannerOptions& opt_;
   const Termination& term_;
   CellContext ctx_;
-  double locate_tol_ = 0.0;
+  double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
-  std::unordered_map<std::uint64_t, std::vector<int>> names_;
+  std::unordered_map<std::size_t, std::vector<int>> names_;
   std::priority_queue<Entry> open_;
   long closed_ = 0;
   long lps_ = 0;

@@ -1,26 +1,36 @@
 // The linearized configuration-space cell (paper sections 4.3-4.5, equation 3), made exact.
 //
-// A cell is built about a base pose q0 = (p0, theta0) and an assignment of every robot point to a
-// convex cover region.  Its variables are the step x = (eps_x, eps_y, beta) with beta = R * alpha, so
-// that all three are lengths (R = robot radius) and facet normals are comparable directions.  The step
-// moves the robot from q0 to (p0 + eps, theta0 + alpha) along the path contract's straight line.
+// A cell is built about a base pose q0 = (p0, theta0).  Its variables are the step
+// x = (eps_x, eps_y, beta) with beta = R * alpha, so that all three are lengths (R = robot radius) and
+// facet normals are comparable directions.  The step moves the robot from q0 to
+// (p0 + eps, theta0 + alpha) along the path contract's straight line.
 //
 // Two kinds of contact constraints, both linearized about the robot's own reference point p0 (the
 // paper's equation 2 rotates about the world origin, which couples eps and alpha through |p|):
-//   * moving vertex / fixed edge (equation 3): each robot point stays inside its region;
-//   * moving edge / fixed vertex (the paper's section 6 extension): each obstacle vertex near a robot
-//     edge stays on the outer side of that edge's line.
-// Robot vertices in free convex regions and obstacle vertices outside robot edges exclude every
-// first contact between the two polygons, so a straight step inside the cell is collision-free for the
-// whole robot polygon, not only for its sample points.  The small-motion approximation is made
-// conservative: rotating u by alpha departs from its linearization by at most
-// |u| (alpha^2/2 + |alpha|^3/6) <= |u| k |alpha| with k = alpha_max/2 + alpha_max^2/6, so each wall
-// gives two rows (+k|u|alpha and -k|u|alpha) -- a margin proportional to |alpha| that leaves pure
-// translations free to slide along walls.  The edge/vertex contact has one more second-order term,
-// |alpha| |eps| (the edge's normal turns while the contact point slides); it is not linear, so it is
-// checked on each step afterwards and the step is shortened when needed (step_fraction).
+//   * moving vertex / fixed edge (equation 3): each robot point stays inside its convex cover region;
+//   * moving edge / fixed vertex (the paper's section 6 extension): the robot is split into convex
+//     pieces, and each obstacle vertex near a piece stays on the outer side of one edge line of that
+//     piece -- its guard.  Outside one edge line of a convex piece means outside the piece.
+// Robot vertices in free convex regions and obstacle vertices outside every piece exclude every first
+// contact between the two polygons, so a straight step inside the cell is collision-free for the whole
+// robot polygon, not only for its sample points.
+//
+// Guards migrate like points (section 4.6): a guard line is part contact (the piece's edge) and part
+// artificial (its extension); an obstacle vertex that reaches the extension passes to the guard of the
+// next edge.  Each vertex takes the guard it is farthest outside of, so the choice is a function of
+// the pose, and it is part of the cell's name.
+//
+// The small-motion approximation is made conservative: rotating u by alpha departs from its
+// linearization by at most |u| (alpha^2/2 + |alpha|^3/6) <= |u| k |alpha|, k = alpha_max/2 +
+// alpha_max^2/6, so each constraint gives two rows (+k|u|alpha and -k|u|alpha): a margin proportional
+// to |alpha| that leaves pure translations free to slide along walls.  A guard has one more
+// second-order term, |alpha| |eps| (the edge turns while the contact point slides), which is not
+// linear, so every step is certified afterwards from exact values: each constraint function f(t) along
+// the straight step is known exactly at both ends and |f''| is bounded, so f >= 0 on the whole step
+// follows from f(t) >= (1-t) f(0) + t f(1) - t (1-t) max|f''| / 2; a step that fails is shortened.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -36,63 +46,97 @@ namespace tightfit {
 /// vertices gives the vertices only.
 std::vector<Vec2> robot_points(const Polygon& robot, int count);
 
-/// What a cell constraint stands for.
-struct ConstraintSource {
-  enum class Kind { point_in_region, vertex_outside_edge };
-  Kind kind = Kind::point_in_region;
-  int point = -1;        ///< robot point (point_in_region)
-  int region = -1;       ///< its region
-  int region_edge = -1;  ///< which edge of the region
-  int robot_edge = -1;   ///< robot edge i -> i+1 (vertex_outside_edge)
-  int obstacle_vertex = -1;  ///< index into FreeSpaceCover::obstacle_vertices()
-  /// True when crossing this constraint's plane can move the robot to a neighbouring cell: an
-  /// artificial wall (the point migrates).  Obstacle walls and vertex contacts bound C-free itself.
-  bool crossable = false;
-};
+/// A decomposition of a simple counter-clockwise polygon into convex counter-clockwise pieces (ear
+/// clipping, then Hertel-Mehlhorn merging: at most 4x the optimal number of pieces).  O(n^3) worst
+/// case, run once per problem.
+std::vector<Polygon> convex_pieces(const Polygon& polygon);
 
 /// What every cell of one planning problem shares.
 struct CellContext {
   const Scene* scene = nullptr;
   const FreeSpaceCover* cover = nullptr;
-  std::vector<Vec2> points;  ///< robot points, robot frame; the first robot.size() are the vertices
-  double radius = 1.0;       ///< R: largest distance of a robot vertex from the robot origin
-  double alpha_max = 0.2;    ///< radians
-  double tol = 1e-12;        ///< absolute geometric tolerance (scene diameter * 1e-12)
+  std::vector<Vec2> points;     ///< robot points, robot frame; the first robot.size() are the vertices
+  std::vector<Polygon> pieces;  ///< convex pieces of the robot, robot frame
+  double radius = 1.0;          ///< R: largest distance of a robot vertex from the robot origin
+  double alpha_max = 0.2;       ///< radians: the cell's rotation range is +-alpha_max
+  double step = 1.0;            ///< the cell's translation range is +-step in x and in y
+  double tol = 1e-12;           ///< absolute geometric tolerance (scene diameter * 1e-12)
+  double locate_tol = 1e-9;     ///< how far outside a region a point still counts as in it
 };
+
+/// An obstacle vertex kept outside a robot piece by one of the piece's edge lines.
+struct Guard {
+  int vertex = -1;  ///< index into FreeSpaceCover::obstacle_vertices()
+  int piece = -1;
+  int edge = -1;    ///< piece edge i -> i+1
+  friend bool operator==(const Guard&, const Guard&) = default;
+};
+
+/// The name of a cell (section 4.3): its point->region matching and guards, and which rotation and
+/// translation range it is in.
+struct CellName {
+  std::vector<int> regions;
+  std::vector<Guard> guards;
+  long angle_bucket = 0;
+  long x_bucket = 0, y_bucket = 0;
+  friend bool operator==(const CellName&, const CellName&) = default;
+  std::size_t hash() const;
+};
+
+/// What a cell constraint stands for.
+struct ConstraintSource {
+  enum class Kind { point_in_region, guard };
+  Kind kind = Kind::point_in_region;
+  int point = -1;        ///< robot point (point_in_region)
+  int region = -1;       ///< its region
+  int region_edge = -1;  ///< which edge of the region
+  Guard guard;           ///< (guard)
+  bool artificial = false;  ///< an artificial region wall (point_in_region)
+  double slack0 = 0.0;   ///< exact value of the constraint function at the base pose (>= 0)
+  double lever = 0.0;    ///< |u| (robot point from the robot origin) or |d| (obstacle vertex from it)
+};
+
+/// The name of the cell that LinearizedCell(ctx, q) would build, without building it.
+CellName cell_name(const CellContext& ctx, const Pose& q);
 
 class LinearizedCell {
  public:
-  /// Builds the cell about `base` for `assignment` (a region per robot point, each containing its
-  /// point within ctx.tol).  O(n + v) constraints for n points and v nearby obstacle vertices; the
-  /// canonical form by polytope clipping, O((n + v) F) for F facets.
-  LinearizedCell(const CellContext& ctx, const Pose& base, std::span<const int> assignment);
+  /// Builds the cell about `base`; every robot point goes to its deepest region and every obstacle
+  /// vertex within reach to its farthest guard (eager migration).  Precondition: the robot at `base`
+  /// is collision-free.  An empty cell (name().regions has a -1) when a point is in no region.
+  /// O(n + v) constraints for n points and v nearby obstacle vertices; the canonical form by
+  /// polytope clipping, O((n + v) F) for F facets.
+  LinearizedCell(const CellContext& ctx, const Pose& base);
 
   const Pose& base() const { return base_; }
+  const CellName& name() const { return name_; }
   const Polytope& polytope() const { return polytope_; }
   bool empty() const { return polytope_.empty(); }
   const std::vector<HalfSpace>& constraints() const { return constraints_; }
   const ConstraintSource& source(int constraint) const {
     return sources_[static_cast<std::size_t>(constraints_[static_cast<std::size_t>(constraint)].tag)];
   }
-  /// True when facet f is a way out of the cell: an artificial wall or the |alpha| <= alpha_max bound.
+  /// True when facet f is a way out of the cell: an artificial wall, a guard's extension, or the
+  /// cell's rotation or translation range.
   bool facet_is_crossable(std::size_t f) const;
 
   Vec3 step_to(const Pose& q) const;   ///< the step x that moves base() to q
   Pose pose_at(const Vec3& x) const;   ///< the pose base() + x
 
-  /// Largest lambda in (0, 1] (by halving) such that the straight step lambda * x is certified: every
-  /// linear row holds and the edge/vertex rows also absorb their |alpha||eps| term.  0 if none.
+  /// Largest lambda in (0, 1] (by halving) such that the straight step lambda * x is certified from
+  /// exact end values and the curvature bound (see the file comment).  0 if none.
   double step_fraction(const Vec3& x) const;
   /// True when q is reachable from base() by a certified straight step inside the cell.
   bool contains(const Pose& q) const { return step_fraction(step_to(q)) == 1.0; }
 
  private:
   bool certified(const Vec3& x) const;
+  double exact_value(const ConstraintSource& s, const Pose& q) const;
   const CellContext* ctx_;
   Pose base_;
+  CellName name_;
   std::vector<HalfSpace> constraints_;
   std::vector<ConstraintSource> sources_;
-  std::vector<double> cross_weight_;  ///< per constraint: 1 for edge/vertex rows (the |alpha||eps| term)
   Polytope polytope_;
 };
 

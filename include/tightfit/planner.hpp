@@ -33,6 +33,8 @@ struct PlannerOptions {
   /// Largest rotation of one step, radians (section 4.6).  0 = automatic: sqrt(clearance / R)-like,
   /// min(0.2, max(0.02, sqrt(gap / R))) from the narrowest gap the cover sees.
   double alpha_max = 0.0;
+  /// Half-width of a cell's translation range, like alpha_max for rotation.  0 = the robot radius.
+  double step = 0.0;
   /// Weight of the heuristic in f = g + w h (1 = A*, the paper's choice).
   double heuristic_weight = 1.0;
   double time_limit_s = 60.0;   ///< wall-clock limit of solve(); <= 0 means none
