@@ -284,7 +284,10 @@ bool LinearizedCell::facet_is_crossable(std::size_t f) const {
     // A wall can be part obstacle, part artificial: decide where the point meets it.
     if (!s.artificial) return false;
     const Region& r = ctx_->cover->regions()[static_cast<std::size_t>(s.region)];
-    const Vec2 p = place(q, ctx_->points[static_cast<std::size_t>(s.point)]);
+    // The margin keeps the real point a little short of the wall: look at its foot on the wall line.
+    const HalfPlane& h = r.edges[static_cast<std::size_t>(s.region_edge)];
+    Vec2 p = place(q, ctx_->points[static_cast<std::size_t>(s.point)]);
+    p = p - h.eval(p) * h.normal;
     for (const auto& [a, b] : r.artificial[static_cast<std::size_t>(s.region_edge)])
       if (point_segment_distance(p, a, b) <= ctx_->locate_tol) return true;
     return false;

@@ -14,6 +14,8 @@
 #include "tightfit/planner.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -95,6 +97,7 @@ double distance(const Pose& a, const Pose& b, double R) {
 struct Node {
   Pose pose;
   CellName name;
+  std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
   double g = 0.0;
   double f = 0.0;
   int parent = -1;
@@ -140,7 +143,7 @@ class Search {
       res.reason = "out of memory after " + std::to_string(nodes_.size()) + " cells";
     }
     res.stats.opened_nodes = static_cast<long>(nodes_.size());
-    res.stats.cells = static_cast<long>(nodes_.size());
+    res.stats.cells = cells_;
     res.stats.closed_nodes = closed_;
     res.stats.lps = lps_;
     return res;
@@ -174,9 +177,7 @@ class Search {
     }
     CellName name = cell_name(ctx_, q);
     if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
-    auto& same = names_[name.hash()];
-    for (int id : same)
-      if (nodes_[static_cast<std::size_t>(id)].name == name) return false;
+    if (covered(q, name)) return false;
     Node n;
     n.pose = q;
     n.name = std::move(name);
@@ -185,9 +186,29 @@ class Search {
     n.parent = parent;
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back(std::move(n));
-    same.push_back(id);
     open_.push({nodes_.back().f, g, id});
     return true;
+  }
+
+  /// A pose is explored when a cell of the same name that was expanded contains it.  Comparing names
+  /// alone is not enough: the first pose to reach a name may sit where the linearized cell is
+  /// pinched (a peg tilted at a slot's mouth), and an aligned pose of that name must still be tried.
+  bool covered(const Pose& q, const CellName& name) const {
+    const auto it = names_.find(name.hash());
+    if (it == names_.end()) return false;
+    for (int id : it->second) {
+      const Node& n = nodes_[static_cast<std::size_t>(id)];
+      if (!(n.name == name)) continue;
+      const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
+      bool inside = true;
+      for (const HalfSpace& h : n.facets)
+        if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_.locate_tol) {
+          inside = false;
+          break;
+        }
+      if (inside) return true;
+    }
+    return false;
   }
 
   void search(PlanResult& res) {
@@ -204,7 +225,7 @@ class Search {
       const Entry top = open_.top();
       open_.pop();
       Node& node = nodes_[static_cast<std::size_t>(top.id)];
-      if (node.closed) continue;
+      if (node.closed || covered(node.pose, node.name)) continue;
       node.closed = true;
       ++closed_;
       if (expand(top.id)) {
@@ -230,6 +251,10 @@ class Search {
     const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
     const double g = nodes_[static_cast<std::size_t>(id)].g;
     const LinearizedCell cell(ctx_, base);
+    remember(id, cell);
+    if (std::getenv("TIGHTFIT_TRACE"))
+      std::fprintf(stderr, "expand %d %.6f %.6f %.6f g=%.4f f=%.4f facets=%zu\n", id, base.x, base.y, base.theta, g,
+                   nodes_[static_cast<std::size_t>(id)].f, cell.polytope().facets.size());
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(scene_.goal)) return true;
@@ -242,6 +267,8 @@ class Search {
 
     for (const Vec3& x : moves) {
       const double lambda = cell.step_fraction(x);
+      if (std::getenv("TIGHTFIT_TRACE"))
+        std::fprintf(stderr, "  move %.6f %.6f %.6f lambda %g\n", x[0], x[1], x[2], lambda);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
       if (q.theta < theta_lo_ || q.theta > theta_hi_) continue;
@@ -264,6 +291,19 @@ class Search {
       if (std::fabs(x[d]) * t > range[d]) t = range[d] / std::fabs(x[d]);
     if (t <= 0.0) return std::nullopt;
     return Vec3{t * x[0], t * x[1], t * x[2]};
+  }
+
+  /// Files an expanded cell under its name with its canonical form (section 4.5), for covered().
+  void remember(int id, const LinearizedCell& cell) {
+    Node& n = nodes_[static_cast<std::size_t>(id)];
+    const Polytope& P = cell.polytope();
+    for (const Polytope::Facet& f : P.facets) {
+      const Vec3& v = P.vertices[static_cast<std::size_t>(f.vertices.front())];
+      n.facets.push_back({f.normal, f.normal[0] * v[0] + f.normal[1] * v[1] + f.normal[2] * v[2], -1});
+    }
+    auto& same = names_[n.name.hash()];
+    if (same.empty()) ++cells_;
+    same.push_back(id);
   }
 
   std::vector<Pose> trace(int id) const {
@@ -296,6 +336,7 @@ class Search {
   std::priority_queue<Entry> open_;
   long closed_ = 0;
   long lps_ = 0;
+  long cells_ = 0;  ///< distinct names expanded
   bool node_limit_hit_ = false;
 };
 
