@@ -29,7 +29,9 @@ namespace tightfit {
 namespace {
 
 constexpr double kRelEps = 1e-12;        ///< geometric tolerance, relative to the scene diameter
-constexpr double kRelLocateTol = 1e-6;   ///< largest query tol served by the grid, relative
+// Largest query tol served by the grid, relative to the scene diameter.  The planner asks with 1e-9 of
+// the robot diameter; slivers grow by tol / sin(apex / 2) at needle tips, so generosity here costs.
+constexpr double kRelLocateTol = 1e-8;
 constexpr double kRelCheckTol = 1e-9;    ///< "on an edge" tolerance of the self-check, relative
 constexpr std::size_t kMaxGridCells = std::size_t{1} << 20;
 
@@ -107,19 +109,35 @@ Region make_region(const detail::SweepTrapezoid& t, Region::Family family) {
   return r;
 }
 
-/// Box of { p : every edge evaluates <= t }, the region grown outwards by t.  Each vertex moves along
-/// the miter direction (n1 + n2) / (1 + n1.n2); at a needle tip (n1 ~ -n2) that is unbounded and the
-/// box is reported as infinite.
-Box offset_box(const Region& r, double t) {
-  Box b;
+/// Vertices of { p : every edge evaluates <= t }, the region grown outwards by t.  Each vertex moves
+/// along the miter direction (n1 + n2) / (1 + n1.n2); at a needle tip (n1 ~ -n2) that is unbounded:
+/// returns false.
+bool offset_vertices(const Region& r, double t, Polygon& out) {
+  out.clear();
   const std::size_t n = r.vertices.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 n1 = r.edges[(i + n - 1) % n].normal, n2 = r.edges[i].normal;
     const double denom = 1.0 + dot(n1, n2);
-    if (denom < 1e-300) return Box{{-INFINITY, -INFINITY}, {INFINITY, INFINITY}};
-    b.add(r.vertices[i] + (t / denom) * (n1 + n2));
+    if (denom < 1e-300) return false;
+    out.push_back(r.vertices[i] + (t / denom) * (n1 + n2));
   }
-  return b;
+  return true;
+}
+
+/// x-extent of a convex polygon within the horizontal band y0 <= y <= y1; false if they do not meet.
+bool band_extent(const Polygon& q, double y0, double y1, double& xmin, double& xmax) {
+  xmin = INFINITY, xmax = -INFINITY;
+  const std::size_t n = q.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = q[i], b = q[(i + 1) % n];
+    if (a.y >= y0 && a.y <= y1) xmin = std::fmin(xmin, a.x), xmax = std::fmax(xmax, a.x);
+    for (double y : {y0, y1})
+      if ((a.y < y) != (b.y < y)) {
+        const double x = a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y);
+        xmin = std::fmin(xmin, x), xmax = std::fmax(xmax, x);
+      }
+  }
+  return xmin <= xmax;
 }
 
 /// Closures of two convex regions intersect (within eps): no edge of either separates them.
@@ -254,6 +272,21 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
             [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   obstacle_vertices_.erase(std::unique(obstacle_vertices_.begin(), obstacle_vertices_.end()), obstacle_vertices_.end());
 
+  walls_.resize(regions_.size());
+  for (std::size_t r = 0; r < regions_.size(); ++r) {
+    const Region& reg = regions_[r];
+    for (std::size_t i = 0; i < reg.vertices.size(); ++i) {
+      if (reg.artificial[i].empty()) continue;
+      const Vec2 a = reg.vertices[i], b = reg.vertices[(i + 1) % reg.vertices.size()];
+      ArtificialWall w{a, (1.0 / norm(b - a)) * (b - a), {}};
+      for (const auto& [p, q] : reg.artificial[i]) {
+        const double s0 = dot(p - a, w.dir), s1 = dot(q - a, w.dir);
+        w.spans.emplace_back(std::fmin(s0, s1), std::fmax(s0, s1));
+      }
+      std::sort(w.spans.begin(), w.spans.end());
+      walls_[r].push_back(std::move(w));
+    }
+  }
   build_grid();
   build_neighbors();
   check_invariants(scene);
@@ -287,18 +320,31 @@ void FreeSpaceCover::build_grid() {
     const double f = std::floor((v - lo) / extent * n);
     return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(n - 1)));
   };
+  // Each region is filed in the cells its offset polygon meets -- row by row, not by bounding box: the
+  // box of a long strip tilted by a degree is far larger than the strip, and box filing crowded every
+  // cell with such strips.  Bands are widened by a hair so rounding of the band edges cannot lose a
+  // cell that grid_cell() would pick.
+  const double cw = w / grid_nx_, ch = h / grid_ny_;
+  const double hair = 1e-7 * std::fmin(cw, ch) + eps_;
+  Polygon q;
   for (std::size_t ri = 0; ri < regions_.size(); ++ri) {
-    const Box b = offset_box(regions_[ri], locate_tol_);
-    if (!(b.lo.x >= grid_box_.lo.x && b.lo.y >= grid_box_.lo.y && b.hi.x <= grid_box_.hi.x && b.hi.y <= grid_box_.hi.y)) {
+    const bool bounded = offset_vertices(regions_[ri], locate_tol_, q);
+    const Box b = bounded ? bounding_box(q) : Box{};
+    if (!bounded || !(b.lo.x >= grid_box_.lo.x && b.lo.y >= grid_box_.lo.y && b.hi.x <= grid_box_.hi.x &&
+                      b.hi.y <= grid_box_.hi.y)) {
       always_check_.push_back(static_cast<int>(ri));
       continue;
     }
-    const int x0 = index(b.lo.x, grid_box_.lo.x, w, grid_nx_), x1 = index(b.hi.x, grid_box_.lo.x, w, grid_nx_);
-    const int y0 = index(b.lo.y, grid_box_.lo.y, h, grid_ny_), y1 = index(b.hi.y, grid_box_.lo.y, h, grid_ny_);
-    for (int iy = y0; iy <= y1; ++iy)
+    const int y0 = index(b.lo.y - hair, grid_box_.lo.y, h, grid_ny_), y1 = index(b.hi.y + hair, grid_box_.lo.y, h, grid_ny_);
+    for (int iy = y0; iy <= y1; ++iy) {
+      double xmin, xmax;
+      const double band_lo = grid_box_.lo.y + iy * ch - hair, band_hi = grid_box_.lo.y + (iy + 1) * ch + hair;
+      if (!band_extent(q, band_lo, band_hi, xmin, xmax)) continue;
+      const int x0 = index(xmin - hair, grid_box_.lo.x, w, grid_nx_), x1 = index(xmax + hair, grid_box_.lo.x, w, grid_nx_);
       for (int ix = x0; ix <= x1; ++ix)
         grid_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(grid_nx_) + static_cast<std::size_t>(ix)]
             .push_back(static_cast<int>(ri));
+    }
   }
 }
 
@@ -312,29 +358,33 @@ int FreeSpaceCover::grid_cell(Vec2 p) const {
 }
 
 void FreeSpaceCover::build_neighbors() {
-  // Candidate pairs share a grid cell (the offset boxes of two touching regions both hold the touching
-  // point); O(sum over cells of occupancy^2), about O(k) for k regions in ordinary scenes.
-  std::vector<std::uint64_t> pairs;
-  const auto add_pair = [&](int a, int b) {
-    if (a == b) return;
-    if (a > b) std::swap(a, b);
-    const Region &ra = regions_[static_cast<std::size_t>(a)], &rb = regions_[static_cast<std::size_t>(b)];
-    if (!boxes_meet(ra.box, rb.box, eps_)) return;
-    pairs.push_back((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b));
-  };
-  for (const std::vector<int>& cell : grid_)
-    for (std::size_t i = 0; i < cell.size(); ++i)
-      for (std::size_t j = i + 1; j < cell.size(); ++j) add_pair(cell[i], cell[j]);
-  for (int a : always_check_)
-    for (std::size_t b = 0; b < regions_.size(); ++b) add_pair(a, static_cast<int>(b));
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  // Candidates of region a are the regions filed in a's cells (two regions whose closures touch both
+  // hold the touching point, so they share that point's cell); a stamp array removes repeats.  Cost:
+  // sum over cells of occupancy^2, about O(k) for k regions since filing follows the polygons.
+  std::vector<std::vector<int>> cells_of(regions_.size());
+  for (std::size_t c = 0; c < grid_.size(); ++c)
+    for (int r : grid_[c]) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
   neighbors_.assign(regions_.size(), {});
-  for (std::uint64_t key : pairs) {
-    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
-    if (!convex_closures_meet(regions_[static_cast<std::size_t>(a)], regions_[static_cast<std::size_t>(b)], eps_)) continue;
+  std::vector<int> stamp(regions_.size(), -1);
+  const auto try_pair = [&](int a, int b) {
+    if (b <= a || stamp[static_cast<std::size_t>(b)] == a) return;
+    stamp[static_cast<std::size_t>(b)] = a;
+    const Region &ra = regions_[static_cast<std::size_t>(a)], &rb = regions_[static_cast<std::size_t>(b)];
+    if (!boxes_meet(ra.box, rb.box, eps_) || !convex_closures_meet(ra, rb, eps_)) return;
     neighbors_[static_cast<std::size_t>(a)].push_back(b);
     neighbors_[static_cast<std::size_t>(b)].push_back(a);
+  };
+  std::vector<char> always(regions_.size(), 0);
+  for (int a : always_check_) always[static_cast<std::size_t>(a)] = 1;
+  for (std::size_t a = 0; a < regions_.size(); ++a) {
+    const int ai = static_cast<int>(a);
+    if (always[a]) {
+      for (std::size_t b = 0; b < regions_.size(); ++b) try_pair(ai, static_cast<int>(b));
+      continue;
+    }
+    for (int c : cells_of[a])
+      for (int b : grid_[static_cast<std::size_t>(c)]) try_pair(ai, b);
+    for (int b : always_check_) try_pair(ai, b);
   }
   for (std::vector<int>& n : neighbors_) std::sort(n.begin(), n.end());
 }
@@ -363,8 +413,17 @@ void FreeSpaceCover::regions_containing(Vec2 p, double tol, std::vector<int>& ou
 
 double FreeSpaceCover::depth(int r, Vec2 p) const {
   double d = std::numeric_limits<double>::infinity();
-  for (const auto& segs : regions_[static_cast<std::size_t>(r)].artificial)
-    for (const auto& [a, b] : segs) d = std::fmin(d, point_segment_distance(p, a, b));
+  for (const ArtificialWall& w : walls_[static_cast<std::size_t>(r)]) {
+    const Vec2 rel = p - w.origin;
+    const double s = dot(rel, w.dir), off = std::fabs(cross(w.dir, rel));
+    // Spans are sorted and disjoint: the nearest is the last starting at or before s, or the next one.
+    const auto it = std::upper_bound(w.spans.begin(), w.spans.end(), s,
+                                     [](double v, const std::pair<double, double>& sp) { return v < sp.first; });
+    double along = INFINITY;
+    if (it != w.spans.end()) along = it->first - s;
+    if (it != w.spans.begin()) along = std::fmin(along, std::fmax(0.0, s - std::prev(it)->second));
+    d = std::fmin(d, std::hypot(off, along));
+  }
   return d;
 }
 

@@ -85,6 +85,14 @@ class FreeSpaceCover {
   /// Regions whose offset box leaves grid_box_ (needle-like slivers): checked on every query.
   std::vector<int> always_check_;
 
+  /// An edge's artificial parts as sorted parameter spans along the edge line, so that depth() is a
+  /// binary search even for a wall with a hundred openings.
+  struct ArtificialWall {
+    Vec2 origin, dir;  ///< edge start and unit direction
+    std::vector<std::pair<double, double>> spans;
+  };
+  std::vector<std::vector<ArtificialWall>> walls_;  ///< per region
+
   bool contains(int r, Vec2 p, double tol) const;
   int grid_cell(Vec2 p) const;  ///< -1 outside grid_box_
   void build_grid();

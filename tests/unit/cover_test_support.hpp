@@ -157,7 +157,7 @@ inline void check_cover(const Scene& s, const CheckOptions& opt = {}) {
   std::vector<int> found;
   for (int i = 0; i < opt.samples; ++i) {
     const Vec2 p{px(rng), py(rng)};
-    for (double tol : {0.0, 1e-9 * diam}) {
+    for (double tol : {0.0, 1e-9 * diam, 1e-4 * diam /* beyond the grid: full-scan path */}) {
       std::vector<int> brute;
       for (std::size_t r = 0; r < regions.size(); ++r)
         if (brute_contains(regions[r], p, tol)) brute.push_back(static_cast<int>(r));
