@@ -2,7 +2,7 @@
 //
 // Scenes: a box boundary holding random star-shaped obstacles (non-convex, overlapping, some crossing the
 // boundary), and a rectilinear grid of squares (equal coordinates everywhere), that grid rotated by one
-// degree (slivers), for about 100 to 100,000 edges.  "build" is the constructor, which includes the
+// degree (slivers), for about 100 to 10,000 edges.  "build" is the constructor, which includes the
 // self-check; "check" times check_invariants alone; "query" is one deepest_region call.
 #include <algorithm>
 #include <chrono>
