@@ -2,18 +2,25 @@
 //
 // Scenes: a box boundary holding random star-shaped obstacles (non-convex, overlapping, some crossing the
 // boundary), and a rectilinear grid of squares (equal coordinates everywhere), that grid rotated by one
-// degree (slivers), for about 100 to 10,000 edges.  "build" is the constructor, which includes the
-// self-check; "check" times check_invariants alone; "query" is one deepest_region call.
+// degree (slivers), for about 100 to 10,000 edges; then every scene of examples/scenes.  "build" is the
+// constructor (sweep, convex merging, grid, self-check; the neighbour lists are lazy and not built);
+// "check" times check_invariants alone; "query" is one deepest_region call.  "traps" is the region
+// count of the plain trapezoidal maps (CoverOptions::merge_convex = false), "regions" after merging.
+// Widths are the minimum width of each region (distance between the closest pair of parallel
+// supporting lines), 10th percentile and median over all regions, before (t) and after (m) merging, in
+// units of the robot diameter D.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "tightfit/cover.hpp"
+#include "tightfit/scene.hpp"
 
 using namespace tightfit;
 
@@ -82,12 +89,38 @@ double best_ms(int reps, F&& f) {
   return best;
 }
 
+/// Minimum width of a convex polygon: one of the two supporting lines runs through an edge.
+double min_width(const Polygon& p) {
+  double w = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 a = p[i], d = p[(i + 1) % p.size()] - a;
+    double far = 0;
+    for (const Vec2& v : p) far = std::max(far, std::fabs(cross(d, v - a)) / norm(d));
+    w = std::min(w, far);
+  }
+  return w;
+}
+
+/// 10th percentile and median of the regions' minimum widths.
+std::pair<double, double> width_stats(const FreeSpaceCover& cover) {
+  std::vector<double> w;
+  for (const Region& r : cover.regions()) w.push_back(min_width(r.vertices));
+  if (w.empty()) return {0, 0};
+  std::sort(w.begin(), w.end());
+  const auto at = [&](double q) { return w[static_cast<std::size_t>(q * static_cast<double>(w.size() - 1) + 0.5)]; };
+  return {at(0.1), at(0.5)};
+}
+
 void row(const Scene& s) {
   const std::size_t m = edge_count(s);
   const int reps = m < 5000 ? 5 : (m < 50000 ? 3 : 1);
   std::size_t regions = 0;
   const double build = best_ms(reps, [&] { regions = FreeSpaceCover(s).regions().size(); });
   const FreeSpaceCover cover(s);
+  const FreeSpaceCover traps(s, {.merge_convex = false});
+  const double D = s.robot_diameter();
+  const auto [tp10, tmed] = width_stats(traps);
+  const auto [mp10, mmed] = width_stats(cover);
   const double check = best_ms(reps, [&] { cover.check_invariants(s); });
   // Query cost: deepest_region at many random points of the boundary box.
   std::mt19937 rng(1);
@@ -99,18 +132,24 @@ void row(const Scene& s) {
   const double q = best_ms(3, [&] {
     for (const Vec2& p : pts) found += cover.deepest_region(p, 1e-9) >= 0 ? 1 : 0;
   });
-  std::printf("%-14s %9zu %9zu %11.2f %10.2f %10.3f\n", s.name.c_str(), m, regions, build, check,
-              1e6 * q / static_cast<double>(pts.size()));
+  std::printf("%-14s %7zu %7zu %8zu %11.2f %10.2f %10.3f %8.3f %8.3f %8.3f %8.3f\n", s.name.c_str(), m,
+              traps.regions().size(), regions, build, check, 1e6 * q / static_cast<double>(pts.size()), tp10 / D,
+              tmed / D, mp10 / D, mmed / D);
 }
 
 }  // namespace
 
 int main() {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are measured
-  std::printf("%-14s %9s %9s %11s %10s %10s\n", "scene", "edges", "regions", "build [ms]", "check [ms]",
-              "query [ns]");
+  std::printf("%-14s %7s %7s %8s %11s %10s %10s %8s %8s %8s %8s\n", "scene", "edges", "traps", "regions",
+              "build [ms]", "check [ms]", "query [ns]", "t p10/D", "t med/D", "m p10/D", "m med/D");
   for (auto [n, v] : {std::pair{12, 8}, {125, 8}, {1250, 8}}) row(random_stars(n, v, 42));
   for (int n : {5, 50}) row(square_grid(n, 0.0));
   for (int n : {5, 50}) row(square_grid(n, std::numbers::pi / 180));
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(TIGHTFIT_SCENES_DIR))
+    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) row(load_scene(f.string()));
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "detail/cover_merge.hpp"
 #include "detail/cover_sweep.hpp"
 
 namespace tightfit {
@@ -76,8 +77,8 @@ HalfPlane supporting_half_plane(Vec2 a, Vec2 b) {
   return {n, -dot(n, a)};
 }
 
-/// Turns one sweep trapezoid into a Region in world coordinates.
-Region make_region(const detail::SweepTrapezoid& t, Region::Family family) {
+/// One sweep trapezoid in world coordinates, with the artificial pieces of its walls.
+detail::MergePolygon trapezoid_polygon(const detail::SweepTrapezoid& t, Region::Family family) {
   const auto to_world = [&](Vec2 q) { return family == Region::Family::vertical ? q : from_horizontal_frame(q); };
   // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3).
   struct Corner {
@@ -97,16 +98,34 @@ Region make_region(const detail::SweepTrapezoid& t, Region::Family family) {
     for (auto [lo, hi] : t.left_artificial) c.artificial.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
     corners.push_back(std::move(c));
   }
-  Region r;
-  r.family = family;
+  detail::MergePolygon r;
   for (Corner& c : corners) {
     r.vertices.push_back(to_world(c.p));
     r.artificial.push_back(std::move(c.artificial));
   }
+  return r;
+}
+
+/// A convex polygon with its artificial pieces as a Region: half-planes and box.
+Region make_region(detail::MergePolygon&& p, Region::Family family) {
+  Region r;
+  r.family = family;
+  r.vertices = std::move(p.vertices);
+  r.artificial = std::move(p.artificial);
   for (std::size_t i = 0; i < r.vertices.size(); ++i)
     r.edges.push_back(supporting_half_plane(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]));
   r.box = bounding_box(r.vertices);
   return r;
+}
+
+/// One family's regions: the sweep's trapezoids, merged into larger convex regions when asked.
+void add_family(const detail::SweepResult& sweep, Region::Family family, bool merge, double eps,
+                std::vector<Region>& out) {
+  std::vector<detail::MergePolygon> polys;
+  polys.reserve(sweep.trapezoids.size());
+  for (const detail::SweepTrapezoid& t : sweep.trapezoids) polys.push_back(trapezoid_polygon(t, family));
+  if (merge) polys = detail::merge_convex(std::move(polys), eps);
+  for (detail::MergePolygon& p : polys) out.push_back(make_region(std::move(p), family));
 }
 
 /// Vertices of { p : every edge evaluates <= t }, the region grown outwards by t.  Each vertex moves
@@ -245,7 +264,6 @@ double box_diameter(const Box& b) {
 FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) {
   // options.min_region_width_fraction is not implemented yet: every region is kept (the documented
   // meaning of 0).  Dropping a sliver safely needs a proof that the other family covers it.
-  (void)options;
   if (scene.boundary.size() < 3)
     throw std::invalid_argument("FreeSpaceCover: the scene has no boundary polygon (run parse_scene first)");
   const std::vector<Polygon> polys = scene_polygons(scene);
@@ -256,14 +274,13 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
 
   // Vertical family.
   const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_);
-  for (const detail::SweepTrapezoid& t : vertical.trapezoids) regions_.push_back(make_region(t, Region::Family::vertical));
+  add_family(vertical, Region::Family::vertical, options.merge_convex, eps_, regions_);
   // Horizontal family: the same sweep on the rotated scene.
   std::vector<Polygon> rotated = polys;
   for (Polygon& p : rotated)
     for (Vec2& v : p) v = to_horizontal_frame(v);
   const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_);
-  for (const detail::SweepTrapezoid& t : horizontal.trapezoids)
-    regions_.push_back(make_region(t, Region::Family::horizontal));
+  add_family(horizontal, Region::Family::horizontal, options.merge_convex, eps_, regions_);
 
   // Vertices of the forbidden set's boundary (section 6 contacts): input vertices and crossings.
   for (const Polygon& p : polys) obstacle_vertices_.insert(obstacle_vertices_.end(), p.begin(), p.end());
@@ -288,7 +305,6 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
     }
   }
   build_grid();
-  build_neighbors();
   check_invariants(scene);
 }
 
@@ -357,22 +373,27 @@ int FreeSpaceCover::grid_cell(Vec2 p) const {
   return iy * grid_nx_ + ix;
 }
 
-void FreeSpaceCover::build_neighbors() {
+const std::vector<int>& FreeSpaceCover::neighbors(int r) const {
+  std::call_once(neighbors_.once, [this] { neighbors_.lists = build_neighbors(); });
+  return neighbors_.lists[static_cast<std::size_t>(r)];
+}
+
+std::vector<std::vector<int>> FreeSpaceCover::build_neighbors() const {
   // Candidates of region a are the regions filed in a's cells (two regions whose closures touch both
   // hold the touching point, so they share that point's cell); a stamp array removes repeats.  Cost:
   // sum over cells of occupancy^2, about O(k) for k regions since filing follows the polygons.
   std::vector<std::vector<int>> cells_of(regions_.size());
   for (std::size_t c = 0; c < grid_.size(); ++c)
     for (int r : grid_[c]) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
-  neighbors_.assign(regions_.size(), {});
+  std::vector<std::vector<int>> neighbors(regions_.size());
   std::vector<int> stamp(regions_.size(), -1);
   const auto try_pair = [&](int a, int b) {
     if (b <= a || stamp[static_cast<std::size_t>(b)] == a) return;
     stamp[static_cast<std::size_t>(b)] = a;
     const Region &ra = regions_[static_cast<std::size_t>(a)], &rb = regions_[static_cast<std::size_t>(b)];
     if (!boxes_meet(ra.box, rb.box, eps_) || !convex_closures_meet(ra, rb, eps_)) return;
-    neighbors_[static_cast<std::size_t>(a)].push_back(b);
-    neighbors_[static_cast<std::size_t>(b)].push_back(a);
+    neighbors[static_cast<std::size_t>(a)].push_back(b);
+    neighbors[static_cast<std::size_t>(b)].push_back(a);
   };
   std::vector<char> always(regions_.size(), 0);
   for (int a : always_check_) always[static_cast<std::size_t>(a)] = 1;
@@ -386,7 +407,8 @@ void FreeSpaceCover::build_neighbors() {
       for (int b : grid_[static_cast<std::size_t>(c)]) try_pair(ai, b);
     for (int b : always_check_) try_pair(ai, b);
   }
-  for (std::vector<int>& n : neighbors_) std::sort(n.begin(), n.end());
+  for (std::vector<int>& n : neighbors) std::sort(n.begin(), n.end());
+  return neighbors;
 }
 
 bool FreeSpaceCover::contains(int r, Vec2 p, double tol) const {
@@ -466,7 +488,7 @@ void FreeSpaceCover::check_invariants(const Scene& scene) const {
   for (std::size_t r = 0; r < regions_.size(); ++r) {
     const Region& reg = regions_[r];
     const std::size_t n = reg.vertices.size();
-    if (n < 3 || n > 4) fail(r, "not a triangle or quadrilateral");
+    if (n < 3) fail(r, "fewer than 3 vertices");
     if (reg.edges.size() != n || reg.artificial.size() != n) fail(r, "edges/artificial do not match vertices");
     for (const Vec2& v : reg.vertices)
       if (!std::isfinite(v.x) || !std::isfinite(v.y)) fail(r, "non-finite vertex");

@@ -1,13 +1,17 @@
 // The overlapping free-space cover (paper section 4.1), computed from the scene's polygons.
 //
 // Free space F = interior of the boundary minus the union of the obstacles.  The cover is the union of
-// two trapezoidal decompositions of F -- one with vertical walls, one with horizontal walls -- so that
-// every point of F that is not on an obstacle lies in at least two convex regions, and a point on an
-// artificial wall of one region lies inside a region of the other family.  The paper assumes the cover
-// is given; tightfit builds it.
+// two convex decompositions of F -- one with vertical walls, one with horizontal walls -- so that every
+// point of F that is not on an obstacle lies in at least two convex regions, and a point on an
+// artificial wall of one region lies inside a region of the other family.  Each family starts as a
+// trapezoidal map; adjacent regions of a family whose union is convex are then merged (thinnest
+// first), because a wall from every vertex cuts ramps and bends into slivers far thinner than the
+// passage, and a robot point must stop at every artificial wall.  The paper assumes the cover is given;
+// tightfit builds it.
 #pragma once
 
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "tightfit/geometry.hpp"
@@ -27,7 +31,8 @@ struct HalfPlane {
 struct Region {
   enum class Family { vertical, horizontal };
   Family family = Family::vertical;
-  Polygon vertices;                  ///< convex, counter-clockwise, 3 or 4 vertices (a trapezoid)
+  Polygon vertices;                  ///< convex, counter-clockwise, 3 or more vertices, no two
+                                     ///< consecutive edges collinear within the cover's tolerance
   std::vector<HalfPlane> edges;      ///< edges[i] supports the edge vertices[i] -> vertices[i+1]
   /// Per edge: the sub-segments of that edge that are artificial (free space on both sides), as pairs
   /// of end points.  An edge lying on an obstacle or the boundary has none; a wall can be part obstacle,
@@ -41,6 +46,9 @@ struct CoverOptions {
   /// Regions thinner than this fraction of the scene diameter are dropped when the other family
   /// covers them (they would only slow the search down); 0 keeps every region.
   double min_region_width_fraction = 0.0;
+  /// Merge adjacent regions of one family while their union stays convex.  false keeps the plain
+  /// trapezoidal maps (for comparisons; the bench prints both counts).
+  bool merge_convex = true;
 };
 
 class FreeSpaceCover {
@@ -50,8 +58,9 @@ class FreeSpaceCover {
   explicit FreeSpaceCover(const Scene& scene, const CoverOptions& options = {});
 
   const std::vector<Region>& regions() const { return regions_; }
-  /// Regions whose closure meets region r's closure (the overlap graph used for point location).
-  const std::vector<int>& neighbors(int r) const { return neighbors_[static_cast<std::size_t>(r)]; }
+  /// Regions whose closure meets region r's closure (the overlap graph), sorted ascending.  Computed
+  /// for all regions on the first call (thread-safe); point location does not need it.
+  const std::vector<int>& neighbors(int r) const;
 
   /// Indices of all regions containing p (every edge evaluates <= tol).  Sorted ascending.
   void regions_containing(Vec2 p, double tol, std::vector<int>& out) const;
@@ -72,7 +81,15 @@ class FreeSpaceCover {
 
  private:
   std::vector<Region> regions_;
-  std::vector<std::vector<int>> neighbors_;
+  /// The neighbour lists, built on first use.  A copy starts empty and builds its own.
+  struct NeighborCache {
+    std::once_flag once;
+    std::vector<std::vector<int>> lists;
+    NeighborCache() = default;
+    NeighborCache(const NeighborCache&) {}
+    NeighborCache& operator=(const NeighborCache&) { return *this; }
+  };
+  mutable NeighborCache neighbors_;
   std::vector<Vec2> obstacle_vertices_;
   // point location: a uniform grid of region indices
   Box grid_box_;
@@ -96,7 +113,7 @@ class FreeSpaceCover {
   bool contains(int r, Vec2 p, double tol) const;
   int grid_cell(Vec2 p) const;  ///< -1 outside grid_box_
   void build_grid();
-  void build_neighbors();
+  std::vector<std::vector<int>> build_neighbors() const;
 };
 
 }  // namespace tightfit
