@@ -14,8 +14,6 @@
 #include "tightfit/planner.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -252,9 +250,6 @@ class Search {
     const double g = nodes_[static_cast<std::size_t>(id)].g;
     const LinearizedCell cell(ctx_, base);
     remember(id, cell);
-    if (std::getenv("TIGHTFIT_TRACE"))
-      std::fprintf(stderr, "expand %d %.6f %.6f %.6f g=%.4f f=%.4f facets=%zu\n", id, base.x, base.y, base.theta, g,
-                   nodes_[static_cast<std::size_t>(id)].f, cell.polytope().facets.size());
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(scene_.goal)) return true;
@@ -267,8 +262,6 @@ class Search {
 
     for (const Vec3& x : moves) {
       const double lambda = cell.step_fraction(x);
-      if (std::getenv("TIGHTFIT_TRACE"))
-        std::fprintf(stderr, "  move %.6f %.6f %.6f lambda %g\n", x[0], x[1], x[2], lambda);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
       if (q.theta < theta_lo_ || q.theta > theta_hi_) continue;

@@ -2,7 +2,9 @@ find_package(GTest REQUIRED)
 find_package(Qhull REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# The independent checker needs Debian's python3 with python3-shapely and python3-numpy (installed by
+# scripts/install-deps.sh), not whatever python3 comes first on PATH.
+find_program(TIGHTFIT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 include(GoogleTest)
 
 # One test program; the folders say what kind of test each file is (unit, property, e2e, cli).
@@ -19,6 +21,6 @@ target_compile_definitions(tightfit_tests PRIVATE
   TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
   TIGHTFIT_CLI="$<TARGET_FILE:tightfit>"
   TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py"
-  TIGHTFIT_PYTHON="${Python3_EXECUTABLE}")
+  TIGHTFIT_PYTHON="${TIGHTFIT_SYSTEM_PYTHON}")
 add_dependencies(tightfit_tests tightfit)
 gtest_discover_tests(tightfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
