@@ -2,7 +2,8 @@
 //
 // Scenes: a box boundary holding random star-shaped obstacles (non-convex, overlapping, some crossing the
 // boundary), and a rectilinear grid of squares (equal coordinates everywhere), that grid rotated by one
-// degree (slivers), for about 100 to 10,000 edges; then every scene of examples/scenes.  "build" is the
+// degree (slivers), a regular n-gon boundary with three squares inside (merging rebuilds long convex
+// runs), for about 100 to 10,000 edges; then every scene of examples/scenes.  "build" is the
 // constructor (sweep, convex merging, grid, self-check; the neighbour lists are lazy and not built);
 // "check" times check_invariants alone; "query" is one deepest_region call.  "traps" is the region
 // count of the plain trapezoidal maps (CoverOptions::merge_convex = false), "regions" after merging.
@@ -68,6 +69,19 @@ Scene square_grid(int n, double theta) {
       for (Vec2& v : o) v = rotate(v - c, theta) + c;
     s.name = "grid-rot1deg";
   }
+  return s;
+}
+
+/// A regular n-gon boundary with a few square obstacles: the trapezoidal maps cut it at every vertex
+/// and merging rebuilds long convex runs (the worst case of the merge's cost).
+Scene polygon_ring(int n) {
+  Scene s = base_scene("ngon", 100.0);
+  s.boundary.clear();
+  for (int i = 0; i < n; ++i) {
+    const double a = 0.1 + 2 * std::numbers::pi * i / n;
+    s.boundary.push_back(Vec2{50, 50} + Vec2{50 * std::cos(a), 50 * std::sin(a)});
+  }
+  for (int i = 0; i < 3; ++i) s.obstacles.push_back(rect(20 + 25 * i, 45, 25 + 25 * i, 50));
   return s;
 }
 
@@ -146,6 +160,7 @@ int main() {
   for (auto [n, v] : {std::pair{12, 8}, {125, 8}, {1250, 8}}) row(random_stars(n, v, 42));
   for (int n : {5, 50}) row(square_grid(n, 0.0));
   for (int n : {5, 50}) row(square_grid(n, std::numbers::pi / 180));
+  for (int n : {100, 10000}) row(polygon_ring(n));
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(TIGHTFIT_SCENES_DIR))
     if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());

@@ -1,7 +1,10 @@
 // The overlapping free-space cover (paper section 4.1): the vertical and the horizontal trapezoidal
-// decomposition of free space, point location on them, and their self-check.
+// decomposition of free space, each merged into larger convex regions, point location on them, and
+// their self-check.
 //
-// The decomposition itself is the slab sweep in detail/cover_sweep.hpp.  The horizontal family is the
+// The decomposition itself is the slab sweep in detail/cover_sweep.hpp; the merging is
+// detail/cover_merge.hpp (adjacent regions of one family sharing a whole artificial edge, while the
+// union stays convex, thinnest first).  The horizontal family is the
 // same sweep run on the scene rotated by -90 degrees, (x, y) -> (y, -x): a rotation keeps rings
 // counter-clockwise and is exact in floating point (a swap and a negation), so the two families are
 // built by literally the same code.
@@ -119,12 +122,13 @@ Region make_region(detail::MergePolygon&& p, Region::Family family) {
 }
 
 /// One family's regions: the sweep's trapezoids, merged into larger convex regions when asked.
-void add_family(const detail::SweepResult& sweep, Region::Family family, bool merge, double eps,
+void add_family(const detail::SweepResult& sweep, Region::Family family, const CoverOptions& options, double eps,
                 std::vector<Region>& out) {
   std::vector<detail::MergePolygon> polys;
   polys.reserve(sweep.trapezoids.size());
   for (const detail::SweepTrapezoid& t : sweep.trapezoids) polys.push_back(trapezoid_polygon(t, family));
-  if (merge) polys = detail::merge_convex(std::move(polys), eps);
+  if (options.merge_convex)
+    polys = detail::merge_convex(std::move(polys), eps, static_cast<std::size_t>(std::max(options.max_region_vertices, 0)));
   for (detail::MergePolygon& p : polys) out.push_back(make_region(std::move(p), family));
 }
 
@@ -274,13 +278,13 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
 
   // Vertical family.
   const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_);
-  add_family(vertical, Region::Family::vertical, options.merge_convex, eps_, regions_);
+  add_family(vertical, Region::Family::vertical, options, eps_, regions_);
   // Horizontal family: the same sweep on the rotated scene.
   std::vector<Polygon> rotated = polys;
   for (Polygon& p : rotated)
     for (Vec2& v : p) v = to_horizontal_frame(v);
   const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_);
-  add_family(horizontal, Region::Family::horizontal, options.merge_convex, eps_, regions_);
+  add_family(horizontal, Region::Family::horizontal, options, eps_, regions_);
 
   // Vertices of the forbidden set's boundary (section 6 contacts): input vertices and crossings.
   for (const Polygon& p : polys) obstacle_vertices_.insert(obstacle_vertices_.end(), p.begin(), p.end());

@@ -49,12 +49,16 @@ struct CoverOptions {
   /// Merge adjacent regions of one family while their union stays convex.  false keeps the plain
   /// trapezoidal maps (for comparisons; the bench prints both counts).
   bool merge_convex = true;
+  /// Merging never makes a region of more vertices than this (0: no bound).  The planner adds two LP
+  /// rows per robot point and region edge, and point location tests every edge; a curved boundary of
+  /// thousands of vertices would otherwise become one region.
+  int max_region_vertices = 32;
 };
 
 class FreeSpaceCover {
  public:
   /// Builds the cover.  Precondition: `scene` passed parse_scene.  O(m log m) for m polygon edges plus
-  /// the size of the output.  Throws std::logic_error (with a reproducer) if an invariant fails.
+  /// O(k log k) for the k trapezoids merged.  Throws std::logic_error (with a reproducer) if an invariant fails.
   explicit FreeSpaceCover(const Scene& scene, const CoverOptions& options = {});
 
   const std::vector<Region>& regions() const { return regions_; }

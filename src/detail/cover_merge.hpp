@@ -41,20 +41,27 @@ struct MergePolygon {
   std::vector<std::vector<std::pair<Vec2, Vec2>>> artificial;
 };
 
-/// Minimum width of a convex polygon: the smallest distance between two parallel supporting lines,
-/// which is attained with one line through an edge (rotating calipers; brute force here, n is small).
+/// Minimum width of a convex counter-clockwise polygon: the smallest distance between two parallel
+/// supporting lines, attained with one line through an edge.  Rotating calipers, O(n): the vertex
+/// farthest from edge i moves forward monotonically with i.
 inline double convex_min_width(const Polygon& p) {
   const std::size_t n = p.size();
-  double w = INFINITY;
-  for (std::size_t i = 0; i < n; ++i) {
+  if (n < 3) return 0.0;
+  const auto dist = [&](std::size_t i, std::size_t v) {  // of vertex v from the line of edge i
     const Vec2 a = p[i], d = p[(i + 1) % n] - a;
     const double len = norm(d);
-    if (!(len > 0)) continue;
-    double far = 0;
-    for (const Vec2& v : p) far = std::fmax(far, std::fabs(cross(d, v - a)) / len);
-    w = std::fmin(w, far);
+    return len > 0 ? std::fabs(cross(d, p[v % n] - a)) / len : 0.0;
+  };
+  std::size_t j = 0;
+  for (std::size_t v = 1; v < n; ++v)
+    if (dist(0, v) > dist(0, j)) j = v;
+  double w = dist(0, j);
+  std::size_t steps = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    while (steps < 2 * n && dist(i, j + 1) >= dist(i, j)) j = (j + 1) % n, ++steps;
+    w = std::fmin(w, dist(i, j));
   }
-  return std::isfinite(w) ? w : 0.0;
+  return w;
 }
 
 /// Edge i is a single artificial piece from end to end (either orientation).
@@ -66,10 +73,13 @@ inline bool edge_wholly_artificial(const MergePolygon& r, std::size_t i) {
 }
 
 /// The union of a and b across a's edge ea == b's edge eb reversed, if it is convex; else false.
+/// max_vertices bounds the result (0: no bound).
 inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolygon& b, std::size_t eb, double eps,
-                         MergePolygon& out) {
+                         std::size_t max_vertices, MergePolygon& out) {
   const std::size_t n = a.vertices.size(), m = b.vertices.size();
   if (!(a.vertices[ea] == b.vertices[(eb + 1) % m] && a.vertices[(ea + 1) % n] == b.vertices[eb])) return false;
+  // The union has n + m - 2 vertices, less at most one per junction: reject early when too many.
+  if (max_vertices > 0 && n + m - 4 > max_vertices) return false;
   out.vertices.clear();
   out.artificial.clear();
   // a's vertices from the end of the shared edge round to its start, then b's likewise: vertex k starts
@@ -101,7 +111,7 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
   }
   // The same test as check_invariants, plus strictness where two regions met.
   const std::size_t s = out.vertices.size();
-  if (s < 3) return false;
+  if (s < 3 || (max_vertices > 0 && s > max_vertices)) return false;
   for (std::size_t i = 0; i < s; ++i) {
     const Vec2 p = out.vertices[i], q = out.vertices[(i + 1) % s], r = out.vertices[(i + 2) % s];
     if (p == q || cross(q - p, r - q) < 0) return false;
@@ -109,10 +119,12 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
   return signed_area(out.vertices) > 0;
 }
 
-/// Merges the regions of one family greedily (see the file comment) and returns the result.  Pairs are
+/// Merges the regions of one family greedily (see the file comment) and returns the result; no merged
+/// region gets more than max_vertices vertices (0: no bound).  Pairs are
 /// taken by increasing width of the thinner region, then by decreasing width of the union, then by
 /// index (deterministic).  Surviving regions keep the order of their first original region.
-inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions, double eps) {
+inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions, double eps,
+                                              std::size_t max_vertices) {
   struct Node {
     MergePolygon poly;
     double width = 0;
@@ -154,7 +166,7 @@ inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions,
       auto& list = by_edge[key_of(p.vertices[i], p.vertices[(i + 1) % p.vertices.size()])];
       for (const auto& [o, oe] : list) {
         if (!nodes[o].alive || o == r) continue;
-        if (!convex_union(nodes[o].poly, oe, p, i, eps, scratch)) continue;
+        if (!convex_union(nodes[o].poly, oe, p, i, eps, max_vertices, scratch)) continue;
         const std::size_t lo = std::min(o, r), hi = std::max(o, r);
         queue.push({std::fmin(nodes[o].width, nodes[r].width), convex_min_width(scratch.vertices), lo,
                     lo == o ? oe : i, hi, hi == o ? oe : i});
@@ -169,7 +181,7 @@ inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions,
     queue.pop();
     if (!nodes[c.a].alive || !nodes[c.b].alive) continue;
     MergePolygon u;
-    if (!convex_union(nodes[c.a].poly, c.ea, nodes[c.b].poly, c.eb, eps, u)) continue;
+    if (!convex_union(nodes[c.a].poly, c.ea, nodes[c.b].poly, c.eb, eps, max_vertices, u)) continue;
     nodes[c.a].alive = nodes[c.b].alive = false;
     const double w = convex_min_width(u.vertices);
     const std::size_t first = std::min(nodes[c.a].first, nodes[c.b].first);

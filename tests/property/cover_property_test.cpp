@@ -69,6 +69,14 @@ TEST_P(CoverRandom, PropertiesHold) {
   cover_test::check_cover(s, {.samples = 2000, .seed = GetParam()});
 }
 
+// The plain trapezoidal maps (no convex merging) keep every property too, and merging never adds a
+// region.
+TEST_P(CoverRandom, PropertiesHoldUnmerged) {
+  const Scene s = random_scene(GetParam());
+  cover_test::check_cover(s, {.samples = 500, .seed = GetParam(), .cover = {.merge_convex = false}});
+  EXPECT_LE(FreeSpaceCover(s).regions().size(), FreeSpaceCover(s, {.merge_convex = false}).regions().size());
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, CoverRandom, ::testing::Range(1u, 51u));
 
 // Many obstacles, rotated a little: slivers everywhere.  Fewer samples, no all-pairs oracle.

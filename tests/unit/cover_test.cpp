@@ -119,6 +119,61 @@ TEST(Cover, EveryFreePointOfAWallIsDeepInTheOtherFamily) {
   EXPECT_EQ(cover.deepest_region({-1, 5}, 0.0), -1);  // outside the boundary
 }
 
+Polygon regular_polygon(int n, double radius, Vec2 center, double phase) {
+  Polygon p;
+  for (int i = 0; i < n; ++i) {
+    const double a = phase + 2 * std::numbers::pi * i / n;
+    p.push_back(center + Vec2{radius * std::cos(a), radius * std::sin(a)});
+  }
+  return p;
+}
+
+TEST(Cover, ConvexFreeSpaceMergesIntoOneRegionPerFamily) {
+  // The trapezoidal maps cut a convex boundary at every vertex; merging must give it back whole.
+  for (double phase : {0.0, 0.1234}) {
+    const Polygon ring = regular_polygon(12, 5.0, {5, 5}, phase);
+    const Scene s = make_scene("dodecagon", ring, {});
+    check_cover(s, {.exact_free_area = signed_area(ring)});
+    check_cover(s, {.exact_free_area = signed_area(ring), .cover = {.merge_convex = false}});
+    const FreeSpaceCover plain(s, {.merge_convex = false});
+    EXPECT_GT(plain.regions().size(), 2u);
+    const FreeSpaceCover cover(s);
+    ASSERT_EQ(cover.regions().size(), 2u);
+    for (const Region& r : cover.regions()) {
+      EXPECT_EQ(r.vertices.size(), 12u);
+      for (const auto& a : r.artificial) EXPECT_TRUE(a.empty());
+      EXPECT_NEAR(signed_area(r.vertices), signed_area(ring), 1e-9);
+    }
+    // A vertex bound stops merging early and keeps every property.
+    check_cover(s, {.exact_free_area = signed_area(ring), .cover = {.max_region_vertices = 6}});
+    const FreeSpaceCover capped(s, {.max_region_vertices = 6});
+    EXPECT_GT(capped.regions().size(), 2u);
+    for (const Region& r : capped.regions()) EXPECT_LE(r.vertices.size(), 6u);
+  }
+}
+
+TEST(Cover, MergingStopsAtReflexCorners) {
+  // A slanted passage with a kink: the free space is two convex pieces per family at most, however
+  // many vertices the straight runs carry.
+  const Polygon ring{{0, 0}, {2, 1}, {4, 2}, {6, 3}, {8, 2}, {10, 1}, {10, 3}, {8, 4}, {6, 5}, {4, 4}, {2, 3}, {0, 2}};
+  const Scene s = make_scene("kinked-ramp", ring, {});
+  check_cover(s, {.exact_free_area = signed_area(ring)});
+  const FreeSpaceCover cover(s);
+  int nv = 0, nh = 0;
+  for (const Region& r : cover.regions()) (r.family == Region::Family::vertical ? nv : nh)++;
+  EXPECT_EQ(nv, 2);  // split by the wall through (6, 3), which is reflex for the free space
+  EXPECT_LT(cover.regions().size(), FreeSpaceCover(s, {.merge_convex = false}).regions().size());
+  (void)nh;
+}
+
+TEST(Cover, NeighborsAreLazyAndSurviveCopies) {
+  const FreeSpaceCover cover(grid_5x5());
+  const FreeSpaceCover copy = cover;  // copied before the lists exist
+  for (int r = 0; r < static_cast<int>(cover.regions().size()); ++r) EXPECT_EQ(copy.neighbors(r), cover.neighbors(r));
+  const FreeSpaceCover copy2 = cover;  // and after
+  EXPECT_EQ(copy2.neighbors(3), cover.neighbors(3));
+}
+
 TEST(Cover, InvariantFailureCarriesTheScene) {
   const Scene s = make_scene("one-square", rect(0, 0, 10, 10), {rect(4, 4, 6, 6)});
   const FreeSpaceCover cover(s);

@@ -121,12 +121,13 @@ struct CheckOptions {
   unsigned seed = 1;
   std::optional<double> exact_free_area = std::nullopt;  ///< when known; else Monte Carlo
   bool brute_force_neighbors = true;      ///< all-pairs comparison (small scenes only)
+  CoverOptions cover = {};                ///< e.g. merge_convex = false for the plain trapezoidal maps
 };
 
 /// Everything the cover promises, checked against brute-force oracles (assertions 1-6 of the brief).
 inline void check_cover(const Scene& s, const CheckOptions& opt = {}) {
   SCOPED_TRACE("scene " + s.name);
-  const FreeSpaceCover cover(s);  // the constructor runs check_invariants (assertion 1)
+  const FreeSpaceCover cover(s, opt.cover);  // the constructor runs check_invariants (assertion 1)
   EXPECT_NO_THROW(cover.check_invariants(s));
   const std::vector<Region>& regions = cover.regions();
   ASSERT_FALSE(regions.empty());
