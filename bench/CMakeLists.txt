@@ -8,3 +8,26 @@ foreach(src ${TIGHTFIT_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+
+# ompl_compare compares tightfit with OMPL's planners: only this target links OMPL.  OMPL's (and
+# Boost's / Eigen's) headers are SYSTEM includes so that their warnings do not trip -Werror.  Without
+# OMPL the target is left out of the default build.
+if(TARGET ompl_compare)
+  find_package(ompl QUIET)
+  if(OMPL_FOUND)
+    target_include_directories(ompl_compare SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+    # omplConfig.cmake lists Boost's unversioned libboost_*.so dev links (and "ode"), which Debian
+    # installs only with the -dev packages; libompl.so records its own dependencies (DT_NEEDED), so
+    # link just the entries that exist as files.
+    set(TIGHTFIT_OMPL_LIBS "")
+    foreach(lib ${OMPL_LIBRARIES})
+      if(IS_ABSOLUTE "${lib}" AND EXISTS "${lib}")
+        list(APPEND TIGHTFIT_OMPL_LIBS "${lib}")
+      endif()
+    endforeach()
+    target_link_libraries(ompl_compare PRIVATE ${TIGHTFIT_OMPL_LIBS})
+  else()
+    message(STATUS "OMPL not found: ompl_compare is not built by default")
+    set_target_properties(ompl_compare PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  endif()
+endif()
