@@ -120,22 +120,27 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
   near.lo = near.lo - Vec2{reach, reach};
   near.hi = near.hi + Vec2{reach, reach};
   const auto& ovs = ctx.cover->obstacle_vertices();
+  std::vector<std::vector<Vec2>> normals(ctx.pieces.size());
+  for (std::size_t j = 0; j < ctx.pieces.size(); ++j)
+    for (std::size_t e = 0; e < ctx.pieces[j].size(); ++e) normals[j].push_back(edge_normal(ctx.pieces[j], e));
+  const double c = std::cos(base.theta), s = std::sin(base.theta);
   for (std::size_t oi = 0; oi < ovs.size(); ++oi) {
     const Vec2 o = ovs[oi];
     if (o.x < near.lo.x || o.x > near.hi.x || o.y < near.lo.y || o.y > near.hi.y) continue;
-    const Vec2 ro = rotate(o - p0, -base.theta);  // o in the robot frame
+    const Vec2 d = o - p0;
+    const Vec2 ro{c * d.x + s * d.y, -s * d.x + c * d.y};  // o in the robot frame
     for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {
       const Polygon& piece = ctx.pieces[j];
       int best = -1;
       double best_sd = -INFINITY;
       for (std::size_t e = 0; e < piece.size(); ++e) {
-        const double sd = dot(edge_normal(piece, e), ro - piece[e]);
+        const double sd = dot(normals[j][e], ro - piece[e]);
         if (sd > best_sd) best_sd = sd, best = static_cast<int>(e);
       }
       // A vertex inside a piece (within tol: touching) cannot be guarded; the base is free, so it
       // is a vertex on the piece's boundary, in contact, and it keeps the guard it lies on.
       if (best_sd < -ctx.tol) continue;
-      if (distance_to_convex(piece, ro) > reach) continue;
+      if (best_sd > reach || distance_to_convex(piece, ro) > reach) continue;
       name.guards.push_back({static_cast<int>(oi), static_cast<int>(j), best});
     }
   }

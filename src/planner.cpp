@@ -117,9 +117,9 @@ class Search {
     ctx_.tol = 1e-12 * std::max(1.0, scene_extent());
     ctx_.locate_tol = 1e-9 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
-    // search to one extra turn either way beyond the start and goal so that it is finite.
-    theta_lo_ = std::min(scene.start.theta, scene.goal.theta) - 2.0 * M_PI;
-    theta_hi_ = std::max(scene.start.theta, scene.goal.theta) + 2.0 * M_PI;
+    // search to half a turn either way beyond the start and goal so that it is finite.
+    theta_lo_ = std::min(scene.start.theta, scene.goal.theta) - M_PI;
+    theta_hi_ = std::max(scene.start.theta, scene.goal.theta) + M_PI;
   }
 
   PlanResult run() {
