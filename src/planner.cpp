@@ -175,7 +175,7 @@ class Search {
     }
     CellName name = cell_name(ctx_, q);
     if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
-    if (covered(q, name)) return false;
+    if (covered(q, name, parent)) return false;
     Node n;
     n.pose = q;
     n.name = std::move(name);
@@ -188,25 +188,36 @@ class Search {
     return true;
   }
 
-  /// A pose is explored when a cell of the same name that was expanded contains it.  Comparing names
-  /// alone is not enough: the first pose to reach a name may sit where the linearized cell is
-  /// pinched (a peg tilted at a slot's mouth), and an aligned pose of that name must still be tried.
-  bool covered(const Pose& q, const CellName& name) const {
-    const auto it = names_.find(name.hash());
-    if (it == names_.end()) return false;
-    for (int id : it->second) {
-      const Node& n = nodes_[static_cast<std::size_t>(id)];
-      if (!(n.name == name)) continue;
-      const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
-      bool inside = true;
-      for (const HalfSpace& h : n.facets)
-        if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_.locate_tol) {
-          inside = false;
-          break;
+  /// A pose is explored when an expanded cell other than its parent contains it (section 4.5: cells
+  /// are compared by their canonical form, not by name; names multiply in open areas, where many
+  /// point->region matchings describe much the same cell).  Names alone would also be wrong: the
+  /// first pose to reach a name may sit where the linearized cell is pinched (a peg tilted at a
+  /// slot's mouth), and an aligned pose of that name must still be tried.  A child lies on its
+  /// parent's boundary, so the parent is not asked.  Cells are filed by rotation and translation
+  /// range; a cell reaches one range beyond its own.
+  bool covered(const Pose& q, const CellName& name, int parent) const {
+    for (long da = -1; da <= 1; ++da)
+      for (long dx = -1; dx <= 1; ++dx)
+        for (long dy = -1; dy <= 1; ++dy) {
+          const auto it = filed_.find(range_key(name.angle_bucket + da, name.x_bucket + dx,
+                                                name.y_bucket + dy));
+          if (it == filed_.end()) continue;
+          for (int id : it->second)
+            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q)) return true;
         }
-      if (inside) return true;
-    }
     return false;
+  }
+
+  bool inside(const Node& n, const Pose& q) const {
+    const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
+    for (const HalfSpace& h : n.facets)
+      if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_.locate_tol) return false;
+    return true;
+  }
+
+  static std::uint64_t range_key(long a, long x, long y) {
+    auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffu; };
+    return (u(a) << 42) | (u(x) << 21) | u(y);
   }
 
   void search(PlanResult& res) {
@@ -223,7 +234,7 @@ class Search {
       const Entry top = open_.top();
       open_.pop();
       Node& node = nodes_[static_cast<std::size_t>(top.id)];
-      if (node.closed || covered(node.pose, node.name)) continue;
+      if (node.closed || covered(node.pose, node.name, node.parent)) continue;
       node.closed = true;
       ++closed_;
       if (expand(top.id)) {
@@ -294,9 +305,8 @@ class Search {
       const Vec3& v = P.vertices[static_cast<std::size_t>(f.vertices.front())];
       n.facets.push_back({f.normal, f.normal[0] * v[0] + f.normal[1] * v[1] + f.normal[2] * v[2], -1});
     }
-    auto& same = names_[n.name.hash()];
-    if (same.empty()) ++cells_;
-    same.push_back(id);
+    filed_[range_key(n.name.angle_bucket, n.name.x_bucket, n.name.y_bucket)].push_back(id);
+    ++cells_;
   }
 
   std::vector<Pose> trace(int id) const {
@@ -325,7 +335,7 @@ class Search {
   CellContext ctx_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
-  std::unordered_map<std::size_t, std::vector<int>> names_;
+  std::unordered_map<std::uint64_t, std::vector<int>> filed_;  ///< expanded cells by range
   std::priority_queue<Entry> open_;
   long closed_ = 0;
   long lps_ = 0;
