@@ -14,6 +14,7 @@
 #include "tightfit/planner.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -96,6 +97,9 @@ struct Node {
   Pose pose;
   CellName name;
   std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
+  /// Moves not yet generated, as (f of the child, child pose), best last: a cell is expanded one
+  /// facet at a time, as in the paper's section 4.7, and goes back on the open list after each.
+  std::vector<std::pair<double, Pose>> pending;
   double g = 0.0;
   double f = 0.0;
   int parent = -1;
@@ -234,15 +238,18 @@ class Search {
       const Entry top = open_.top();
       open_.pop();
       Node& node = nodes_[static_cast<std::size_t>(top.id)];
-      if (node.closed || covered(node.pose, node.name, node.parent)) continue;
-      node.closed = true;
-      ++closed_;
-      if (expand(top.id)) {
-        res.status = PlanStatus::solved;
-        res.reason = "goal reached";
-        res.path = trace(top.id);
-        return;
+      if (!node.closed) {
+        if (covered(node.pose, node.name, node.parent)) continue;
+        node.closed = true;
+        ++closed_;
+        if (expand(top.id)) {
+          res.status = PlanStatus::solved;
+          res.reason = "goal reached";
+          res.path = trace(top.id);
+          return;
+        }
       }
+      generate_next(top.id);
     }
     if (node_limit_hit_) {
       res.status = PlanStatus::limit;
@@ -255,7 +262,8 @@ class Search {
                  ")";
   }
 
-  /// Builds the node's cell and generates its neighbours.  True when the goal is in the cell.
+  /// Builds the node's cell and lists its moves: the centroid of every crossable facet and the step
+  /// towards the goal, each certified (and shortened if need be).  True when the goal is in the cell.
   bool expand(int id) {
     const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
     const double g = nodes_[static_cast<std::size_t>(id)].g;
@@ -271,14 +279,37 @@ class Search {
       if (cell.facet_is_crossable(f)) moves.push_back(P.facet_centroid(f));
     if (auto ray = goal_ray(cell)) moves.push_back(*ray);
 
+    auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     for (const Vec3& x : moves) {
       const double lambda = cell.step_fraction(x);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
       if (q.theta < theta_lo_ || q.theta > theta_hi_) continue;
-      push(q, g + distance(base, q, ctx_.radius), id);
+      const double gq = g + distance(base, q, ctx_.radius);
+      pending.push_back({gq + opt_.heuristic_weight * distance(q, scene_.goal, ctx_.radius), q});
     }
+    // Best (smallest f) last; ties by pose so that the order is deterministic.
+    std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
+      if (a.first != b.first) return a.first > b.first;
+      return std::tie(a.second.x, a.second.y, a.second.theta) >
+             std::tie(b.second.x, b.second.y, b.second.theta);
+    });
     return false;
+  }
+
+  /// Generates the node's best pending move that is not explored yet, then puts the node back on the
+  /// open list, keyed by its next move.
+  void generate_next(int id) {
+    auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
+    while (!pending.empty()) {
+      const auto [f, q] = pending.back();
+      pending.pop_back();
+      const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
+      const double g = nodes_[static_cast<std::size_t>(id)].g;
+      if (push(q, g + distance(base, q, ctx_.radius), id)) break;
+    }
+    const Node& n = nodes_[static_cast<std::size_t>(id)];
+    if (!n.pending.empty()) open_.push({n.pending.back().first, n.g, id});
   }
 
   /// The farthest point of the straight step towards the goal that stays in the cell.  Where it stops
