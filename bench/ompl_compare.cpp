@@ -86,6 +86,8 @@ struct Verdict {
   long collisions = 0;   ///< segments that leave the free space between their end states
   long unresolved = 0;
   int turns = 0;         ///< k: the path ends at goal.theta + 2 pi k
+  bool deep3 = false;    ///< still colliding when 1e-3 D of penetration is allowed
+  bool deep2 = false;    ///< still colliding when 1e-2 D of penetration is allowed
   double first_t = 0.0;  ///< first collision: segment index + parameter
   long first_segment = -1;
   double time_s = 0.0;
@@ -96,8 +98,11 @@ struct RunResult {
   bool finished = false;  ///< the child reported back
   bool solved = false;    ///< exact solution
   bool approximate = false;
-  double time_s = 0.0;     ///< wall time of SimpleSetup::solve (includes planner setup)
+  double time_s = 0.0;     ///< wall time of SimpleSetup::solve (after SimpleSetup::setup)
   double simplify_s = 0.0;
+  double extent = 0.0;       ///< SE2 maximum extent
+  double trans_step = 0.0;   ///< translation between checked states along a pure translation of 1
+  double rot_step = 0.0;     ///< rotation (rad) between checked states along a pure rotation of pi/2
   Verdict raw;
   Verdict simplified;
   char status[48] = {};   ///< OMPL's PlannerStatus string
@@ -144,6 +149,13 @@ Verdict certify(const og::PathGeometric& path, const Scene& scene) {
     v.first_t = val.first_collision->t;
   }
   v.time_s = val.time_s;
+  if (!val.valid) {  // how deep: certify again, allowing 0.1% and 1% of D of penetration
+    ValidationOptions loose;
+    loose.tolerance = 1e-3 * scene.robot_diameter();
+    v.deep3 = validate_path(target, poses, loose).collisions > 0;
+    loose.tolerance = 1e-2 * scene.robot_diameter();
+    v.deep2 = v.deep3 && validate_path(target, poses, loose).collisions > 0;
+  }
   return v;
 }
 
@@ -183,6 +195,19 @@ RunResult run_ompl(const Scene& scene, const std::string& planner, int seed, dou
   goal->setYaw(wrap_pi(scene.goal.theta));
   ss.setStartAndGoalStates(start, goal, 1e-9 * scene.robot_diameter());
   ss.setPlanner(make_planner(planner, ss.getSpaceInformation()));
+  ss.setup();
+  {  // what the 1% resolution means here: spacing of the checked states
+    ob::ScopedState<ob::SE2StateSpace> a(space), b(space);
+    a->setXY(0.5 * (box.lo.x + box.hi.x), 0.5 * (box.lo.y + box.hi.y));
+    a->setYaw(0.0);
+    b = a;
+    b->setX(a->getX() + 1.0);
+    r.trans_step = 1.0 / space->validSegmentCount(a.get(), b.get());
+    b = a;
+    b->setYaw(std::numbers::pi / 2);
+    r.rot_step = (std::numbers::pi / 2) / space->validSegmentCount(a.get(), b.get());
+    r.extent = space->getMaximumExtent();
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus status = ss.solve(seconds);
@@ -387,18 +412,38 @@ int main(int argc, char** argv) {
                 frac(solved && t.validation.valid ? 1 : 0, solved ? 1 : 0).c_str(), t.result.stats.steps);
   }
 
+  // ---- what the motion resolution means per scene ---------------------------------------------
+  std::printf("\n## OMPL motion-check spacing (setStateValidityCheckingResolution(0.01))\n\n");
+  std::printf("| scene | SE2 extent | translation between checks | rotation between checks | robot R |"
+              " point travel of that rotation (R·Δθ) | clearance per side c·D/2 |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const TightfitRow& t : tf_rows) {
+    for (const Row& row : rows) {
+      if (row.scene != t.scene || row.runs.empty() || !row.runs.front().finished) continue;
+      const RunResult& r = row.runs.front();
+      const Scene scene = load_scene(dir + "/" + t.scene + ".json");
+      double c = std::strtod(t.clearance.c_str(), nullptr) / 100.0;
+      std::printf("| %s | %.3f | %.4f | %.4f rad (%.1f°) | %.3f | %.3f | %.4f |\n", t.scene.c_str(),
+                  r.extent, r.trans_step, r.rot_step, r.rot_step * 180.0 / std::numbers::pi,
+                  scene.robot_radius(), scene.robot_radius() * r.rot_step,
+                  c * scene.robot_diameter() / 2.0);
+      break;
+    }
+  }
+
   // ---- per-run details ------------------------------------------------------------------------
   std::printf("\n## Per-run details\n\n");
   std::printf("| scene | planner | seed | OMPL status | time s | raw: states, colliding segments "
-              "(first at) | simplified: states, colliding segments | simplify s | 2π turns |\n");
+              "(first at), penetration depth | simplified: the same | simplify s | 2π turns raw / simplified |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   auto verdict = [](const Verdict& v) {
     char buf[128];
     if (v.valid) {
       std::snprintf(buf, sizeof buf, "%ld, certified", v.states);
     } else if (v.first_segment >= 0) {
-      std::snprintf(buf, sizeof buf, "%ld, %ld colliding%s (seg %ld, t=%.3f)", v.states, v.collisions,
-                    v.unresolved ? " + unresolved" : "", v.first_segment, v.first_t);
+      std::snprintf(buf, sizeof buf, "%ld, %ld colliding%s (seg %ld, t=%.3f), depth %s", v.states,
+                    v.collisions, v.unresolved ? " + unresolved" : "", v.first_segment, v.first_t,
+                    v.deep2 ? "> 1% D" : v.deep3 ? "0.1–1% D" : "< 0.1% D");
     } else {
       std::snprintf(buf, sizeof buf, "%ld, invalid (%ld unresolved)", v.states, v.unresolved);
     }
@@ -419,7 +464,7 @@ int main(int argc, char** argv) {
   // ---- summary --------------------------------------------------------------------------------
   std::printf("\n## Summary\n\n");
   for (const char* planner : kPlanners) {
-    int runs = 0, solved = 0, raw_ok = 0, simp_ok = 0, wound = 0;
+    int runs = 0, solved = 0, raw_ok = 0, simp_ok = 0, wound = 0, raw_deep = 0, simp_deep = 0;
     std::string solved_at, certified_at;
     for (const Row& row : rows) {
       if (row.planner != planner) continue;
@@ -432,13 +477,16 @@ int main(int argc, char** argv) {
         simp_ok += r.simplified.valid;
         c += r.raw.valid;
         wound += (r.raw.turns != 0) + (r.simplified.turns != 0);
+        raw_deep += r.raw.deep2;
+        simp_deep += r.simplified.deep2;
       }
       if (s) solved_at += (solved_at.empty() ? "" : ", ") + row.scene;
       if (c) certified_at += (certified_at.empty() ? "" : ", ") + row.scene;
     }
     std::printf("- **%s**: solved %d/%d runs; certified valid: raw %d/%d, simplified %d/%d; "
+                "uncertified paths penetrating deeper than 1%% D: raw %d, simplified %d; "
                 "solved on: %s; raw certified on: %s%s\n",
-                planner, solved, runs, raw_ok, solved, simp_ok, solved,
+                planner, solved, runs, raw_ok, solved, simp_ok, solved, raw_deep, simp_deep,
                 solved_at.empty() ? "none" : solved_at.c_str(),
                 certified_at.empty() ? "none" : certified_at.c_str(),
                 wound ? (" (" + std::to_string(wound) + " path(s) arrive at the goal angle + 2πk)").c_str()
