@@ -97,6 +97,8 @@ struct Node {
   Pose pose;
   CellName name;
   std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
+  std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
+  std::vector<char> crossable;
   /// Moves not yet generated, as (f of the child, child pose), best last: a cell is expanded one
   /// facet at a time, as in the paper's section 4.7, and goes back on the open list after each.
   std::vector<std::pair<double, Pose>> pending;
@@ -138,13 +140,21 @@ class Search {
       res.path = {scene_.start, scene_.goal};
       return res;
     }
+    long opened = 0;
     try {
       search(res);
+      if (res.status == PlanStatus::no_path) {
+        // Comparing cells across names prunes hard; before saying no_path, search again comparing
+        // only cells of the same name, which never prunes a pose that no cell of its name explored.
+        opened = static_cast<long>(nodes_.size());
+        reset(/*across_names=*/false);
+        search(res);
+      }
     } catch (const std::bad_alloc&) {
       res.status = PlanStatus::limit;
       res.reason = "out of memory after " + std::to_string(nodes_.size()) + " cells";
     }
-    res.stats.opened_nodes = static_cast<long>(nodes_.size());
+    res.stats.opened_nodes = opened + static_cast<long>(nodes_.size());
     res.stats.cells = cells_;
     res.stats.closed_nodes = closed_;
     res.stats.lps = lps_;
@@ -207,21 +217,37 @@ class Search {
                                                 name.y_bucket + dy));
           if (it == filed_.end()) continue;
           for (int id : it->second)
-            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q)) return true;
+            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q, name)) return true;
         }
     return false;
   }
 
-  bool inside(const Node& n, const Pose& q) const {
+  /// q in n's cell (with the tolerance), but not on a side of its rotation or translation range: a
+  /// rotation facet is on the boundary of every cell based at the same angle, and the poses there
+  /// start the next range.
+  bool inside(const Node& n, const Pose& q, const CellName& name) const {
     const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
-    for (const HalfSpace& h : n.facets)
-      if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_.locate_tol) return false;
+    const bool same = n.name == name;
+    if (!same && !across_names_) return false;
+    for (std::size_t f = 0; f < n.facets.size(); ++f) {
+      const HalfSpace& h = n.facets[f];
+      const bool strict = n.range_facet[f] || (!same && n.crossable[f]);
+      const double slack = strict ? -ctx_.locate_tol : ctx_.locate_tol;
+      if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + slack) return false;
+    }
     return true;
   }
 
   static std::uint64_t range_key(long a, long x, long y) {
     auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffu; };
     return (u(a) << 42) | (u(x) << 21) | u(y);
+  }
+
+  void reset(bool across_names) {
+    across_names_ = across_names;
+    nodes_.clear();
+    filed_.clear();
+    open_ = {};
   }
 
   void search(PlanResult& res) {
@@ -335,6 +361,8 @@ class Search {
     for (const Polytope::Facet& f : P.facets) {
       const Vec3& v = P.vertices[static_cast<std::size_t>(f.vertices.front())];
       n.facets.push_back({f.normal, f.normal[0] * v[0] + f.normal[1] * v[1] + f.normal[2] * v[2], -1});
+      n.range_facet.push_back(f.constraint < 0 ? 1 : 0);
+      n.crossable.push_back(cell.facet_is_crossable(static_cast<std::size_t>(&f - P.facets.data())) ? 1 : 0);
     }
     filed_[range_key(n.name.angle_bucket, n.name.x_bucket, n.name.y_bucket)].push_back(id);
     ++cells_;
@@ -372,6 +400,7 @@ class Search {
   long lps_ = 0;
   long cells_ = 0;  ///< distinct names expanded
   bool node_limit_hit_ = false;
+  bool across_names_ = true;
 };
 
 }  // namespace
