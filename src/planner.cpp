@@ -73,6 +73,7 @@ PlannerOptions options_from_scene(const Scene& scene, PlannerOptions o) {
     if (key == "robot_points") o.robot_points = static_cast<int>(number(0, 100000));
     else if (key == "alpha_max") o.alpha_max = number(0, 0.5);
     else if (key == "heuristic_weight") o.heuristic_weight = number(1, 100);
+    else if (key == "step") o.step = number(0, SceneLimits::max_abs_coordinate);
     else if (key == "time_limit_s") o.time_limit_s = number(0, 1e7);
     else if (key == "max_nodes") o.max_nodes = static_cast<long>(number(1, 1e12));
     else throw SceneError("scene.tightfit." + key + ": unknown setting");

@@ -30,8 +30,8 @@ struct PlannerOptions {
   /// least this many points.  0 = the robot's vertices only; the cells are exact for the polygon
   /// either way (robot vertices stay in free regions, obstacle vertices outside robot edges).
   int robot_points = 0;
-  /// Largest rotation of one step, radians (section 4.6).  0 = automatic: sqrt(clearance / R)-like,
-  /// min(0.2, max(0.02, sqrt(gap / R))) from the narrowest gap the cover sees.
+  /// Largest rotation of a cell, radians (section 4.6).  0 = 0.2.  The margin it costs is
+  /// proportional to the rotation actually made (cell.hpp), so a large value is cheap.
   double alpha_max = 0.0;
   /// Half-width of a cell's translation range, like alpha_max for rotation.  0 = the robot radius.
   double step = 0.0;
