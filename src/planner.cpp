@@ -123,6 +123,7 @@ class Search {
     ctx_.step = opt.step > 0.0 ? opt.step : ctx_.radius;
     ctx_.tol = 1e-12 * std::max(1.0, scene_extent());
     ctx_.locate_tol = 1e-9 * scene.robot_diameter();
+    min_step_ = 1e-5 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.
     theta_lo_ = std::min(scene.start.theta, scene.goal.theta) - M_PI;
@@ -145,10 +146,10 @@ class Search {
     try {
       search(res);
       if (res.status == PlanStatus::no_path) {
-        // Comparing cells across names prunes hard; before saying no_path, search again comparing
-        // only cells of the same name, which never prunes a pose that no cell of its name explored.
+        // Comparing cells across names prunes hard; before saying no_path, search again with a
+        // careful comparison: a cell of another name explores only the poses deep inside it.
         opened = static_cast<long>(nodes_.size());
-        reset(/*across_names=*/false);
+        reset(/*careful=*/true);
         search(res);
       }
     } catch (const std::bad_alloc&) {
@@ -225,15 +226,17 @@ class Search {
 
   /// q in n's cell (with the tolerance), but not on a side of its rotation or translation range: a
   /// rotation facet is on the boundary of every cell based at the same angle, and the poses there
-  /// start the next range.
+  /// start the next range.  For a cell of another name, not on a crossable wall either -- or, in the
+  /// careful search, only deep inside (5 % of the translation range from every facet).
   bool inside(const Node& n, const Pose& q, const CellName& name) const {
     const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
     const bool same = n.name == name;
-    if (!same && !across_names_) return false;
+    const double deep = 0.05 * ctx_.step;
     for (std::size_t f = 0; f < n.facets.size(); ++f) {
       const HalfSpace& h = n.facets[f];
-      const bool strict = n.range_facet[f] || (!same && n.crossable[f]);
-      const double slack = strict ? -ctx_.locate_tol : ctx_.locate_tol;
+      double slack = ctx_.locate_tol;
+      if (!same && careful_) slack = -deep;
+      else if (n.range_facet[f] || (!same && n.crossable[f])) slack = -ctx_.locate_tol;
       if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + slack) return false;
     }
     return true;
@@ -244,8 +247,8 @@ class Search {
     return (u(a) << 42) | (u(x) << 21) | u(y);
   }
 
-  void reset(bool across_names) {
-    across_names_ = across_names;
+  void reset(bool careful) {
+    careful_ = careful;
     nodes_.clear();
     filed_.clear();
     open_ = {};
@@ -303,7 +306,22 @@ class Search {
     std::vector<Vec3> moves;
     const Polytope& P = cell.polytope();
     for (std::size_t f = 0; f < P.facets.size(); ++f)
-      if (cell.facet_is_crossable(f)) moves.push_back(P.facet_centroid(f));
+      if (cell.facet_is_crossable(f)) {
+        // The centroid crosses the facet in its middle; the facet's corner nearest the goal (drawn
+        // a tenth of the way back to the centroid, off the other constraints) crosses it where it
+        // leads on -- at a narrow mouth, the aligned corner of a wide facet.
+        const Vec3 c = P.facet_centroid(f);
+        moves.push_back(c);
+        double best = INFINITY;
+        Vec3 corner = c;
+        for (int v : P.facets[f].vertices) {
+          const Vec3& p = P.vertices[static_cast<std::size_t>(v)];
+          const double d = distance(cell.pose_at(p), scene_.goal, ctx_.radius);
+          if (d < best) best = d, corner = p;
+        }
+        moves.push_back({c[0] + 0.9 * (corner[0] - c[0]), c[1] + 0.9 * (corner[1] - c[1]),
+                         c[2] + 0.9 * (corner[2] - c[2])});
+      }
     if (auto ray = goal_ray(cell)) moves.push_back(*ray);
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
@@ -312,6 +330,9 @@ class Search {
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
       if (q.theta < theta_lo_ || q.theta > theta_hi_) continue;
+      // Steps far shorter than any passage the cover sees only creep towards a pinch point where
+      // constraints meet (each cell's facet centroid halfway to it): they add cells, not progress.
+      if (distance(base, q, ctx_.radius) < min_step_) continue;
       const double gq = g + distance(base, q, ctx_.radius);
       pending.push_back({gq + opt_.heuristic_weight * distance(q, scene_.goal, ctx_.radius), q});
     }
@@ -401,7 +422,8 @@ class Search {
   long lps_ = 0;
   long cells_ = 0;  ///< distinct names expanded
   bool node_limit_hit_ = false;
-  bool across_names_ = true;
+  double min_step_ = 0.0;
+  bool careful_ = false;  ///< the second, careful search before saying no_path
 };
 
 }  // namespace
