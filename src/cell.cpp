@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace tightfit {
 
@@ -218,9 +219,11 @@ CellName cell_name(const CellContext& ctx, const Pose& q) {
   return name_at(ctx, q, reach);
 }
 
-LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base) : ctx_(&ctx), base_(base) {
-  double reach = 0.0;
-  name_ = name_at(ctx, base, reach);
+LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base)
+    : LinearizedCell(ctx, base, cell_name(ctx, base)) {}
+
+LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellName name)
+    : ctx_(&ctx), base_(base), name_(std::move(name)) {
   if (std::find(name_.regions.begin(), name_.regions.end(), -1) != name_.regions.end()) return;
   const double R = ctx.radius;
   const double k = ctx.alpha_max / 2.0 + ctx.alpha_max * ctx.alpha_max / 6.0;

@@ -1,20 +1,22 @@
 // CellPlanner: A* over linearized cells (paper sections 4.6-4.8); see planner.hpp.
 //
-// Where tightfit departs from the paper, and why (measured on examples/scenes, see docs/planner.md):
-//  * a cell is named by its point->region matching and an angle bucket, with every point migrated
-//    eagerly to its deepest region after each step (lazy migration made steps as short as the sample
-//    spacing);
-//  * a cell is expanded once, over all of its crossable facets at once, and each move goes to the
-//    centroid of the facet (a point in its relative interior), so that the robot touches only the
-//    artificial wall it crosses and not the obstacles: the LP optimum at a vertex is not unique and
-//    leaves the robot in contact;
-//  * one more move per cell goes straight towards the goal as far as the cell allows;
-//  * f-ties are broken towards the deeper node (larger g), not first-in-first-out;
-//  * the heuristic distance weights rotation by the robot radius R.
+// Where tightfit departs from the paper, and why (measured on examples/scenes; docs/planner.md has the
+// figures):
+//  * a cell is named by its point->region matching, its guards and its rotation and translation
+//    range, every point migrated eagerly to its deepest region after each step (lazy migration made
+//    steps as short as the sample spacing);
+//  * a pose counts as explored when an expanded cell contains it (comparison by canonical form,
+//    section 4.5), not when its name was seen: names multiply in open areas, and the first pose of a
+//    name may sit where its linearized cell is pinched;
+//  * moves go to the centroid of a crossable facet and to its corner nearest the goal, not to the LP
+//    optimum (a vertex, not unique, and in contact with every constraint there), plus one move
+//    straight towards the goal as far as the cell allows;
+//  * a cell is expanded one move at a time, best f first, and re-queued by its next move (the paper
+//    does not say; this keeps the opened count near the closed count);
+//  * weighted A* (w = 3), f-ties towards the deeper node (larger g), rotation weighted by R.
 #include "tightfit/planner.hpp"
 
 #include <algorithm>
-#include <tuple>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -22,6 +24,7 @@
 #include <optional>
 #include <queue>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "tightfit/cell.hpp"
@@ -297,7 +300,7 @@ class Search {
   bool expand(int id) {
     const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
     const double g = nodes_[static_cast<std::size_t>(id)].g;
-    const LinearizedCell cell(ctx_, base);
+    const LinearizedCell cell(ctx_, base, nodes_[static_cast<std::size_t>(id)].name);
     remember(id, cell);
     ++lps_;
     if (cell.empty()) return false;
@@ -446,6 +449,8 @@ void CellPlanner::setup() {
   cover_time_s_ = seconds_since(t0);
 }
 
+// Every solve() builds its search afresh (the cover is the only state kept between queries), so there
+// is nothing to forget; clear() is kept for the OMPL-style contract.
 void CellPlanner::clear() {}
 
 const FreeSpaceCover* CellPlanner::cover() const { return cover_.get(); }

@@ -107,6 +107,8 @@ class LinearizedCell {
   /// O(n + v) constraints for n points and v nearby obstacle vertices; the canonical form by
   /// polytope clipping, O((n + v) F) for F facets.
   LinearizedCell(const CellContext& ctx, const Pose& base);
+  /// The same, with the name already known.  Precondition: name == cell_name(ctx, base).
+  LinearizedCell(const CellContext& ctx, const Pose& base, CellName name);
 
   const Pose& base() const { return base_; }
   const CellName& name() const { return name_; }
