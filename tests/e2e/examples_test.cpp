@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
@@ -109,6 +111,44 @@ TEST(Reuse, SolveTwiceGivesTheSamePath) {
   const PlanResult b = planner.solve();
   ASSERT_EQ(a.status, PlanStatus::solved);
   EXPECT_EQ(a.path, b.path);
+}
+
+}  // namespace
+
+namespace {
+
+/// The path file without its timing fields, which are the only part allowed to differ between runs.
+std::string untimed(const PlanResult& r) {
+  nlohmann::json j = path_to_json(r);
+  for (const char* k : {"time_s", "cover_time_s", "validate_time_s"}) j["stats"].erase(k);
+  return j.dump();
+}
+
+TEST(Determinism, SameSceneSamePathFileByteForByte) {
+  for (const char* name : {"wrench", "bend_0.5"}) {
+    const Scene scene = load_scene(scene_file(name));
+    const PlannerOptions o = options_from_scene(scene);
+    CellPlanner a(scene, o), b(scene, o);
+    const std::string first = untimed(a.solve());
+    EXPECT_EQ(untimed(b.solve()), first) << name;
+    EXPECT_EQ(untimed(a.solve()), first) << name << " (planner reused)";
+  }
+}
+
+TEST(Concurrency, ThreadsOnOneConstSceneMatchSerialRuns) {
+  const Scene scene = load_scene(scene_file("rail"));
+  const PlannerOptions o = options_from_scene(scene);
+  CellPlanner serial(scene, o);
+  const std::string expected = untimed(serial.solve());
+  std::vector<std::string> got(4);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < got.size(); ++i)
+    threads.emplace_back([&, i] {
+      CellPlanner p(scene, o);
+      got[i] = untimed(p.solve());
+    });
+  for (std::thread& t : threads) t.join();
+  for (const std::string& g : got) EXPECT_EQ(g, expected);
 }
 
 }  // namespace
