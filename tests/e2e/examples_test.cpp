@@ -72,23 +72,24 @@ TEST(Infeasible, ExhaustsCellsAndSaysNoPath) {
   EXPECT_TRUE(r.path.empty());
 }
 
-TEST(InvalidStart, StartInCollisionIsNamed) {
+/// Puts the robot's origin on the first vertex of obstacle 0 at the start or the goal: it overlaps.
+PlanResult plan_with_pose_in_collision(bool at_start) {
   Scene scene = load_scene(scene_file("peg_slot_10"));
-  // Put the robot's origin on the first vertex of obstacle 0: the robot then overlaps it.
-  scene.start.x = scene.obstacles[0][0].x;
-  scene.start.y = scene.obstacles[0][0].y;
+  Pose& q = at_start ? scene.start : scene.goal;
+  q.x = scene.obstacles[0][0].x;
+  q.y = scene.obstacles[0][0].y;
   CellPlanner planner(scene);
-  const PlanResult r = planner.solve();
+  return planner.solve();
+}
+
+TEST(InvalidStart, StartInCollisionIsNamed) {
+  const PlanResult r = plan_with_pose_in_collision(true);
   EXPECT_EQ(r.status, PlanStatus::invalid_start);
   EXPECT_NE(r.reason.find("obstacle"), std::string::npos) << r.reason;
 }
 
 TEST(InvalidGoal, GoalInCollisionIsNamed) {
-  Scene scene = load_scene(scene_file("peg_slot_10"));
-  scene.goal.x = scene.obstacles[0][0].x;
-  scene.goal.y = scene.obstacles[0][0].y;
-  CellPlanner planner(scene);
-  const PlanResult r = planner.solve();
+  const PlanResult r = plan_with_pose_in_collision(false);
   EXPECT_EQ(r.status, PlanStatus::invalid_goal);
   EXPECT_NE(r.reason.find("obstacle"), std::string::npos) << r.reason;
 }
