@@ -102,7 +102,7 @@ struct Node {
   CellName name;
   std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
   std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
-  std::vector<char> crossable;
+  std::vector<char> crossable;    ///< per facet: a way out of the cell (LinearizedCell::facet_is_crossable)
   /// Moves not yet generated, as (f of the child, child pose), best last: a cell is expanded one
   /// facet at a time, as in the paper's section 4.7, and goes back on the open list after each.
   std::vector<std::pair<double, Pose>> pending;
@@ -145,13 +145,12 @@ class Search {
       res.path = {scene_.start, scene_.goal};
       return res;
     }
-    long opened = 0;
     try {
       search(res);
       if (res.status == PlanStatus::no_path) {
         // Comparing cells across names prunes hard; before saying no_path, search again with a
         // careful comparison: a cell of another name explores only the poses deep inside it.
-        opened = static_cast<long>(nodes_.size());
+        opened_before_ = static_cast<long>(nodes_.size());
         reset(/*careful=*/true);
         search(res);
       }
@@ -159,7 +158,7 @@ class Search {
       res.status = PlanStatus::limit;
       res.reason = "out of memory after " + std::to_string(nodes_.size()) + " cells";
     }
-    res.stats.opened_nodes = opened + static_cast<long>(nodes_.size());
+    res.stats.opened_nodes = opened_before_ + static_cast<long>(nodes_.size());
     res.stats.cells = cells_;
     res.stats.closed_nodes = closed_;
     res.stats.lps = lps_;
@@ -186,9 +185,9 @@ class Search {
     return false;
   }
 
-  /// Adds a node unless a cell of that name exists; returns whether it was added.
+  /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
   bool push(const Pose& q, double g, int parent) {
-    if (static_cast<long>(nodes_.size()) >= opt_.max_nodes) {
+    if (opened_before_ + static_cast<long>(nodes_.size()) >= opt_.max_nodes) {
       node_limit_hit_ = true;
       return false;
     }
@@ -290,7 +289,7 @@ class Search {
       return;
     }
     res.status = PlanStatus::no_path;
-    res.reason = "search exhausted " + std::to_string(nodes_.size()) +
+    res.reason = "search exhausted " + std::to_string(closed_) +
                  " cells without reaching the goal (at alpha_max " + std::to_string(ctx_.alpha_max) +
                  ")";
   }
@@ -426,6 +425,7 @@ class Search {
   long cells_ = 0;  ///< distinct names expanded
   bool node_limit_hit_ = false;
   double min_step_ = 0.0;
+  long opened_before_ = 0;  ///< nodes of the first search, when the careful one runs
   bool careful_ = false;  ///< the second, careful search before saying no_path
 };
 
