@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libglpk-dev libqhull-dev libompl-dev libfcl-dev
   python3 python3-shapely python3-numpy
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
