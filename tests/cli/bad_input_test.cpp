@@ -5,6 +5,8 @@
 // tests/unit/scene_test.cpp; the scene-level planning cases in tests/e2e/scene_cases_test.cpp.
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -25,62 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-/// A temporary folder per test, and the CLI run with its stdout and stderr captured.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() / ("tightfit-bad-input-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  ~TempDir() { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
-  }
-  CliResult run(const std::vector<std::string>& args) const {
-    std::string cmd = shell_quote(TIGHTFIT_CLI);
-    for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
-    cmd.append(" >").append(shell_quote(path("stdout.txt")));
-    cmd.append(" 2>").append(shell_quote(path("stderr.txt"))).append(" </dev/null");
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(path("stdout.txt"));
-    r.err = slurp(path("stderr.txt"));
-    fs::remove(path("stdout.txt"));
-    fs::remove(path("stderr.txt"));
-    return r;
-  }
-  std::size_t file_count() const {
-    std::size_t n = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++n;
-    return n;
-  }
-
- private:
-  fs::path dir_;
-};
+using tightfit_test::CliRun;
+using tightfit_test::slurp;
+using TempDir = tightfit_test::TempDir;
 
 /// A unit-square robot in a 10 x 10 box with one square obstacle between start and goal.
 json square_scene() {
@@ -175,7 +124,7 @@ class BadSceneFile : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(BadSceneFile, Exits2WithOneLineAndWritesNothing) {
   const BadFile c = bad_files()[GetParam()];
-  TempDir dir;
+  TempDir dir("bad-input");
   std::string scene;
   std::string message = c.message;
   if (std::string(c.name) == "too_big") {
@@ -188,7 +137,7 @@ TEST_P(BadSceneFile, Exits2WithOneLineAndWritesNothing) {
     scene = dir.write(std::string(c.name) + ".json", c.text);
   }
   const std::string out = dir.write("out.json", "KEEP ME");
-  const CliResult r = dir.run({"plan", scene, "-o", out, "--svg", dir.path("out.svg")});
+  const CliRun r = dir.run({"plan", scene, "-o", out, "--svg", dir.path("out.svg")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   ASSERT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const std::string line = r.err.substr(0, r.err.size() - 1);
@@ -203,7 +152,7 @@ TEST_P(BadSceneFile, Exits2WithOneLineAndWritesNothing) {
 
   // validate refuses the same scene the same way (the path file is not even read)
   const std::string path = dir.write("path.json", R"({"path": [[2, 5, 0], [8, 5, 0]]})");
-  const CliResult v = dir.run({"validate", scene, path});
+  const CliRun v = dir.run({"validate", scene, path});
   EXPECT_EQ(v.exit_code, 2) << v.err;
   EXPECT_EQ(v.err, r.err);
   EXPECT_TRUE(v.out.empty()) << v.out;
@@ -215,9 +164,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadSceneFile, ::testing::Range<std::size_t>(0, b
                          });
 
 TEST(BadSceneFileDetail, NanLiteralNamesTheToken) {
-  TempDir dir;
+  TempDir dir("bad-input");
   const std::string scene = dir.write("nan.json", replace_once(square_scene().dump(), "[2,5,0]", "[2,NaN,0]"));
-  const CliResult r = dir.run({"plan", scene, "-o", dir.path("out.json")});
+  const CliRun r = dir.run({"plan", scene, "-o", dir.path("out.json")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("invalid literal; last read: '2,N'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(" (byte "), std::string::npos) << r.err;
@@ -258,10 +207,10 @@ TEST_P(CollidingPose, Exits1AndWritesThePathFile) {
   j["obstacles"] = c.obstacles;
   j["start"] = c.start;
   j["goal"] = c.goal;
-  TempDir dir;
+  TempDir dir("bad-input");
   const std::string scene = dir.write("scene.json", j.dump());
   const std::string out = dir.path("out.json");
-  const CliResult r = dir.run({"plan", scene, "-o", out});
+  const CliRun r = dir.run({"plan", scene, "-o", out});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(r.err.starts_with(std::string("tightfit: ") + c.status +
                                 "  opened 0  closed 0  steps 0  cells 0  lps 0  time "))

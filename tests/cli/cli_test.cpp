@@ -8,6 +8,8 @@
 //   exit 3  internal error
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -27,63 +29,19 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-  std::vector<std::string> err_lines() const {
-    std::vector<std::string> lines;
-    std::istringstream in(err);
-    for (std::string l; std::getline(in, l);) lines.push_back(l);
-    return lines;
-  }
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using tightfit_test::CliRun;
+using tightfit_test::slurp;
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() / ("tightfit-cli-test-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(counter++) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return dir_.path(name); }
   std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
+    return dir_.write(name, text);
   }
+  CliRun run(const std::vector<std::string>& args) const { return dir_.run(args); }
 
-  CliRun run(const std::vector<std::string>& args) const {
-    std::string cmd = shell_quote(TIGHTFIT_CLI);
-    for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
-    cmd.append(" >").append(shell_quote(path("stdout.txt")));
-    cmd.append(" 2>").append(shell_quote(path("stderr.txt"))).append(" </dev/null");
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(path("stdout.txt"));
-    r.err = slurp(path("stderr.txt"));
-    fs::remove(path("stdout.txt"));
-    fs::remove(path("stderr.txt"));
-    return r;
-  }
-
-  fs::path dir_;
+  tightfit_test::TempDir dir_{std::string("cli-test-") +
+                              ::testing::UnitTest::GetInstance()->current_test_info()->name()};
 };
 
 /// A unit-square robot in a 10 x 10 box with one square obstacle between start and goal.
@@ -172,9 +130,7 @@ TEST_F(Cli, MalformedSceneExit2NamesTheFieldAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(svg));
   // only the scene file is left in the folder: no temporaries
-  std::size_t files = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++files;
-  EXPECT_EQ(files, 1u);
+  EXPECT_EQ(dir_.file_count(), 1u);
 }
 
 TEST_F(Cli, MalformedSceneLeavesAnExistingOutputUntouched) {
