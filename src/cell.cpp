@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 #include <utility>
@@ -201,17 +200,6 @@ std::vector<Polygon> convex_pieces(const Polygon& polygon) {
     out.push_back(std::move(poly));
   }
   return out;
-}
-
-std::size_t CellName::hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::int64_t v) { h = (h ^ static_cast<std::uint64_t>(v)) * 1099511628211ull; };
-  mix(angle_bucket);
-  mix(x_bucket);
-  mix(y_bucket);
-  for (int r : regions) mix(r);
-  for (const Guard& g : guards) mix((static_cast<std::int64_t>(g.vertex) << 24) ^ (g.piece << 12) ^ g.edge);
-  return static_cast<std::size_t>(h);
 }
 
 CellName cell_name(const CellContext& ctx, const Pose& q) {

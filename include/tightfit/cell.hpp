@@ -80,7 +80,6 @@ struct CellName {
   long angle_bucket = 0;
   long x_bucket = 0, y_bucket = 0;
   friend bool operator==(const CellName&, const CellName&) = default;
-  std::size_t hash() const;
 };
 
 /// What a cell constraint stands for.
