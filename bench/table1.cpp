@@ -1,6 +1,7 @@
 // Reproduces the paper's Table I (and Table II's rail clearances) beside tightfit's figures, and the
 // clearance table of the two parametric families.  Run: build/bench/table1 [SCENES_DIR]
 // Prints markdown tables; every figure is measured on this machine by this program.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -37,16 +38,30 @@ std::size_t edge_count(const Scene& s) {
 struct Run {
   PlanResult result;
   std::size_t edges = 0;
+  double median_s = 0.0;  ///< median solve() time (cover, search and certification) over `runs`
+  int runs = 0;
   bool ok = false;
 };
 
+/// Plans `file` with a fresh planner at least 3 times and until 1 s has been spent (at most 25 runs):
+/// a millisecond plan timed once is mostly noise.  The search is deterministic, so every run gives
+/// the same result; only the time varies.
 Run plan(const std::string& file) {
   Run r;
   try {
     const Scene scene = load_scene(file);
     r.edges = edge_count(scene);
-    CellPlanner planner(scene, options_from_scene(scene));
-    r.result = planner.solve();
+    std::vector<double> times;
+    double total = 0.0;
+    while (times.size() < 3 || (total < 1.0 && times.size() < 25)) {
+      CellPlanner planner(scene, options_from_scene(scene));
+      r.result = planner.solve();
+      times.push_back(r.result.stats.time_s);
+      total += r.result.stats.time_s;
+    }
+    std::sort(times.begin(), times.end());
+    r.median_s = times[times.size() / 2];
+    r.runs = static_cast<int>(times.size());
     r.ok = true;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
@@ -60,7 +75,7 @@ int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : TIGHTFIT_SCENES_DIR;
   std::printf("## Table I / II: paper (SGI O2, 180 MHz) | tightfit (this machine)\n\n");
   std::printf("| example | edges | points | paper opened | paper closed | paper steps | paper s |"
-              " opened | closed | steps | time s | status |\n");
+              " opened | closed | steps | time s (median) | status |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const PaperRow& p : kPaper) {
     const std::string file = dir + "/" + p.scene + ".json";
@@ -70,24 +85,31 @@ int main(int argc, char** argv) {
     const PlanStats& s = r.result.stats;
     std::printf("| %s | %zu | %ld | %ld | %ld | %ld | %.0f | %ld | %ld | %ld | %.3f | %s |\n", p.label,
                 r.edges, s.robot_points, p.opened, p.closed, p.steps, p.time_s, s.opened_nodes,
-                s.closed_nodes, s.steps, s.time_s, to_string(r.result.status));
+                s.closed_nodes, s.steps, r.median_s, to_string(r.result.status));
     std::fflush(stdout);
   }
   const char* clearances[] = {"10", "5", "3", "2", "1", "0.5"};
   for (const char* family : {"peg_slot", "bend"}) {
     std::printf("\n## %s family: clearance sweep\n\n", family);
-    std::printf("| clearance %% | opened | closed | steps | lps | time s | status |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
+    std::printf("| clearance %% | opened | closed | steps | lps | time s (median) | runs | status |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    double first_s = 0.0, last_s = 0.0;
     for (const char* c : clearances) {
       const std::string file = dir + "/" + family + "_" + c + ".json";
       if (!std::filesystem::exists(file)) continue;
       const Run r = plan(file);
       if (!r.ok) continue;
       const PlanStats& s = r.result.stats;
-      std::printf("| %s | %ld | %ld | %ld | %ld | %.3f | %s |\n", c, s.opened_nodes, s.closed_nodes,
-                  s.steps, s.lps, s.time_s, to_string(r.result.status));
+      std::printf("| %s | %ld | %ld | %ld | %ld | %.4f | %d | %s |\n", c, s.opened_nodes,
+                  s.closed_nodes, s.steps, s.lps, r.median_s, r.runs, to_string(r.result.status));
       std::fflush(stdout);
+      if (first_s == 0.0) first_s = r.median_s;
+      last_s = r.median_s;
     }
+    // Issue 2's target: the time at 0.5 % at most twice the time at 10 %.
+    if (first_s > 0.0)
+      std::printf("\ntime at %s %% / time at %s %% = %.2f (target <= 2)\n", clearances[5],
+                  clearances[0], last_s / first_s);
   }
   return 0;
 }

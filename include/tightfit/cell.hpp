@@ -21,9 +21,12 @@
 // the pose, and it is part of the cell's name.
 //
 // The small-motion approximation is made conservative: rotating u by alpha departs from its
-// linearization by at most |u| (alpha^2/2 + |alpha|^3/6) <= |u| k |alpha|, k = alpha_max/2 +
-// alpha_max^2/6, so each constraint gives two rows (+k|u|alpha and -k|u|alpha): a margin proportional
-// to |alpha| that leaves pure translations free to slide along walls.  A guard has one more
+// linearization by at most e(alpha) = |u| (alpha^2/2 + |alpha|^3/6).  e is convex, so its
+// piecewise-linear interpolant at 0, alpha_max/2 and alpha_max lies above it and is the largest of its
+// secants: each constraint gives one row per secant and sign (+s|u|alpha + c|u|, -s|u|alpha + c|u|),
+// a margin that grows with the rotation actually made (a fixed margin for alpha_max would eat half of
+// a 0.5 % gap) and so close to e for small rotations that tight funnels keep long cells; it also
+// leaves pure translations free to slide along walls.  A guard has one more
 // second-order term, |alpha| |eps| (the edge turns while the contact point slides), which is not
 // linear, so every step is certified afterwards from exact values: each constraint function f(t) along
 // the straight step is known exactly at both ends and |f''| is bounded, so f >= 0 on the whole step
