@@ -13,7 +13,7 @@
 //    straight towards the goal as far as the cell allows;
 //  * a cell is expanded one move at a time, best f first, and re-queued by its next move (the paper
 //    does not say; this keeps the opened count near the closed count);
-//  * weighted A* (w = 3), f-ties towards the deeper node (larger g), rotation weighted by R.
+//  * weighted A* (w = 4), f-ties towards the deeper node (larger g), rotation weighted by R.
 #include "tightfit/planner.hpp"
 
 #include <algorithm>

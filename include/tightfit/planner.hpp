@@ -35,10 +35,10 @@ struct PlannerOptions {
   double alpha_max = 0.0;
   /// Half-width of a cell's translation range, like alpha_max for rotation.  0 = the robot radius.
   double step = 0.0;
-  /// Weight of the heuristic in f = g + w h.  1 is plain A* (the paper's choice); the default 3
+  /// Weight of the heuristic in f = g + w h.  1 is plain A* (the paper's choice); the default 4
   /// (weighted A*) is what makes the Table I scenes solve in under a second -- docs/planner.md has the
   /// measurements.  Paths are then at most w times longer than the shortest in the cell graph.
-  double heuristic_weight = 3.0;
+  double heuristic_weight = 4.0;
   double time_limit_s = 60.0;   ///< wall-clock limit of solve(); <= 0 means none
   long max_nodes = 2'000'000;   ///< limit on opened nodes (cells constructed)
   bool certify = true;          ///< run validate_path on the result before calling it solved
