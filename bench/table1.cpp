@@ -5,11 +5,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
+
+#include <nlohmann/json.hpp>
 
 using namespace tightfit;
 
@@ -29,9 +32,13 @@ const PaperRow kPaper[] = {
     {"rail_6", "rail 6% (T.II)", 809, 399, 351, 17}, {"rail_2", "rail 2% (T.II)", 508, 378, 366, 10},
 };
 
-std::size_t edge_count(const Scene& s) {
-  std::size_t m = s.boundary_given ? s.boundary.size() : 0;
-  for (const Polygon& o : s.obstacles) m += o.size();
+/// Edges as the file gives them (obstacles plus boundary), before the loader merges collinear runs:
+/// the count the paper's Table I and examples/scenes/README.md use.
+std::size_t edge_count(const std::string& file) {
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::size_t m = j.contains("boundary") ? j["boundary"].size() : 0;
+  for (const auto& o : j["obstacles"]) m += o.size();
   return m;
 }
 
@@ -50,7 +57,7 @@ Run plan(const std::string& file) {
   Run r;
   try {
     const Scene scene = load_scene(file);
-    r.edges = edge_count(scene);
+    r.edges = edge_count(file);
     std::vector<double> times;
     double total = 0.0;
     while (times.size() < 3 || (total < 1.0 && times.size() < 25)) {
