@@ -3,6 +3,7 @@
 #include "tightfit/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -120,6 +121,7 @@ class CheckingSax : public nlohmann::json_sax<json> {
     Frame& f = frames_.back();
     if (!f.keys.insert(k).second) throw SceneError(path_of(frames_.size() - 1) + ": duplicate key " + quote(k));
     f.key = k;
+    f.key_waits = true;
     return true;
   }
   bool parse_error(std::size_t position, const std::string& last_token,
@@ -136,7 +138,15 @@ class CheckingSax : public nlohmann::json_sax<json> {
     for (char& c : msg)
       if (c == '\n' || c == '\r' || c == '\t') c = ' ';
     if (msg.size() > 300) msg = msg.substr(0, 297) + "...";
-    throw SceneError(root_ + ": not JSON: " + msg + " (byte " + std::to_string(position) + ")");
+    // Name where the parser stopped: the value it was reading (scene.start[0]), as for every other
+    // error.  NaN and Infinity are common in files written by other tools, and JSON has neither.
+    std::string what = "not JSON";
+    const std::size_t cut = last_token.find_last_of("[{,: \t\r\n");
+    std::string_view word = std::string_view(last_token).substr(cut == std::string::npos ? 0 : cut + 1);
+    if (!word.empty() && (word.front() == '-' || word.front() == '+')) word.remove_prefix(1);
+    if (starts_like(word, "nan") || starts_like(word, "infinity"))
+      what = "not JSON (NaN and Infinity are not JSON numbers)";
+    throw SceneError(child_path() + ": " + what + ": " + msg + " (byte " + std::to_string(position) + ")");
   }
 
  private:
@@ -144,9 +154,17 @@ class CheckingSax : public nlohmann::json_sax<json> {
     bool array = false;
     std::size_t count = 0;  // elements seen (arrays)
     std::string key;        // last key (objects)
+    bool key_waits = false; // the last key's value is not read yet (objects)
     std::set<std::string> keys;
   };
 
+  /// Whether `word` and `name` agree, ignoring case, on their common length (word not empty).
+  static bool starts_like(std::string_view word, std::string_view name) {
+    if (word.empty()) return false;
+    for (std::size_t i = 0; i < std::min(word.size(), name.size()); ++i)
+      if (std::tolower(static_cast<unsigned char>(word[i])) != name[i]) return false;
+    return true;
+  }
   static std::string quote(const std::string& k) {
     std::string q = json(k).dump(-1, ' ', true, json::error_handler_t::replace);
     if (q.size() > 60) q = q.substr(0, 57) + "...\"";
@@ -168,10 +186,14 @@ class CheckingSax : public nlohmann::json_sax<json> {
     const Frame& f = frames_.back();
     const std::string p = path_of(frames_.size() - 1);
     if (f.array) return p + "[" + std::to_string(f.count) + "]";
-    return key_path(p, f.key);
+    if (f.key_waits) return key_path(p, f.key);
+    return f.key.empty() ? p : p + " (after key " + quote(f.key) + ")";
   }
   bool value() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
+    if (!frames_.empty()) {
+      if (frames_.back().array) ++frames_.back().count;
+      frames_.back().key_waits = false;
+    }
     return true;
   }
   bool open(bool array) {
@@ -179,7 +201,7 @@ class CheckingSax : public nlohmann::json_sax<json> {
       throw SceneError(child_path() + ": nested deeper than " + std::to_string(max_nesting_depth) +
                        " levels");
     value();
-    frames_.push_back(Frame{array, 0, {}, {}});
+    frames_.push_back(Frame{array, 0, {}, false, {}});
     return true;
   }
   bool close() {

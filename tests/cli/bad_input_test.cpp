@@ -73,8 +73,8 @@ std::vector<BadFile> bad_files() {
   v.push_back({"not_json", "hello world", "scene: not JSON: parse error at line 1, column 1: syntax error "
                                           "while parsing value - invalid literal; last read: 'h' (byte 1)"});
   v.push_back({"truncated", base.substr(0, base.size() / 2),
-               "scene: not JSON: parse error at line 1, column " + std::to_string(base.size() / 2 + 1) +
-                   ": syntax error while parsing ", true});
+               "scene.obstacles[0][1][0]: not JSON: parse error at line 1, column " +
+                   std::to_string(base.size() / 2 + 1) + ": syntax error while parsing ", true});
   v.push_back({"invalid_utf8", replace_once(base, "\"t\"", "\"t\xff\xfe\""), "scene: invalid UTF-8 at byte "});
   v.back().prefix_only = true;
   {
@@ -98,7 +98,11 @@ std::vector<BadFile> bad_files() {
   v.push_back({"too_big", "", ""});  // filled in by the test: a sparse file one byte over the limit
   // ---- numbers
   v.push_back({"nan_literal", replace_once(base, "[2,5,0]", "[2,NaN,0]"),
-               "scene: not JSON: parse error at line 1, column ", true});
+               "scene.start[1]: not JSON (NaN and Infinity are not JSON numbers): parse error at line 1, column ",
+               true});
+  v.push_back({"infinity_literal", replace_once(base, "[8,5,0]", "[8,-Infinity,0]"),
+               "scene.goal[1]: not JSON (NaN and Infinity are not JSON numbers): parse error at line 1, column ",
+               true});
   v.push_back({"plus_inf_1e999", replace_once(base, "[8,5,0]", "[8,5,1e999]"), "scene.goal[2]: not a finite number (1e999)"});
   v.push_back({"minus_inf_1e999", replace_once(base, "[[4,4]", "[[-1e999,4]"),
                "scene.obstacles[0][0][0]: not a finite number (-1e999)"});

@@ -138,7 +138,7 @@ TEST_F(Cli, MalformedSceneLeavesAnExistingOutputUntouched) {
   const std::string out = write("out.json", "KEEP ME");
   const CliRun r = run({"plan", scene, "-o", out});
   EXPECT_EQ(r.exit_code, 2);
-  expect_one_error_line(r, scene + ": scene: not JSON");
+  expect_one_error_line(r, scene + ": scene (after key \"robot\"): not JSON");
   EXPECT_EQ(slurp(out), "KEEP ME");
 }
 

@@ -405,9 +405,13 @@ TEST(SceneText, EmptyText) {
 
 TEST(SceneText, NotJsonIsOneLineWithBytePosition) {
   const std::string m = text_error_of("{\"robot\":\n [[0, 0], [1, 0]\n");
-  EXPECT_PREFIX(m, "scene: not JSON: ");
+  // The path names the value the parser was reading when the text broke off.
+  EXPECT_PREFIX(m, "scene.robot[2]: not JSON: ");
   EXPECT_NE(m.find("byte "), std::string::npos) << m;
-  EXPECT_PREFIX(text_error_of("{\"a\": tru}"), "scene: not JSON: ");
+  EXPECT_PREFIX(text_error_of("{\"a\": tru}"), "scene.a: not JSON: ");
+  EXPECT_PREFIX(text_error_of("{\"a\": [1, NaN]}"), "scene.a[1]: not JSON (NaN and Infinity are not JSON numbers): ");
+  EXPECT_PREFIX(text_error_of("{\"a\": -inf}"), "scene.a: not JSON (NaN and Infinity are not JSON numbers): ");
+  EXPECT_PREFIX(text_error_of("{\"a\": nul}"), "scene.a: not JSON: ");
   EXPECT_PREFIX(text_error_of(base_scene().dump() + " trailing"), "scene: not JSON: ");
 }
 
@@ -496,7 +500,7 @@ TEST_F(SceneFile, ErrorsArePrefixedWithTheFileName) {
   const std::string p = write("wrench.json", j.dump());
   EXPECT_PREFIX(load_error(p), p + ": scene.obstacles[0][2][1]: expected a number");
   const std::string q = write("broken.json", "{\"robot\": [");
-  EXPECT_PREFIX(load_error(q), q + ": scene: not JSON: ");
+  EXPECT_PREFIX(load_error(q), q + ": scene.robot[0]: not JSON: ");
   std::string text = base_scene().dump();
   text.replace(text.find("\"start\":[1"), 10, "\"start\":[1e400");
   const std::string r = write("overflow.json", text);
