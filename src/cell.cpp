@@ -109,8 +109,9 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
   name.x_bucket = static_cast<long>(std::floor(base.x / ctx.step));
   name.y_bucket = static_cast<long>(std::floor(base.y / ctx.step));
   name.regions.reserve(ctx.points.size());
+  const Placement at(base);
   for (const Vec2& r : ctx.points) {
-    const int id = ctx.cover->deepest_region(place(base, r), ctx.locate_tol);
+    const int id = ctx.cover->deepest_region(at(r), ctx.locate_tol);
     name.regions.push_back(id);
     if (id < 0) return name;
   }
@@ -235,6 +236,7 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
     }
   }
   const Vec2 p0{base.x, base.y};
+  const Placement at(base);
   const auto& regions = ctx.cover->regions();
 
   auto add_rows = [&](const ConstraintSource& src, Vec2 n_eps, double a_alpha) {
@@ -258,7 +260,7 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
   for (std::size_t i = 0; i < ctx.points.size(); ++i) {
     const int rid = name_.regions[i];
     const Region& region = regions[static_cast<std::size_t>(rid)];
-    const Vec2 v0 = place(base, ctx.points[i]);
+    const Vec2 v0 = at(ctx.points[i]);
     const Vec2 u = v0 - p0;
     for (std::size_t e = 0; e < region.edges.size(); ++e) {
       const HalfPlane& h = region.edges[e];
@@ -285,9 +287,9 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
     ConstraintSource src;
     src.kind = ConstraintSource::Kind::guard;
     src.guard = g;
-    src.slack0 = dot(n, rotate(d, -base.theta) - w);
+    src.slack0 = dot(n, at.unrotate(d) - w);
     src.lever = norm(d);
-    const Vec2 N = rotate(n, base.theta);
+    const Vec2 N = at.rotate(n);
     add_rows(src, N, -dot(perp(N), d));
   }
 
@@ -331,17 +333,17 @@ Pose LinearizedCell::pose_at(const Vec3& x) const {
   return {base_.x + x[0], base_.y + x[1], base_.theta + x[2] / ctx_->radius};
 }
 
-double LinearizedCell::exact_value(const ConstraintSource& s, const Pose& q) const {
+double LinearizedCell::exact_value(const ConstraintSource& s, const Placement& at) const {
   if (s.kind == ConstraintSource::Kind::point_in_region) {
     const Region& r = ctx_->cover->regions()[static_cast<std::size_t>(s.region)];
     return -r.edges[static_cast<std::size_t>(s.region_edge)].eval(
-        place(q, ctx_->points[static_cast<std::size_t>(s.point)]));
+        at(ctx_->points[static_cast<std::size_t>(s.point)]));
   }
   const Polygon& piece = ctx_->pieces[static_cast<std::size_t>(s.guard.piece)];
   const std::size_t e = static_cast<std::size_t>(s.guard.edge);
-  const Vec2 N = rotate(edge_normal(piece, e), q.theta);
+  const Vec2 N = at.rotate(edge_normal(piece, e));
   const Vec2 o = ctx_->cover->obstacle_vertices()[static_cast<std::size_t>(s.guard.vertex)];
-  return dot(N, o - place(q, piece[e]));
+  return dot(N, o - at(piece[e]));
 }
 
 bool LinearizedCell::certified(const Vec3& x) const {
@@ -353,7 +355,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
   for (const HalfSpace& h : constraints_)
     if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
   const double eps = std::hypot(x[0], x[1]);
-  const Pose q = pose_at(x);
+  const Placement at(pose_at(x));  // one sine and cosine for all the constraints
   for (const ConstraintSource& s : sources_) {
     // Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
     // against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
@@ -361,7 +363,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
                          ? alpha * alpha * s.lever
                          : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
     const double f0 = std::max(s.slack0, 0.0);
-    const double f1 = exact_value(s, q);
+    const double f1 = exact_value(s, at);
     // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
     const double t = M > 0.0 ? std::clamp((f0 - f1 + M / 2.0) / M, 0.0, 1.0) : (f1 < f0 ? 1.0 : 0.0);
     const double low = (1.0 - t) * f0 + t * f1 - t * (1.0 - t) * M / 2.0;

@@ -97,9 +97,24 @@ double distance(const Pose& a, const Pose& b, double R) {
                    R * R * (a.theta - b.theta) * (a.theta - b.theta));
 }
 
+/// FNV-1a over a cell name: covered() compares a pose's name with hundreds of filed cells' names,
+/// and comparing the digests first keeps that from being a vector comparison each time.
+std::uint64_t name_digest(const CellName& name) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](long v) {
+    h ^= static_cast<std::uint64_t>(v);
+    h *= 1099511628211ull;
+  };
+  for (int r : name.regions) mix(r);
+  for (const Guard& g : name.guards) mix(g.vertex), mix(g.piece), mix(g.edge);
+  mix(name.angle_bucket), mix(name.x_bucket), mix(name.y_bucket);
+  return h;
+}
+
 struct Node {
   Pose pose;
   CellName name;
+  std::uint64_t digest = 0;  ///< name_digest(name)
   std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
   std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
   std::vector<char> crossable;    ///< per facet: a way out of the cell (LinearizedCell::facet_is_crossable)
@@ -198,10 +213,12 @@ class Search {
     }
     CellName name = cell_name(ctx_, q);
     if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
-    if (covered(q, name, parent)) return false;
+    const std::uint64_t digest = name_digest(name);
+    if (covered(q, name, digest, parent)) return false;
     Node n;
     n.pose = q;
     n.name = std::move(name);
+    n.digest = digest;
     n.g = g;
     n.f = g + opt_.heuristic_weight * heuristic(q);
     n.parent = parent;
@@ -218,7 +235,7 @@ class Search {
   /// slot's mouth), and an aligned pose of that name must still be tried.  A child lies on its
   /// parent's boundary, so the parent is not asked.  Cells are filed by rotation and translation
   /// range; a cell reaches one range beyond its own.
-  bool covered(const Pose& q, const CellName& name, int parent) const {
+  bool covered(const Pose& q, const CellName& name, std::uint64_t digest, int parent) const {
     for (long da = -1; da <= 1; ++da)
       for (long dx = -1; dx <= 1; ++dx)
         for (long dy = -1; dy <= 1; ++dy) {
@@ -226,7 +243,7 @@ class Search {
                                                 name.y_bucket + dy));
           if (it == filed_.end()) continue;
           for (int id : it->second)
-            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q, name)) return true;
+            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q, name, digest)) return true;
         }
     return false;
   }
@@ -235,9 +252,9 @@ class Search {
   /// rotation facet is on the boundary of every cell based at the same angle, and the poses there
   /// start the next range.  For a cell of another name, not on a crossable wall either -- or, in the
   /// careful search, only deep inside (5 % of the translation range from every facet).
-  bool inside(const Node& n, const Pose& q, const CellName& name) const {
+  bool inside(const Node& n, const Pose& q, const CellName& name, std::uint64_t digest) const {
     const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
-    const bool same = n.name == name;
+    const bool same = n.digest == digest && n.name == name;
     const double deep = 0.05 * ctx_.step;
     for (std::size_t f = 0; f < n.facets.size(); ++f) {
       const HalfSpace& h = n.facets[f];
@@ -276,7 +293,7 @@ class Search {
       open_.pop();
       Node& node = nodes_[static_cast<std::size_t>(top.id)];
       if (!node.closed) {
-        if (covered(node.pose, node.name, node.parent)) continue;
+        if (covered(node.pose, node.name, node.digest, node.parent)) continue;
         node.closed = true;
         ++closed_;
         if (expand(top.id)) {

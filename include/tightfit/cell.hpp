@@ -135,7 +135,7 @@ class LinearizedCell {
 
  private:
   bool certified(const Vec3& x) const;
-  double exact_value(const ConstraintSource& s, const Pose& q) const;
+  double exact_value(const ConstraintSource& s, const Placement& at) const;
   const CellContext* ctx_;
   Pose base_;
   CellName name_;

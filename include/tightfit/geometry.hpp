@@ -43,6 +43,17 @@ struct Pose {
 };
 
 inline Vec2 place(const Pose& q, Vec2 r) { return rotate(r, q.theta) + Vec2{q.x, q.y}; }
+
+/// One pose's rigid motion with its cosine and sine computed once, for placing many points: the same
+/// arithmetic as rotate() and place(), so the same bits.
+struct Placement {
+  explicit Placement(const Pose& q) : c(std::cos(q.theta)), s(std::sin(q.theta)), t{q.x, q.y} {}
+  Vec2 rotate(Vec2 a) const { return {c * a.x - s * a.y, s * a.x + c * a.y}; }
+  Vec2 unrotate(Vec2 a) const { return {c * a.x + s * a.y, -s * a.x + c * a.y}; }  ///< by -theta
+  Vec2 operator()(Vec2 r) const { return rotate(r) + t; }  ///< place(q, r)
+  double c, s;
+  Vec2 t;
+};
 /// Linear interpolation of x, y and theta (theta not wrapped) -- the path contract.
 inline Pose interpolate(const Pose& a, const Pose& b, double t) {
   return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)};
