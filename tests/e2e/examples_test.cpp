@@ -63,6 +63,31 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Example,
                            return n;
                          });
 
+// Issue 3 section 1: the cells are exact for the polygon, so the robot's own vertices are enough as
+// its points.  The Table I scenes ask for the paper's point counts (edge samples); here they run
+// with the vertices only.  (fish asks for 12 points and has 14 vertices: it runs as above.)
+class VerticesOnly : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VerticesOnly, SolvedAndCertified) {
+  const std::string file = scene_file(GetParam());
+  const Scene scene = load_scene(file);
+  PlannerOptions opts = options_from_scene(scene);
+  opts.robot_points = 0;
+  CellPlanner planner(scene, opts);
+  const PlanResult r = planner.solve(Termination(120.0));
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
+  EXPECT_EQ(r.stats.robot_points, static_cast<long>(scene.robot.size()));
+  EXPECT_EQ(r.path.front(), scene.start);
+  EXPECT_EQ(r.path.back(), scene.goal);
+  const Validation v = validate_path(scene, r.path);
+  EXPECT_TRUE(v.valid) << v.to_json().dump();
+  EXPECT_EQ(oracle(file, r, std::string(GetParam()) + "_vertices"), 0)
+      << "the independent checker rejects the path";
+}
+
+INSTANTIATE_TEST_SUITE_P(TableOne, VerticesOnly,
+                         ::testing::Values("wrench", "feeder", "rail", "rail_6", "rail_2"));
+
 TEST(Infeasible, ExhaustsCellsAndSaysNoPath) {
   const Scene scene = load_scene(scene_file("infeasible"));
   CellPlanner planner(scene, options_from_scene(scene));
