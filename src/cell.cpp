@@ -124,9 +124,12 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
   for (std::size_t j = 0; j < ctx.pieces.size(); ++j)
     for (std::size_t e = 0; e < ctx.pieces[j].size(); ++e) normals[j].push_back(edge_normal(ctx.pieces[j], e));
   const double c = std::cos(base.theta), s = std::sin(base.theta);
-  for (std::size_t oi = 0; oi < ovs.size(); ++oi) {
+  // Only the vertices in the box, from the cover's grid: a scan of all of them cost O(m) per cell.
+  std::vector<int> nearby;
+  ctx.cover->obstacle_vertices_in(near, nearby);
+  for (const int vi : nearby) {
+    const auto oi = static_cast<std::size_t>(vi);
     const Vec2 o = ovs[oi];
-    if (o.x < near.lo.x || o.x > near.hi.x || o.y < near.lo.y || o.y > near.hi.y) continue;
     const Vec2 d = o - p0;
     const Vec2 ro{c * d.x + s * d.y, -s * d.x + c * d.y};  // o in the robot frame
     for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {

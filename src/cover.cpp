@@ -180,47 +180,140 @@ bool boxes_meet(const Box& a, const Box& b, double eps) {
   return a.lo.x <= b.hi.x + eps && b.lo.x <= a.hi.x + eps && a.lo.y <= b.hi.y + eps && b.lo.y <= a.hi.y + eps;
 }
 
-/// Point classification against the scene's polygons for the self-check: horizontal strips of edges, a
-/// ray cast to +x per polygon, and "on the polygon" within tol.  Independent of the sweep on purpose.
+/// Point classification against the scene's polygons for the self-check, independent of the sweep on
+/// purpose: the +x ray-crossing rule per polygon, and "on the polygon" within tol.
+///
+/// A ray to +x crosses every polygon edge to the right of the point -- O(m) per query for a row of m
+/// long vertical bars, which made the self-check quadratic.  So the box is cut into a uniform grid of
+/// about m cells; each cell lists the edges meeting it (grown by tol) and the polygons containing its
+/// lower-left corner c (computed once per grid row by a sweep along the row's bottom line).  For a
+/// query p in the cell, parity(p) = parity(c) XOR the number of boundary crossings along a path from
+/// p down to the row line and along it to c -- a path inside the cell, so only the cell's edges can
+/// cross it (Jordan).  The half-open ray rule is exact for the points p and c shifted by
+/// infinitesimals (d', d), 0 < d << d'; the path is tested for those shifted points too, so ties
+/// (edges through p, through c or along the row line) are decided consistently, and the same
+/// expression for a crossing's x serves corners and queries, so the two agree to the bit.
 class PointClassifier {
  public:
   PointClassifier(const std::vector<Polygon>& polys, const Box& box, double tol) : polys_(polys), tol_(tol) {
     std::size_t m = 0;
     for (const Polygon& p : polys) m += p.size();
-    ns_ = static_cast<int>(std::clamp<std::size_t>(m, 1, 1u << 16));
-    lo_ = box.lo.y - tol;
-    h_ = std::fmax(box.hi.y + tol - lo_, 1e-300);
-    strips_.resize(static_cast<std::size_t>(ns_));
+    lo_ = box.lo - Vec2{2 * tol, 2 * tol};
+    const Vec2 hi = box.hi + Vec2{2 * tol, 2 * tol};
+    const double w = std::fmax(hi.x - lo_.x, 1e-300), h = std::fmax(hi.y - lo_.y, 1e-300);
+    const double cells = static_cast<double>(std::clamp<std::size_t>(m, 1, 1u << 20));
+    nx_ = std::clamp(static_cast<int>(std::lround(std::sqrt(cells * w / h))), 1, 1 << 20);
+    ny_ = std::clamp(static_cast<int>(std::lround(cells / nx_)), 1, 1 << 20);
+    cw_ = w / nx_, ch_ = h / ny_;
+    // Edges per cell (CSR): for each row band, the x-extent of the edge clipped to the band.
+    std::vector<std::pair<int, StripEdge>> filed;  // (cell, edge)
     for (std::size_t pi = 0; pi < polys.size(); ++pi)
       for (std::size_t i = 0; i < polys[pi].size(); ++i) {
         const Vec2 a = polys[pi][i], b = polys[pi][(i + 1) % polys[pi].size()];
-        const int s0 = strip(std::fmin(a.y, b.y) - tol), s1 = strip(std::fmax(a.y, b.y) + tol);
-        for (int s = s0; s <= s1; ++s) strips_[static_cast<std::size_t>(s)].push_back({a, b, static_cast<int>(pi)});
+        const StripEdge e{a, b, static_cast<int>(pi)};
+        const int r0 = row(std::fmin(a.y, b.y) - tol), r1 = row(std::fmax(a.y, b.y) + tol);
+        for (int r = r0; r <= r1; ++r) {
+          const double y0 = lo_.y + r * ch_ - tol, y1 = lo_.y + (r + 1) * ch_ + tol;
+          double xmin = std::fmin(a.x, b.x), xmax = std::fmax(a.x, b.x);
+          if (a.y != b.y) {  // clip to the band
+            const auto x_at = [&](double y) { return a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y); };
+            const double ya = std::clamp(y0, std::fmin(a.y, b.y), std::fmax(a.y, b.y));
+            const double yb = std::clamp(y1, std::fmin(a.y, b.y), std::fmax(a.y, b.y));
+            xmin = std::fmin(x_at(ya), x_at(yb)), xmax = std::fmax(x_at(ya), x_at(yb));
+          }
+          const int c0 = col(xmin - tol - 1e-7 * cw_), c1 = col(xmax + tol + 1e-7 * cw_);
+          for (int c = c0; c <= c1; ++c) filed.push_back({r * nx_ + c, e});
+        }
       }
+    std::stable_sort(filed.begin(), filed.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    cell_start_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
+    for (const auto& [c, e] : filed) ++cell_start_[static_cast<std::size_t>(c) + 1];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    cell_edges_.reserve(filed.size());
+    for (const auto& [c, e] : filed) cell_edges_.push_back(e);
+    // Polygons containing each cell's lower-left corner: per row line, the edges crossing it from
+    // right to left, toggling each polygon's parity.
+    corner_start_.assign(cell_start_.size(), 0);
+    std::vector<unsigned char> odd(polys.size(), 0);
+    std::vector<int> odd_list, where(polys.size(), -1);
+    // Row lines each edge crosses (the half-open rule of the ray cast), with the crossing's x.
+    std::vector<std::vector<std::pair<double, int>>> row_xs(static_cast<std::size_t>(ny_));
+    for (std::size_t pi = 0; pi < polys.size(); ++pi)
+      for (std::size_t i = 0; i < polys[pi].size(); ++i) {
+        const Vec2 a = polys[pi][i], b = polys[pi][(i + 1) % polys[pi].size()];
+        const int r0 = std::max(row(std::fmin(a.y, b.y)) - 1, 0), r1 = std::min(row(std::fmax(a.y, b.y)) + 1, ny_ - 1);
+        for (int r = r0; r <= r1; ++r) {
+          const double y = corner_y(r);
+          if ((a.y > y) != (b.y > y)) row_xs[static_cast<std::size_t>(r)].push_back({crossing_x(a, b, y), static_cast<int>(pi)});
+        }
+      }
+    std::vector<std::vector<int>> corner_sets(static_cast<std::size_t>(nx_));
+    for (int r = 0; r < ny_; ++r) {
+      std::vector<std::pair<double, int>>& xs = row_xs[static_cast<std::size_t>(r)];
+      std::sort(xs.begin(), xs.end());
+      odd_list.clear();
+      std::size_t j = xs.size();
+      for (int c = nx_ - 1; c >= 0; --c) {
+        const double x = corner_x(c);
+        while (j > 0 && xs[j - 1].first > x) {  // crossings of the ray from the corner: x > corner
+          const int pi = xs[--j].second;
+          auto& o = odd[static_cast<std::size_t>(pi)];
+          o ^= 1;
+          if (o) {
+            where[static_cast<std::size_t>(pi)] = static_cast<int>(odd_list.size());
+            odd_list.push_back(pi);
+          } else {
+            const int at = where[static_cast<std::size_t>(pi)];
+            where[static_cast<std::size_t>(odd_list.back())] = at;
+            odd_list[static_cast<std::size_t>(at)] = odd_list.back();
+            odd_list.pop_back();
+          }
+        }
+        corner_sets[static_cast<std::size_t>(c)] = odd_list;
+      }
+      for (int pi : odd_list) odd[static_cast<std::size_t>(pi)] = 0;
+      for (int c = 0; c < nx_; ++c) {
+        const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
+        corner_polys_.insert(corner_polys_.end(), corner_sets[static_cast<std::size_t>(c)].begin(),
+                             corner_sets[static_cast<std::size_t>(c)].end());
+        corner_start_[cell + 1] = corner_polys_.size();
+      }
+    }
     parity_.assign(polys.size(), 0);
     near_.assign(polys.size(), 0);
+    seen_.assign(polys.size(), 0);
   }
 
   /// Empty when p is free (inside or on the boundary polygon 0, inside no other polygon); else why not.
   std::string why_not_free(Vec2 p) {
-    const int s = strip(p.y);
+    const int c = col(p.x), r = row(p.y);
+    const bool in_grid = p.x >= lo_.x && p.x <= lo_.x + nx_ * cw_ && p.y >= lo_.y && p.y <= lo_.y + ny_ * ch_;
+    if (!in_grid || polys_.empty()) return "outside the boundary";
+    const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
     touched_.clear();
-    for (const StripEdge& e : strips_[static_cast<std::size_t>(s)]) {
+    const auto touch = [&](int pi) {
+      if (!seen_[static_cast<std::size_t>(pi)]) seen_[static_cast<std::size_t>(pi)] = 1, touched_.push_back(pi);
+    };
+    for (std::size_t k = corner_start_[cell]; k < corner_start_[cell + 1]; ++k) {
+      touch(corner_polys_[k]);
+      parity_[static_cast<std::size_t>(corner_polys_[k])] ^= 1;
+    }
+    const double cx = corner_x(c), cy = corner_y(r);
+    for (std::size_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+      const StripEdge& e = cell_edges_[k];
       const auto pi = static_cast<std::size_t>(e.poly);
-      if (!parity_[pi] && !near_[pi]) touched_.push_back(e.poly);
+      touch(e.poly);
       if (point_segment_distance(p, e.a, e.b) <= tol_) near_[pi] = 1;
-      if ((e.a.y > p.y) != (e.b.y > p.y)) {
-        const double x = e.a.x + (p.y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
-        if (p.x < x) parity_[pi] ^= 1;
-      }
+      if (crosses_path(e, p, cx, cy)) parity_[pi] ^= 1;
     }
     std::string why;
-    if (polys_.empty() || (!parity_[0] && !near_[0])) why = "outside the boundary";
+    if (!parity_[0] && !near_[0]) why = "outside the boundary";
     for (int pi : touched_) {
       const auto i = static_cast<std::size_t>(pi);
       if (pi != 0 && parity_[i] && !near_[i] && why.empty()) why = "inside obstacle " + std::to_string(pi - 1);
-      parity_[i] = near_[i] = 0;
+      parity_[i] = near_[i] = seen_[i] = 0;
     }
+    parity_[0] = near_[0] = seen_[0] = 0;
     return why;
   }
 
@@ -229,16 +322,45 @@ class PointClassifier {
     Vec2 a, b;
     int poly;
   };
-  int strip(double y) const {
-    const double f = std::floor((y - lo_) / h_ * ns_);
-    return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(ns_ - 1)));
+  /// x where edge a-b crosses the line at y; one expression for corners and queries (see above).
+  static double crossing_x(Vec2 a, Vec2 b, double y) { return a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y); }
+  /// Whether edge e crosses the path from p' down to the row line and along it to the corner c', with
+  /// p' = p + (d', d) and c' = c + (d', d) for infinitesimals 0 < d << d': the points whose ray
+  /// parities are what the half-open rule computes for p and c.  Ties are decided by that perturbation.
+  static bool crosses_path(const StripEdge& e, Vec2 p, double cx, double cy) {
+    const Vec2 a = e.a, b = e.b;
+    // Along the row line (at height cy + d), x in (cx, p.x].
+    if ((a.y > cy) != (b.y > cy)) {
+      const double x = crossing_x(a, b, cy);
+      if (x > cx && x <= p.x) return !crosses_vertical(a, b, p, cy);
+    }
+    return crosses_vertical(a, b, p, cy);
   }
+  /// Edge a-b crosses the vertical segment at x = p.x + d' from height cy + d up to p.y + d.
+  static bool crosses_vertical(Vec2 a, Vec2 b, Vec2 p, double cy) {
+    if ((a.x > p.x) == (b.x > p.x)) return false;
+    const double y = a.y + (p.x - a.x) * (b.y - a.y) / (b.x - a.x);
+    const bool rising = (b.y - a.y) * (b.x - a.x) > 0;  // at height y + slope d'
+    const bool falling_or_flat = !rising;
+    return (y > cy || (y == cy && rising)) && (y < p.y || (y == p.y && falling_or_flat));
+  }
+  int col(double x) const {
+    return static_cast<int>(std::clamp(std::floor((x - lo_.x) / cw_), 0.0, static_cast<double>(nx_ - 1)));
+  }
+  int row(double y) const {
+    return static_cast<int>(std::clamp(std::floor((y - lo_.y) / ch_), 0.0, static_cast<double>(ny_ - 1)));
+  }
+  double corner_x(int c) const { return lo_.x + c * cw_; }
+  double corner_y(int r) const { return lo_.y + r * ch_; }
   const std::vector<Polygon>& polys_;
   double tol_;
-  int ns_ = 1;
-  double lo_ = 0, h_ = 1;
-  std::vector<std::vector<StripEdge>> strips_;
-  std::vector<unsigned char> parity_, near_;
+  Vec2 lo_;
+  int nx_ = 1, ny_ = 1;
+  double cw_ = 1, ch_ = 1;
+  std::vector<std::size_t> cell_start_, corner_start_;
+  std::vector<StripEdge> cell_edges_;
+  std::vector<int> corner_polys_;
+  std::vector<unsigned char> parity_, near_, seen_;
   std::vector<int> touched_;
 };
 
@@ -309,7 +431,53 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
     }
   }
   build_grid();
+  build_vertex_grid();
   check_invariants(scene);
+}
+
+void FreeSpaceCover::build_vertex_grid() {
+  vertex_box_ = Box{};
+  for (const Vec2& v : obstacle_vertices_) vertex_box_.add(v);
+  if (vertex_box_.empty()) vertex_box_.add({0, 0});
+  const double w = std::fmax(vertex_box_.hi.x - vertex_box_.lo.x, eps_), h = std::fmax(vertex_box_.hi.y - vertex_box_.lo.y, eps_);
+  const double cells = static_cast<double>(std::clamp<std::size_t>(obstacle_vertices_.size(), 1, kMaxGridCells));
+  vertex_nx_ = std::clamp(static_cast<int>(std::lround(std::sqrt(cells * w / h))), 1, static_cast<int>(kMaxGridCells));
+  vertex_ny_ = std::clamp(static_cast<int>(std::lround(cells / vertex_nx_)), 1, static_cast<int>(kMaxGridCells));
+  const auto cell_of = [&](Vec2 v) {
+    const int ix = static_cast<int>(std::clamp(std::floor((v.x - vertex_box_.lo.x) / w * vertex_nx_), 0.0, vertex_nx_ - 1.0));
+    const int iy = static_cast<int>(std::clamp(std::floor((v.y - vertex_box_.lo.y) / h * vertex_ny_), 0.0, vertex_ny_ - 1.0));
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(vertex_nx_) + static_cast<std::size_t>(ix);
+  };
+  vertex_cell_start_.assign(static_cast<std::size_t>(vertex_nx_) * static_cast<std::size_t>(vertex_ny_) + 1, 0);
+  for (const Vec2& v : obstacle_vertices_) ++vertex_cell_start_[cell_of(v) + 1];
+  for (std::size_t c = 1; c < vertex_cell_start_.size(); ++c) vertex_cell_start_[c] += vertex_cell_start_[c - 1];
+  vertex_cell_items_.assign(obstacle_vertices_.size(), 0);
+  std::vector<int> fill(vertex_cell_start_.begin(), vertex_cell_start_.end() - 1);
+  for (std::size_t i = 0; i < obstacle_vertices_.size(); ++i)
+    vertex_cell_items_[static_cast<std::size_t>(fill[cell_of(obstacle_vertices_[i])]++)] = static_cast<int>(i);
+}
+
+void FreeSpaceCover::obstacle_vertices_in(const Box& box, std::vector<int>& out) const {
+  out.clear();
+  if (box.empty() || obstacle_vertices_.empty()) return;
+  const double w = std::fmax(vertex_box_.hi.x - vertex_box_.lo.x, eps_), h = std::fmax(vertex_box_.hi.y - vertex_box_.lo.y, eps_);
+  // The same monotone formula as build_vertex_grid, so every vertex in the box is in a visited cell.
+  const auto index = [](double v, double lo, double extent, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / extent * n), 0.0, n - 1.0));
+  };
+  if (box.hi.x < vertex_box_.lo.x || box.lo.x > vertex_box_.hi.x || box.hi.y < vertex_box_.lo.y || box.lo.y > vertex_box_.hi.y) return;
+  const int x0 = index(box.lo.x, vertex_box_.lo.x, w, vertex_nx_), x1 = index(box.hi.x, vertex_box_.lo.x, w, vertex_nx_);
+  const int y0 = index(box.lo.y, vertex_box_.lo.y, h, vertex_ny_), y1 = index(box.hi.y, vertex_box_.lo.y, h, vertex_ny_);
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(vertex_nx_) + static_cast<std::size_t>(ix);
+      for (int k = vertex_cell_start_[c]; k < vertex_cell_start_[c + 1]; ++k) {
+        const int i = vertex_cell_items_[static_cast<std::size_t>(k)];
+        const Vec2 v = obstacle_vertices_[static_cast<std::size_t>(i)];
+        if (v.x >= box.lo.x && v.x <= box.hi.x && v.y >= box.lo.y && v.y <= box.hi.y) out.push_back(i);
+      }
+    }
+  std::sort(out.begin(), out.end());
 }
 
 void FreeSpaceCover::build_grid() {

@@ -35,6 +35,7 @@
 #include "tightfit/validate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -366,8 +367,8 @@ double default_tol(const Scene& scene, double tol) { return tol > 0.0 ? tol : 1e
 
 /// Runs one moving polygon against the boundary and the obstacles near it.  Returns the collision (with
 /// its message and obstacle) or the clearance, exact below cap.
-PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const Box& boundary_box,
-                        const Polygon& a, const Vec2* pole, double tol, double cap) {
+PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const detail::ObstacleGrid& grid,
+                        const Box& boundary_box, const Polygon& a, const Vec2* pole, double tol, double cap) {
   PoseCheck res;
   PairQuery q;
   q.a = &a;
@@ -389,30 +390,54 @@ PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const
     }
     best = std::min(best, pr.dist);
   }
-  // Nearest boxes first, so that the running clearance prunes the far obstacles.
+  // Nearest boxes first, so that the running clearance prunes the far obstacles.  The candidates come
+  // from the grid, in rings of gap (lo, radius] with a radius growing fourfold until the clearance
+  // found is within it: every obstacle outside a ring has a larger gap than every one inside, so the
+  // order -- and the answer, the first collision and its message -- is that of a sort of all the
+  // obstacles, without looking at them all.
   thread_local std::vector<std::pair<double, int>> order;
-  order.clear();
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const double g = box_gap(boxes[k], q.box_a);
-    if (g <= std::max(best, tol)) order.push_back({g, static_cast<int>(k)});
-  }
-  std::sort(order.begin(), order.end());
+  thread_local std::vector<int> near;
   q.b_is_boundary = false;
-  for (const auto& [g, k] : order) {
-    if (g > std::max(best, tol)) break;
-    q.b = &scene.obstacles[static_cast<std::size_t>(k)];
-    q.box_b = boxes[static_cast<std::size_t>(k)];
-    q.obstacle = k;
-    q.thresh = std::max(best, tol);
-    pr = PairResult{};
-    check_pair(q, pr);
-    if (pr.collision) {
-      res.collision = true;
-      res.what = std::move(pr.what);
-      res.obstacle = k;
-      return res;
+  const Vec2 extent = q.box_a.hi - q.box_a.lo;
+  double lo = -INFINITY;  // gaps <= lo are done
+  double radius = std::max({extent.x, extent.y, tol});
+  if (std::max(best, tol) < radius) radius = std::max(best, tol);  // a small cap: one ring
+  for (;;) {
+    const bool all = !grid.query(q.box_a, radius, near);
+    order.clear();
+    const auto consider = [&](int k) {
+      const double g = box_gap(boxes[static_cast<std::size_t>(k)], q.box_a);
+      if (g > lo && (all || g <= radius)) order.push_back({g, k});
+    };
+    if (all) {
+      for (std::size_t k = 0; k < boxes.size(); ++k) consider(static_cast<int>(k));
+    } else {
+      for (int k : near) consider(k);
     }
-    best = std::min(best, pr.dist);
+    std::sort(order.begin(), order.end());
+    bool pruned = false;
+    for (const auto& [g, k] : order) {
+      if (g > std::max(best, tol)) {
+        pruned = true;
+        break;
+      }
+      q.b = &scene.obstacles[static_cast<std::size_t>(k)];
+      q.box_b = boxes[static_cast<std::size_t>(k)];
+      q.obstacle = k;
+      q.thresh = std::max(best, tol);
+      pr = PairResult{};
+      check_pair(q, pr);
+      if (pr.collision) {
+        res.collision = true;
+        res.what = std::move(pr.what);
+        res.obstacle = k;
+        return res;
+      }
+      best = std::min(best, pr.dist);
+    }
+    if (pruned || all || std::max(best, tol) <= radius) break;
+    lo = radius;
+    radius *= 4;
   }
   res.clearance = best;
   return res;
@@ -420,9 +445,64 @@ PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const
 
 }  // namespace
 
+namespace detail {
+
+void ObstacleGrid::build(const std::vector<Box>& boxes) {
+  box = Box{};
+  for (const Box& b : boxes) box.add(b.lo), box.add(b.hi);
+  if (box.empty()) box.add({0, 0});
+  const double w = std::max(box.hi.x - box.lo.x, 1e-300), h = std::max(box.hi.y - box.lo.y, 1e-300);
+  const double cells = static_cast<double>(std::clamp<std::size_t>(boxes.size(), 1, std::size_t{1} << 20));
+  nx = std::clamp(static_cast<int>(std::lround(std::sqrt(cells * w / h))), 1, 1 << 20);
+  ny = std::clamp(static_cast<int>(std::lround(cells / nx)), 1, 1 << 20);
+  std::vector<std::pair<int, int>> filed;  // (cell, box)
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const auto [x0, x1, y0, y1] = cells_of(boxes[k], 0.0);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix) filed.push_back({iy * nx + ix, static_cast<int>(k)});
+  }
+  std::sort(filed.begin(), filed.end());
+  start.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) + 1, 0);
+  for (const auto& [c, k] : filed) ++start[static_cast<std::size_t>(c) + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  items.clear();
+  for (const auto& [c, k] : filed) items.push_back(k);
+}
+
+std::array<int, 4> ObstacleGrid::cells_of(const Box& b, double grow) const {
+  const double w = std::max(box.hi.x - box.lo.x, 1e-300), h = std::max(box.hi.y - box.lo.y, 1e-300);
+  const auto index = [](double v, double lo, double extent, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / extent * n), 0.0, n - 1.0));
+  };
+  return {index(b.lo.x - grow, box.lo.x, w, nx), index(b.hi.x + grow, box.lo.x, w, nx),
+          index(b.lo.y - grow, box.lo.y, h, ny), index(b.hi.y + grow, box.lo.y, h, ny)};
+}
+
+bool ObstacleGrid::query(const Box& b, double radius, std::vector<int>& out) const {
+  if (!(b.lo.x - radius > box.lo.x || b.lo.y - radius > box.lo.y || b.hi.x + radius < box.hi.x ||
+        b.hi.y + radius < box.hi.y))
+    return false;  // the grown box covers every filed box
+  out.clear();
+  if (b.lo.x - radius > box.hi.x || b.lo.y - radius > box.hi.y || b.hi.x + radius < box.lo.x ||
+      b.hi.y + radius < box.lo.y)
+    return true;  // nothing within reach
+  const auto [x0, x1, y0, y1] = cells_of(b, radius);
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+      out.insert(out.end(), items.begin() + start[c], items.begin() + start[c + 1]);
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return true;
+}
+
+}  // namespace detail
+
 PoseChecker::PoseChecker(const Scene& scene, double tol) : scene_(scene), tol_(default_tol(scene, tol)) {
   obstacle_boxes_.reserve(scene.obstacles.size());
   for (const Polygon& o : scene.obstacles) obstacle_boxes_.push_back(bounding_box(o));
+  grid_.build(obstacle_boxes_);
   boundary_box_ = bounding_box(scene.boundary);
   robot_pole_ = deep_point(scene.robot);
 }
@@ -430,7 +510,7 @@ PoseChecker::PoseChecker(const Scene& scene, double tol) : scene_(scene), tol_(d
 PoseCheck PoseChecker::check(const Pose& q, double cap) const {
   const Polygon a = place(q, scene_.robot);
   const Vec2 pole = place(q, robot_pole_);
-  return check_polygon(scene_, obstacle_boxes_, boundary_box_, a, &pole, tol_, cap);
+  return check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, a, &pole, tol_, cap);
 }
 
 bool PoseChecker::translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
@@ -448,7 +528,7 @@ bool PoseChecker::translation_free(const Pose& a, const Pose& b, double theta, d
   }
   const Vec2 pole0 = rotate(robot_pole_, theta) + Vec2{a.x, a.y}, pole1 = pole0 + v;
   auto run = [&](const Polygon& poly, const Vec2* pole) {
-    const PoseCheck r = check_polygon(scene_, obstacle_boxes_, boundary_box_, poly, pole, tol, clearance);
+    const PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, poly, pole, tol, clearance);
     if (r.collision) return false;
     clearance = std::min(clearance, r.clearance);
     return true;

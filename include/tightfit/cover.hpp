@@ -79,6 +79,10 @@ class FreeSpaceCover {
   /// edges of different polygons cross.  The planner keeps each of them outside the robot (the paper's
   /// moving-edge / fixed-vertex contacts, section 6).
   const std::vector<Vec2>& obstacle_vertices() const { return obstacle_vertices_; }
+  /// Indices into obstacle_vertices() of the vertices in the closed box, ascending.  A uniform grid of
+  /// about one vertex per cell answers it in O(c + k log k) for the c grid cells the box meets and the
+  /// k vertices returned, instead of a scan of all of them (the planner asks once per cell it names).
+  void obstacle_vertices_in(const Box& box, std::vector<int>& out) const;
 
   /// Self-check of the cover's invariants (convexity, regions free); throws std::logic_error.
   void check_invariants(const Scene& scene) const;
@@ -95,6 +99,11 @@ class FreeSpaceCover {
   };
   mutable NeighborCache neighbors_;
   std::vector<Vec2> obstacle_vertices_;
+  // obstacle_vertices_in: a uniform grid over the vertices' box, cell lists in CSR form.
+  Box vertex_box_;
+  int vertex_nx_ = 1, vertex_ny_ = 1;
+  std::vector<int> vertex_cell_start_, vertex_cell_items_;
+  void build_vertex_grid();
   // point location: a uniform grid of region indices
   Box grid_box_;
   int grid_nx_ = 1, grid_ny_ = 1;

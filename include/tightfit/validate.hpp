@@ -11,7 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <optional>
+#include <vector>
 #include <span>
 #include <string>
 
@@ -19,6 +21,21 @@
 #include "tightfit/scene.hpp"
 
 namespace tightfit {
+
+namespace detail {
+/// Obstacle bounding boxes filed in a uniform grid (cell lists in CSR form), so that a pose check looks
+/// at the obstacles near the robot and not at all of them (which made validation O(m) per pose).
+struct ObstacleGrid {
+  Box box;  ///< union of the filed boxes
+  int nx = 1, ny = 1;
+  std::vector<int> start, items;
+  void build(const std::vector<Box>& boxes);
+  /// Indices of the boxes that may lie within `radius` (max-axis gap) of b, ascending, without repeats;
+  /// every box within it is among them.  false (and out untouched) when that is every box anyway.
+  bool query(const Box& b, double radius, std::vector<int>& out) const;
+  std::array<int, 4> cells_of(const Box& b, double grow) const;  ///< x0, x1, y0, y1
+};
+}  // namespace detail
 
 /// What the robot at one pose touches or enters.
 struct PoseCheck {
@@ -53,6 +70,7 @@ class PoseChecker {
   const Scene& scene_;
   double tol_ = 0.0;
   std::vector<Box> obstacle_boxes_;
+  detail::ObstacleGrid grid_;
   Box boundary_box_;
   Vec2 robot_pole_;  ///< a point deep inside the robot (robot frame), a witness for containment
 };

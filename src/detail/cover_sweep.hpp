@@ -1,28 +1,40 @@
-// Slab sweep building the vertical trapezoidal decomposition of free space (paper section 4.1).
+// Sweep building the vertical trapezoidal decomposition of free space (paper section 4.1).
 //
 // Private to src/cover.cpp.  The horizontal decomposition is the same sweep run on coordinates rotated
 // by -90 degrees, so everything here is written for vertical walls only.
 //
-// Method (chosen for robustness over asymptotics, see the complexity note on sweep_trapezoids):
+// Method:
 //   1. Events are the distinct x of all vertices and of all proper crossings between edges of different
 //      polygons, merged when closer than eps (equal coordinates are the norm in our rectilinear scenes).
-//   2. Between consecutive events no two edges cross, so the non-vertical edges spanning the slab are
-//      totally ordered by their y at the slab's middle.  Walking that order upwards while summing each
-//      polygon's winding contribution tells which y-intervals are free (inside the boundary, inside no
-//      obstacle) -- no point-in-polygon query, and overlapping / nested / duplicate obstacles, obstacles
-//      crossing the boundary and edges touching each other need no special case.
+//   2. Between consecutive events (a slab) no two edges cross, so the non-vertical edges spanning the
+//      slab are totally ordered by their y at the slab's middle.  Walking that order upwards while
+//      summing each polygon's winding contribution tells which y-intervals are free (inside the
+//      boundary, inside no obstacle) -- no point-in-polygon query, and overlapping / nested / duplicate
+//      obstacles, obstacles crossing the boundary and edges touching each other need no special case.
 //   3. A free interval becomes a trapezoid, merged with the previous slab's trapezoid when the wall
 //      between them is purely artificial: same bottom and top (collinear through the wall, equal end
 //      points) and no vertex or crossing strictly between them.  What remains is the standard
-//      trapezoidal map: walls only through vertices and crossings.
+//      trapezoidal map: walls only through vertices and crossings, O(m + I) trapezoids.
 //   4. A wall is artificial exactly where the neighbouring slab has free space across it; this is read
 //      off the neighbouring slab's free intervals, so a vertical obstacle edge lying on part of a wall
 //      correctly makes that part non-artificial.
+//
+// Cost.  Rebuilding every slab's order (the first version) costs the sum over slabs of the edges
+// crossing them, Theta(m^2) for n long staggered bars (bench/scale.cpp's "staggered" scenes).  So the
+// order is kept from slab to slab in a balanced tree (SweepStatus) and at each event line only the
+// *touched* part is redone: the gaps whose closure meets a vertex or crossing of the line or a vertical
+// edge on it, and the edges ending or crossing there.  An untouched gap has the same two edges on both
+// sides of the line and the same winding (a polygon's boundary can only change the winding across the
+// line where it meets the line, i.e. at a vertex or along a vertical edge), so step 3 would merge
+// across it anyway: its trapezoid simply continues.  The result is the same, trapezoid for trapezoid
+// and in the same order, as rebuilding every slab (tests/unit/cover_sweep_test.cpp compares the two).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -55,35 +67,106 @@ struct SweepEdge {
   int s0 = 0, s1 = 0;  ///< event (cluster) indices of l.x and r.x; s0 == s1 means vertical
 };
 
-/// Proper crossings between edges of different polygons, by a sweep-and-prune on x: edges sorted by
-/// left x, each compared only with edges whose x-range starts before it ends (and whose y-range meets
-/// its own).  O(m log m + P) for P pairs with overlapping x-ranges: near-linear for scenes of many
-/// small obstacles, O(m^2) in the worst case (many long edges).
-inline std::vector<Vec2> proper_crossings(const std::vector<SweepEdge>& edges) {
-  std::vector<int> order(edges.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return edges[static_cast<std::size_t>(a)].l.x < edges[static_cast<std::size_t>(b)].l.x ||
-           (edges[static_cast<std::size_t>(a)].l.x == edges[static_cast<std::size_t>(b)].l.x && a < b);
+/// A proper crossing and the two edges making it; `first` precedes `second` in (l.x, index) order.
+struct SweepCrossing {
+  Vec2 p;
+  int first = 0, second = 0;
+};
+
+/// Proper crossings between edges of different polygons.  Candidate pairs are the edges whose bounding
+/// boxes meet (closed), found by a sweep over x with the active edges' y-ranges in a max segment tree:
+/// O((m + P) log m) for P pairs of meeting boxes -- P is O(m) for scattered obstacles and for long
+/// parallel bars, and at most a constant times the crossings I plus m for edges of bounded aspect.
+inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>& edges) {
+  const std::size_t m = edges.size();
+  std::vector<SweepCrossing> out;
+  if (m < 2) return out;
+  const auto ylo = [&](int i) { return std::fmin(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
+  const auto yhi = [&](int i) { return std::fmax(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
+  // Leaves: the edges sorted by the bottom of their y-range.
+  std::vector<int> by_lo(m);
+  for (std::size_t i = 0; i < m; ++i) by_lo[i] = static_cast<int>(i);
+  std::sort(by_lo.begin(), by_lo.end(), [&](int a, int b) { return ylo(a) < ylo(b) || (ylo(a) == ylo(b) && a < b); });
+  std::vector<double> lo_sorted(m);
+  std::vector<int> leaf_of(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    lo_sorted[j] = ylo(by_lo[j]);
+    leaf_of[static_cast<std::size_t>(by_lo[j])] = static_cast<int>(j);
+  }
+  std::size_t size = 1;
+  while (size < m) size *= 2;
+  std::vector<double> tree(2 * size, -INFINITY);  // max of the active leaves' y-range tops
+  const auto set_leaf = [&](int edge, double v) {
+    std::size_t t = size + static_cast<std::size_t>(leaf_of[static_cast<std::size_t>(edge)]);
+    tree[t] = v;
+    for (t /= 2; t >= 1; t /= 2) tree[t] = std::fmax(tree[2 * t], tree[2 * t + 1]);
+  };
+  // Events: starts before ends at equal x (closed x-ranges meet), starts in (l.x, index) order.
+  struct Event {
+    double x;
+    int kind;  // 0 start, 1 end
+    int edge;
+  };
+  std::vector<Event> events;
+  events.reserve(2 * m);
+  for (std::size_t i = 0; i < m; ++i) {
+    events.push_back({edges[i].l.x, 0, static_cast<int>(i)});
+    events.push_back({edges[i].r.x, 1, static_cast<int>(i)});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.edge < b.edge;
   });
-  std::vector<Vec2> out;
-  for (std::size_t oi = 0; oi < order.size(); ++oi) {
-    const SweepEdge& e = edges[static_cast<std::size_t>(order[oi])];
-    const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
-    for (std::size_t oj = oi + 1; oj < order.size(); ++oj) {
-      const SweepEdge& f = edges[static_cast<std::size_t>(order[oj])];
-      if (f.l.x > e.r.x) break;
-      if (f.poly == e.poly) continue;  // polygons are simple: no crossings within one ring
-      const double flo = std::fmin(f.l.y, f.r.y), fhi = std::fmax(f.l.y, f.r.y);
-      if (flo > ehi || fhi < elo) continue;
+  struct Visit {
+    std::size_t node, first, count;
+  };
+  std::vector<int> found;
+  std::vector<Visit> stack;
+  for (const Event& ev : events) {
+    if (ev.kind == 1) {
+      set_leaf(ev.edge, -INFINITY);
+      continue;
+    }
+    const SweepEdge& f = edges[static_cast<std::size_t>(ev.edge)];
+    const double flo = ylo(ev.edge), fhi = yhi(ev.edge);
+    // Active leaves among the first `limit` (bottom <= fhi) whose top >= flo.
+    const std::size_t limit =
+        static_cast<std::size_t>(std::upper_bound(lo_sorted.begin(), lo_sorted.end(), fhi) - lo_sorted.begin());
+    found.clear();
+    // Nodes as (index, first leaf, leaf count); a node is skipped when it starts at or after `limit`
+    // or when no active leaf below it reaches up to flo.
+    stack.clear();
+    stack.push_back({1, 0, size});
+    while (!stack.empty()) {
+      const auto [t, first, count] = stack.back();
+      stack.pop_back();
+      if (first >= limit || tree[t] < flo) continue;
+      if (count == 1) {
+        found.push_back(by_lo[first]);
+        continue;
+      }
+      stack.push_back({2 * t + 1, first + count / 2, count / 2});
+      stack.push_back({2 * t, first, count / 2});
+    }
+    // The earlier edge first, as a pairwise scan in (l.x, index) order would take them.
+    std::sort(found.begin(), found.end(), [&](int a, int b) {
+      const SweepEdge &ea = edges[static_cast<std::size_t>(a)], &eb = edges[static_cast<std::size_t>(b)];
+      return ea.l.x < eb.l.x || (ea.l.x == eb.l.x && a < b);
+    });
+    for (int ei : found) {
+      const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
+      if (e.poly == f.poly) continue;  // polygons are simple: no crossings within one ring
       if (!segments_cross_properly(e.l, e.r, f.l, f.r)) continue;
       Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
       // Keep the construction inside both segments' boxes: near-parallel edges can put the computed
       // point a long way off, and an event outside the edges' spans would break the slab invariants.
+      const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
       c.x = std::clamp(c.x, std::fmax(e.l.x, f.l.x), std::fmin(e.r.x, f.r.x));
       c.y = std::clamp(c.y, std::fmax(elo, flo), std::fmin(ehi, fhi));
-      out.push_back(c);
+      out.push_back({c, ei, ev.edge});
     }
+    set_leaf(ev.edge, fhi);
   }
   return out;
 }
@@ -115,20 +198,176 @@ inline std::vector<SweepEdge> sweep_edges(const std::vector<Polygon>& polys) {
   return edges;
 }
 
+/// The sweep's status: the edges spanning the current slab, bottom to top, as a treap with implicit
+/// keys (the order is the sequence; comparisons only guide searches, so rounding can never corrupt
+/// the structure).  Parent links give an edge's position, and every subtree keeps the winding sums of
+/// its boundary and obstacle edges, so the winding below a position is O(log n) too.
+class SweepStatus {
+ public:
+  explicit SweepStatus(const std::vector<SweepEdge>& edges) : edges_(edges), nodes_(edges.size()) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      // A fixed hash of the index: deterministic, and balanced for any insertion order.
+      std::uint64_t z = (static_cast<std::uint64_t>(i) + 1) * 0x9e3779b97f4a7c15ull;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      nodes_[i].prio = z ^ (z >> 31);
+    }
+  }
+
+  int size() const { return size_of(root_); }
+  bool contains(int e) const { return nodes_[static_cast<std::size_t>(e)].in; }
+
+  /// The edge at position pos (0 = bottom).
+  int at(int pos) const {
+    int t = root_;
+    for (;;) {
+      const int ls = size_of(node(t).left);
+      if (pos < ls) t = node(t).left;
+      else if (pos == ls) return t;
+      else pos -= ls + 1, t = node(t).right;
+    }
+  }
+
+  /// Position of edge e, which must be in the status.
+  int position(int e) const {
+    int pos = size_of(node(e).left);
+    for (int t = e; node(t).parent >= 0; t = node(t).parent) {
+      const int p = node(t).parent;
+      if (node(p).right == t) pos += size_of(node(p).left) + 1;
+    }
+    return pos;
+  }
+
+  /// Winding sums (boundary, obstacles) of the edges at positions < pos.
+  std::pair<int, int> winding_below(int pos) const {
+    int wb = 0, wo = 0;
+    int t = root_;
+    while (t >= 0 && pos > 0) {
+      const int l = node(t).left, ls = size_of(l);
+      if (pos <= ls) {
+        t = l;
+        continue;
+      }
+      if (l >= 0) wb += node(l).sum_b, wo += node(l).sum_o;
+      const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
+      (e.poly == 0 ? wb : wo) += e.dir;
+      pos -= ls + 1;
+      t = node(t).right;
+    }
+    return {wb, wo};
+  }
+
+  /// Number of leading edges for which below(edge) holds, for a predicate true on a prefix.
+  template <class Below>
+  int count_below(Below&& below) const {
+    int count = 0;
+    for (int t = root_; t >= 0;) {
+      if (below(t)) count += size_of(node(t).left) + 1, t = node(t).right;
+      else t = node(t).left;
+    }
+    return count;
+  }
+
+  /// Replaces the edges strictly between positions a and b (a may be -1, b may be size()) by `seq`.
+  void replace(int a, int b, const std::vector<int>& seq) {
+    int left, mid, right;
+    split(root_, b, mid, right);
+    split(mid, a + 1, left, mid);
+    release(mid);
+    int built = -1;
+    for (int e : seq) {
+      Node& n = nodes_[static_cast<std::size_t>(e)];
+      n.left = n.right = n.parent = -1;
+      n.in = true;
+      pull(e);
+      built = merge(built, e);
+    }
+    root_ = merge(merge(left, built), right);
+    if (root_ >= 0) nodes_[static_cast<std::size_t>(root_)].parent = -1;
+  }
+
+ private:
+  struct Node {
+    int left = -1, right = -1, parent = -1;
+    int size = 1, sum_b = 0, sum_o = 0;
+    std::uint64_t prio = 0;
+    bool in = false;
+  };
+  const Node& node(int t) const { return nodes_[static_cast<std::size_t>(t)]; }
+  int size_of(int t) const { return t < 0 ? 0 : node(t).size; }
+  void pull(int t) {
+    Node& n = nodes_[static_cast<std::size_t>(t)];
+    const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
+    n.size = 1;
+    n.sum_b = e.poly == 0 ? e.dir : 0;
+    n.sum_o = e.poly == 0 ? 0 : e.dir;
+    for (int c : {n.left, n.right}) {
+      if (c < 0) continue;
+      Node& cn = nodes_[static_cast<std::size_t>(c)];
+      cn.parent = t;
+      n.size += cn.size, n.sum_b += cn.sum_b, n.sum_o += cn.sum_o;
+    }
+  }
+  /// Splits t into its first k nodes (l) and the rest (r).
+  void split(int t, int k, int& l, int& r) {
+    if (t < 0) {
+      l = r = -1;
+      return;
+    }
+    Node& n = nodes_[static_cast<std::size_t>(t)];
+    n.parent = -1;
+    if (size_of(n.left) < k) {
+      split(n.right, k - size_of(n.left) - 1, nodes_[static_cast<std::size_t>(t)].right, r);
+      l = t;
+    } else {
+      split(n.left, k, l, nodes_[static_cast<std::size_t>(t)].left);
+      r = t;
+    }
+    pull(t);
+    if (l >= 0) nodes_[static_cast<std::size_t>(l)].parent = -1;
+    if (r >= 0) nodes_[static_cast<std::size_t>(r)].parent = -1;
+  }
+  int merge(int a, int b) {
+    if (a < 0) return b;
+    if (b < 0) return a;
+    if (node(a).prio > node(b).prio) {
+      nodes_[static_cast<std::size_t>(a)].right = merge(node(a).right, b);
+      pull(a);
+      return a;
+    }
+    nodes_[static_cast<std::size_t>(b)].left = merge(a, node(b).left);
+    pull(b);
+    return b;
+  }
+  void release(int t) {
+    if (t < 0) return;
+    Node& n = nodes_[static_cast<std::size_t>(t)];
+    const int l = n.left, r = n.right;
+    n.left = n.right = n.parent = -1;
+    n.in = false;
+    release(l);
+    release(r);
+  }
+  const std::vector<SweepEdge>& edges_;
+  std::vector<Node> nodes_;
+  int root_ = -1;
+};
+
 /// The vertical trapezoidal decomposition of (interior of polys[0]) minus (union of polys[1..]).
 /// eps: absolute tolerance (about 1e-12 of the scene diameter) for merging event x's, for deciding that
 /// a wall collapsed to a point and for matching walls of adjacent slabs.
 ///
-/// Complexity: O(m log m + P) for the crossings (see proper_crossings), then for each of the S slabs a
-/// sort of the A_k edges spanning it: O(sum_k A_k log A_k).  For scenes of many small obstacles A_k is
-/// small and this is close to O(m log m) -- the goal stated in cover.hpp -- but a scene whose slabs are
-/// all crossed by many edges (e.g. a comb of n long teeth lying across n short ones) costs O(m^2 log m).
-/// A Bentley-Ottmann sweep with a balanced tree would reach O((m + I) log m); not needed yet.
+/// Complexity: O((m + P) log m) for the crossings (see proper_crossings), O((m + I) log m) for the
+/// events, then at each event line O((t + 1) log m) for its t touched edges and gaps (see the file
+/// comment): each vertex, crossing and vertical edge touches O(1) gaps plus the edges within 1e3 eps of
+/// it, so O((m + I) log m) in all for I crossings.
 inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);
   if (edges.empty()) return result;
-  result.crossings = proper_crossings(edges);
+  const std::vector<SweepCrossing> crossings = proper_crossings(edges);
+  result.crossings.reserve(crossings.size());
+  for (const SweepCrossing& c : crossings) result.crossings.push_back(c.p);
 
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
   struct XVal {
@@ -179,6 +418,25 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   for (const Vec2& c : result.crossings) event_ys[static_cast<std::size_t>(cluster_of(c.x))].push_back(c.y);
   for (auto& v : event_ys) std::sort(v.begin(), v.end());
 
+  // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
+  // re-sorted), and vertical edges on it.
+  std::vector<std::vector<int>> starts(static_cast<std::size_t>(K)), keys(static_cast<std::size_t>(K)),
+      verticals(static_cast<std::size_t>(K));
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const int ii = static_cast<int>(i);
+    if (edges[i].s0 < edges[i].s1) {
+      starts[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
+      keys[static_cast<std::size_t>(edges[i].s1)].push_back(ii);
+    } else {
+      verticals[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
+    }
+  }
+  for (const SweepCrossing& c : crossings) {
+    const auto k = static_cast<std::size_t>(cluster_of(c.p.x));
+    keys[k].push_back(c.first);
+    keys[k].push_back(c.second);
+  }
+
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const SweepEdge& e, int k) {
     if (k == e.s0) return e.l.y;
@@ -186,106 +444,252 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     const double x = X[static_cast<std::size_t>(k)];
     return e.l.y + (x - e.l.x) * (e.r.y - e.l.y) / (e.r.x - e.l.x);
   };
-
-  // ---- the sweep ------------------------------------------------------------------------------------
-  std::vector<std::vector<int>> starts(static_cast<std::size_t>(K));
-  for (std::size_t i = 0; i < edges.size(); ++i)
-    if (edges[i].s0 < edges[i].s1) starts[static_cast<std::size_t>(edges[i].s0)].push_back(static_cast<int>(i));
+  const auto y_at_x = [&](const SweepEdge& e, double x) { return e.l.y + (x - e.l.x) * (e.r.y - e.l.y) / (e.r.x - e.l.x); };
 
   struct Interval {
     double yb0, yt0, yb1, yt1;  ///< bottom/top at the slab's left (0) and right (1) event lines
     int trap;
   };
-  std::vector<std::vector<Interval>> slab_intervals(static_cast<std::size_t>(std::max(K - 1, 0)));
-  std::vector<int> active;
-  std::vector<std::pair<double, int>> order;
+  // A free interval of the slab left of an event line (old) or right of it (new), with its edges.
+  struct Gap {
+    Interval iv;
+    int bottom, top;
+  };
+  SweepStatus status(edges);
+  std::vector<int> trap_above(edges.size(), -1);   ///< trapezoid open in the gap above each edge
   result.slabs = static_cast<std::size_t>(std::max(K - 1, 0));
+  // Edges within this distance of a touched point on the line are touched too: generous, because a
+  // steep edge evaluated at the cluster's representative x can sit a little off the vertex it passes
+  // through; touching more than needed only costs time (an untouched gap would merge anyway).
+  const double near = 1e3 * eps;
 
-  for (int k = 0; k + 1 < K; ++k) {
-    active.erase(std::remove_if(active.begin(), active.end(),
-                                [&](int i) { return edges[static_cast<std::size_t>(i)].s1 <= k; }),
-                 active.end());
-    for (int i : starts[static_cast<std::size_t>(k)]) active.push_back(i);
-    const double xl = X[static_cast<std::size_t>(k)], xr = X[static_cast<std::size_t>(k + 1)];
-    const double xm = 0.5 * (xl + xr);
-    order.clear();
-    for (int i : active) {
-      const SweepEdge& e = edges[static_cast<std::size_t>(i)];
-      order.emplace_back(e.l.y + (xm - e.l.x) * (e.r.y - e.l.y) / (e.r.x - e.l.x), i);
-    }
-    std::sort(order.begin(), order.end());
+  struct Range {
+    int a, b;          ///< bracketing positions in the status: the edges strictly between are redone
+    double ylo, yhi;   ///< y-extent of what touched it
+    std::vector<int> next;  ///< the edges strictly between a and b after the line, bottom to top
+  };
+  std::vector<Range> ranges;
+  std::vector<Gap> old_gaps, new_gaps;
 
-    std::vector<Interval>& cur = slab_intervals[static_cast<std::size_t>(k)];
-    const std::vector<Interval>* prev = k > 0 ? &slab_intervals[static_cast<std::size_t>(k - 1)] : nullptr;
-    std::size_t pp = 0;  // two-pointer into prev (both lists are sorted by y and disjoint)
-    int w_boundary = 0, w_obstacles = 0;
-    for (std::size_t j = 0; j < order.size(); ++j) {
-      const SweepEdge& eb = edges[static_cast<std::size_t>(order[j].second)];
-      (eb.poly == 0 ? w_boundary : w_obstacles) += eb.dir;
-      if (j + 1 == order.size() || w_boundary <= 0 || w_obstacles != 0) continue;
-      const SweepEdge& et = edges[static_cast<std::size_t>(order[j + 1].second)];
-      Interval iv{y_at_event(eb, k), y_at_event(et, k), y_at_event(eb, k + 1), y_at_event(et, k + 1), -1};
-      const double h0 = iv.yt0 - iv.yb0, h1 = iv.yt1 - iv.yb1;
-      // Zero-height intervals come from coincident edges (obstacles touching along an edge, an obstacle
-      // edge on the boundary): they bound no area.
-      if (h0 <= eps && h1 <= eps) continue;
-      if (h0 <= eps) iv.yb0 = iv.yt0 = 0.5 * (iv.yb0 + iv.yt0);
-      if (h1 <= eps) iv.yb1 = iv.yt1 = 0.5 * (iv.yb1 + iv.yt1);
-
-      // Merge with the previous slab's trapezoid across a purely artificial wall.
-      if (prev != nullptr && iv.yt0 > iv.yb0) {
-        while (pp < prev->size() && (*prev)[pp].yb1 < iv.yb0 - eps) ++pp;
-        if (pp < prev->size()) {
-          const Interval& pv = (*prev)[pp];
-          SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(pv.trap)];
-          const auto collinear = [&](double y0, double ymid, double y2) {
-            const double s = (xl - t.x0) / (xr - t.x0);
-            return std::fabs(y0 + s * (y2 - y0) - ymid) <= eps;
-          };
-          const std::vector<double>& ev = event_ys[static_cast<std::size_t>(k)];
-          const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
-          const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
-          if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
-              collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between) {
-            t.x1 = xr, t.yb1 = iv.yb1, t.yt1 = iv.yt1, t.k1 = k + 1;
-            iv.trap = pv.trap;
-          }
-        }
-      }
-      if (iv.trap < 0) {
-        SweepTrapezoid t;
-        t.x0 = xl, t.x1 = xr, t.k0 = k, t.k1 = k + 1;
-        t.yb0 = iv.yb0, t.yt0 = iv.yt0, t.yb1 = iv.yb1, t.yt1 = iv.yt1;
-        iv.trap = static_cast<int>(result.trapezoids.size());
-        result.trapezoids.push_back(std::move(t));
-      }
-      cur.push_back(iv);
-    }
-  }
-
-  // ---- artificial walls: where the neighbouring slab is free across the wall ----------------------
-  // Overlaps shorter than eps are touching points, not shared wall.  Abutting overlaps (two neighbours
-  // separated by an obstacle vertex touching the wall) stay separate segments: joined, their middle
-  // could be that vertex, which is not a point of free space on the far side.
-  const auto overlaps = [&](double lo, double hi, const std::vector<Interval>& other, bool use_left_end) {
+  const auto overlaps = [&](double lo, double hi, const std::vector<Gap>& other, bool use_left_end) {
     std::vector<std::pair<double, double>> out;
-    const auto first = std::lower_bound(other.begin(), other.end(), lo, [&](const Interval& iv, double v) {
-      return (use_left_end ? iv.yt0 : iv.yt1) < v;
+    const auto first = std::lower_bound(other.begin(), other.end(), lo, [&](const Gap& g, double v) {
+      return (use_left_end ? g.iv.yt0 : g.iv.yt1) < v;
     });
     for (auto it = first; it != other.end(); ++it) {
-      const double olo = use_left_end ? it->yb0 : it->yb1, ohi = use_left_end ? it->yt0 : it->yt1;
+      const double olo = use_left_end ? it->iv.yb0 : it->iv.yb1, ohi = use_left_end ? it->iv.yt0 : it->iv.yt1;
       if (olo >= hi) break;
       const double a = std::fmax(lo, olo), b = std::fmin(hi, ohi);
+      // Overlaps shorter than eps are touching points, not shared wall.  Abutting overlaps (two
+      // neighbours separated by an obstacle vertex touching the wall) stay separate segments: joined,
+      // their middle could be that vertex, which is not a point of free space on the far side.
       if (b - a <= eps) continue;
       out.emplace_back(a, b);
     }
     return out;
   };
-  for (SweepTrapezoid& t : result.trapezoids) {
-    if (t.k0 > 0 && t.yt0 > t.yb0)
-      t.left_artificial = overlaps(t.yb0, t.yt0, slab_intervals[static_cast<std::size_t>(t.k0 - 1)], false);
-    if (t.k1 + 1 < K && t.yt1 > t.yb1)
-      t.right_artificial = overlaps(t.yb1, t.yt1, slab_intervals[static_cast<std::size_t>(t.k1)], true);
+
+  for (int k = 0; k < K; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const double xl = X[ks];
+    const bool has_next = k + 1 < K;
+    const double xr = has_next ? X[ks + 1] : xl, xm = 0.5 * (xl + xr);
+    const int n = status.size();
+    const auto y_here = [&](int e) { return y_at_event(edges[static_cast<std::size_t>(e)], k); };
+
+    // ---- the touched ranges of the status -------------------------------------------------------
+    ranges.clear();
+    const auto add_y_range = [&](double lo, double hi) {
+      const int a = status.count_below([&](int e) { return y_here(e) < lo - near; }) - 1;
+      const int b = status.count_below([&](int e) { return y_here(e) <= hi + near; });
+      ranges.push_back({a, b, lo, hi, {}});
+    };
+    for (double y : event_ys[ks]) add_y_range(y, y);
+    for (int v : verticals[ks]) {
+      const SweepEdge& e = edges[static_cast<std::size_t>(v)];
+      add_y_range(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
+    }
+    for (int e : keys[ks])
+      if (status.contains(e)) {
+        const int p = status.position(e);
+        ranges.push_back({p - 1, p + 1, y_here(e), y_here(e), {}});
+      }
+    // Merge ranges sharing a gap or a bracket, widen each until its brackets are clear of what touched
+    // it, and repeat until stable.
+    for (bool changed = true; changed;) {
+      changed = false;
+      std::sort(ranges.begin(), ranges.end(), [](const Range& p, const Range& q) { return p.a < q.a; });
+      std::vector<Range> merged;
+      for (Range& r : ranges) {
+        if (!merged.empty() && r.a <= merged.back().b) {
+          Range& m = merged.back();
+          m.b = std::max(m.b, r.b), m.ylo = std::fmin(m.ylo, r.ylo), m.yhi = std::fmax(m.yhi, r.yhi);
+        } else {
+          merged.push_back(std::move(r));
+        }
+      }
+      ranges = std::move(merged);
+      for (Range& r : ranges) {
+        for (int p = r.a + 1; p < r.b; ++p) {
+          const double y = y_here(status.at(p));
+          r.ylo = std::fmin(r.ylo, y), r.yhi = std::fmax(r.yhi, y);
+        }
+        while (r.a >= 0 && y_here(status.at(r.a)) >= r.ylo - near) --r.a, changed = true;
+        while (r.b < n && y_here(status.at(r.b)) <= r.yhi + near) ++r.b, changed = true;
+      }
+    }
+    // The edges after the line: those continuing, and those starting here in the range of their start.
+    // Sorted by y at the next slab's middle (ties by index); a range whose new order would not fit
+    // between its brackets is widened (only rounding trouble can cause it).
+    const auto mid_key = [&](int e) { return std::pair<double, int>{y_at_x(edges[static_cast<std::size_t>(e)], xm), e}; };
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (Range& r : ranges) {
+        r.next.clear();
+        for (int p = r.a + 1; p < r.b; ++p) {
+          const int e = status.at(p);
+          if (edges[static_cast<std::size_t>(e)].s1 > k) r.next.push_back(e);
+        }
+      }
+      for (int e : starts[ks]) {
+        const double y = edges[static_cast<std::size_t>(e)].l.y;
+        const int a = status.count_below([&](int f) { return y_here(f) < y - near; }) - 1;
+        // The range containing the event y's own range (a, ...): the last one starting at or below a.
+        auto it = std::upper_bound(ranges.begin(), ranges.end(), a, [](int v, const Range& r) { return v < r.a; });
+        (--it)->next.push_back(e);
+      }
+      if (!has_next) break;
+      for (Range& r : ranges) {
+        std::sort(r.next.begin(), r.next.end(), [&](int p, int q) { return mid_key(p) < mid_key(q); });
+        if (r.next.empty()) continue;
+        if (r.a >= 0 && !(mid_key(status.at(r.a)) < mid_key(r.next.front()))) --r.a, changed = true;
+        if (r.b < n && !(mid_key(r.next.back()) < mid_key(status.at(r.b)))) ++r.b, changed = true;
+      }
+      if (changed) {  // re-merge the widened ranges
+        std::vector<Range> merged;
+        for (Range& r : ranges) {
+          if (!merged.empty() && r.a <= merged.back().b) {
+            merged.back().b = std::max(merged.back().b, r.b);
+          } else {
+            merged.push_back(std::move(r));
+          }
+        }
+        ranges = std::move(merged);
+      }
+    }
+
+    // ---- each range: close, continue and open trapezoids (bottom to top, as a full slab walk would) --
+    for (const Range& r : ranges) {
+      const auto [wb_below, wo_below] = status.winding_below(r.a + 1);
+      // Old gaps: the slab left of the line (k - 1), positions a .. b.
+      old_gaps.clear();
+      if (k > 0 && n > 0) {
+        // Walk up from the lowest edge of the range (the bracket, or the bottom edge of the status),
+        // with the winding just above it.
+        const int p0 = std::max(r.a, 0);
+        int lower = status.at(p0);
+        int wb = wb_below, wo = wo_below;
+        if (r.a < 0) {
+          const SweepEdge& e0 = edges[static_cast<std::size_t>(lower)];
+          (e0.poly == 0 ? wb : wo) += e0.dir;
+        }
+        for (int p = p0 + 1; p <= r.b && p < n; ++p) {
+          const int upper = status.at(p);
+          const SweepEdge &eb = edges[static_cast<std::size_t>(lower)], &et = edges[static_cast<std::size_t>(upper)];
+          if (wb > 0 && wo == 0) {
+            Interval iv{y_at_event(eb, k - 1), y_at_event(et, k - 1), y_at_event(eb, k), y_at_event(et, k), -1};
+            const double h0 = iv.yt0 - iv.yb0, h1 = iv.yt1 - iv.yb1;
+            if (!(h0 <= eps && h1 <= eps) && trap_above[static_cast<std::size_t>(lower)] >= 0) {
+              if (h0 <= eps) iv.yb0 = iv.yt0 = 0.5 * (iv.yb0 + iv.yt0);
+              if (h1 <= eps) iv.yb1 = iv.yt1 = 0.5 * (iv.yb1 + iv.yt1);
+              iv.trap = trap_above[static_cast<std::size_t>(lower)];
+              old_gaps.push_back({iv, lower, upper});
+            }
+          }
+          (et.poly == 0 ? wb : wo) += et.dir;
+          lower = upper;
+        }
+      }
+      // New gaps: the slab right of the line (k), the same brackets around r.next.
+      new_gaps.clear();
+      std::vector<int> seq;
+      if (has_next) {
+        if (r.a >= 0) seq.push_back(status.at(r.a));
+        seq.insert(seq.end(), r.next.begin(), r.next.end());
+        if (r.b < n) seq.push_back(status.at(r.b));
+      }
+      std::vector<char> continued(old_gaps.size(), 0);
+      {
+        int wb = wb_below, wo = wo_below;
+        std::size_t pp = 0;  // two-pointer into old_gaps (both lists are sorted by y and disjoint)
+        // The winding just above seq[0]: below the range plus, without a bracket, seq[0] itself.
+        if (r.a < 0 && !seq.empty()) {
+          const SweepEdge& e0 = edges[static_cast<std::size_t>(seq[0])];
+          (e0.poly == 0 ? wb : wo) += e0.dir;
+        }
+        for (std::size_t j = 0; j + 1 < seq.size(); ++j) {
+          const int lower = seq[j], upper = seq[j + 1];
+          const SweepEdge &eb = edges[static_cast<std::size_t>(lower)], &et = edges[static_cast<std::size_t>(upper)];
+          const bool is_free = wb > 0 && wo == 0;
+          (et.poly == 0 ? wb : wo) += et.dir;
+          trap_above[static_cast<std::size_t>(lower)] = -1;
+          if (!is_free) continue;
+          Interval iv{y_at_event(eb, k), y_at_event(et, k), y_at_event(eb, k + 1), y_at_event(et, k + 1), -1};
+          const double h0 = iv.yt0 - iv.yb0, h1 = iv.yt1 - iv.yb1;
+          // Zero-height intervals come from coincident edges (obstacles touching along an edge, an
+          // obstacle edge on the boundary): they bound no area.
+          if (h0 <= eps && h1 <= eps) continue;
+          if (h0 <= eps) iv.yb0 = iv.yt0 = 0.5 * (iv.yb0 + iv.yt0);
+          if (h1 <= eps) iv.yb1 = iv.yt1 = 0.5 * (iv.yb1 + iv.yt1);
+
+          // Merge with the previous slab's trapezoid across a purely artificial wall.
+          if (k > 0 && iv.yt0 > iv.yb0) {
+            while (pp < old_gaps.size() && old_gaps[pp].iv.yb1 < iv.yb0 - eps) ++pp;
+            if (pp < old_gaps.size()) {
+              const Interval& pv = old_gaps[pp].iv;
+              SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(pv.trap)];
+              const auto collinear = [&](double y0, double ymid, double y2) {
+                const double s = (xl - t.x0) / (xr - t.x0);
+                return std::fabs(y0 + s * (y2 - y0) - ymid) <= eps;
+              };
+              const std::vector<double>& ev = event_ys[ks];
+              const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
+              const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
+              if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
+                  collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between) {
+                iv.trap = pv.trap;
+                continued[pp] = 1;
+              }
+            }
+          }
+          if (iv.trap < 0) {
+            SweepTrapezoid t;
+            t.x0 = xl, t.x1 = xr, t.k0 = k, t.k1 = k + 1;
+            t.yb0 = iv.yb0, t.yt0 = iv.yt0, t.yb1 = iv.yb1, t.yt1 = iv.yt1;
+            iv.trap = static_cast<int>(result.trapezoids.size());
+            result.trapezoids.push_back(std::move(t));
+          }
+          trap_above[static_cast<std::size_t>(lower)] = iv.trap;
+          new_gaps.push_back({iv, lower, upper});
+        }
+      }
+      // Close the old trapezoids that do not continue: their right wall is this line.
+      for (std::size_t i = 0; i < old_gaps.size(); ++i) {
+        const Interval& pv = old_gaps[i].iv;
+        SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(pv.trap)];
+        if (continued[i]) continue;
+        t.x1 = xl, t.yb1 = pv.yb1, t.yt1 = pv.yt1, t.k1 = k;
+        if (has_next && t.yt1 > t.yb1) t.right_artificial = overlaps(t.yb1, t.yt1, new_gaps, true);
+      }
+      // Walls of the trapezoids opened here.
+      for (const Gap& g : new_gaps) {
+        SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(g.iv.trap)];
+        if (t.k0 != k) continue;
+        if (k > 0 && t.yt0 > t.yb0) t.left_artificial = overlaps(t.yb0, t.yt0, old_gaps, false);
+      }
+    }
+    // ---- the status after the line: splice the ranges, top first so positions below stay valid ----
+    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) status.replace(it->a, it->b, has_next ? it->next : std::vector<int>{});
   }
   return result;
 }
