@@ -15,6 +15,8 @@
 //             ends staggered over 20 units, so that every vertical slab between consecutive event x's
 //             crosses almost every bar (sum over slabs of the edges crossing them is Theta(m^2)); the
 //             robot goes along the lane between the two middle bars.
+//   staggered-v the same turned by 90 degrees (the horizontal family's sweep and the +x rays of the
+//             cover's self-check then cross every bar).
 // The robot is the same small L-shape (two convex pieces) everywhere; PlannerOptions::robot_points
 // adds samples along its edges.  Every solved path is certified (PlannerOptions::certify, on).
 //
@@ -129,6 +131,21 @@ Scene staggered_scene(int edges) {
   return finish(std::move(s));
 }
 
+/// The staggered bars turned by 90 degrees, (x, y) -> (y, -x): now the horizontal family's sweep and
+/// the +x rays of the cover's self-check cross every bar.
+Scene staggered_vertical_scene(int edges) {
+  Scene s = staggered_scene(edges);
+  s.name = "staggered-v";
+  const auto turn = [](Vec2 v) { return Vec2{v.y, -v.x}; };
+  for (Vec2& v : s.robot) v = turn(v);
+  for (Vec2& v : s.boundary) v = turn(v);
+  for (Polygon& o : s.obstacles)
+    for (Vec2& v : o) v = turn(v);
+  s.start = {s.start.y, -s.start.x, s.start.theta};
+  s.goal = {s.goal.y, -s.goal.x, s.goal.theta};
+  return finish(std::move(s));
+}
+
 std::size_t edge_count(const Scene& s) {
   std::size_t m = s.boundary.size();
   for (const Polygon& o : s.obstacles) m += o.size();
@@ -176,7 +193,8 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   using Maker = Scene (*)(int);
   const std::pair<const char*, Maker> families[] = {
-      {"scatter", scatter_scene}, {"grid", grid_scene}, {"staggered", staggered_scene}};
+      {"scatter", scatter_scene}, {"grid", grid_scene}, {"staggered", staggered_scene},
+      {"staggered-v", staggered_vertical_scene}};
   int failures = 0;
   for (const auto& [name, make] : families) {
     if (!only.empty() && only != name) continue;

@@ -388,8 +388,6 @@ double box_diameter(const Box& b) {
 }  // namespace
 
 FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) {
-  // options.min_region_width_fraction is not implemented yet: every region is kept (the documented
-  // meaning of 0).  Dropping a sliver safely needs a proof that the other family covers it.
   if (scene.boundary.size() < 3)
     throw std::invalid_argument("FreeSpaceCover: the scene has no boundary polygon (run parse_scene first)");
   const std::vector<Polygon> polys = scene_polygons(scene);

@@ -43,9 +43,6 @@ struct Region {
 };
 
 struct CoverOptions {
-  /// Regions thinner than this fraction of the scene diameter are dropped when the other family
-  /// covers them (they would only slow the search down); 0 keeps every region.
-  double min_region_width_fraction = 0.0;
   /// Merge adjacent regions of one family while their union stays convex.  false keeps the plain
   /// trapezoidal maps (for comparisons; the bench prints both counts).
   bool merge_convex = true;

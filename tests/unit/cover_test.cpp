@@ -3,7 +3,10 @@
 // boundaries.  The full property battery is in cover_test_support.hpp.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "cover_test_support.hpp"
 #include "tightfit/cover.hpp"
@@ -79,6 +82,71 @@ TEST(Cover, ObstacleCrossingTheBoundary) {
 
 TEST(Cover, GridOfEqualCoordinates) {
   check_cover(grid_5x5(), {.exact_free_area = 121.0 - 25});
+}
+
+// Issue 3 section 3: a 20 x 20 grid of unit squares laid like a checkerboard -- every square touches
+// four others at its corners, and the free cells meet only at those corners -- plus 2 x 1 bars
+// overlapping one square and sharing edges with its neighbours.  Every x and y is one of 21 values.
+TEST(Cover, CheckerboardGridTouchingAtCornersAndEdges) {
+  std::vector<Polygon> board;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      if ((i + j) % 2 == 0) board.push_back(rect(i, j, i + 1, j + 1));
+  check_cover(make_scene("checkerboard20", rect(0, 0, 20, 20), board),
+              {.samples = 3000, .exact_free_area = 200.0, .brute_force_neighbors = false});
+  std::vector<Polygon> bars = board;
+  for (int i = 0; i + 1 < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      if ((i + j) % 2 == 0 && (3 * i + j) % 7 == 0) bars.push_back(rect(i, j, i + 2, j + 1));  // covers a free cell
+  double free_area = 200.0;
+  for (std::size_t k = board.size(); k < bars.size(); ++k) free_area -= 1.0;
+  check_cover(make_scene("checkerboard20-bars", rect(0, 0, 20, 20), bars),
+              {.samples = 3000, .exact_free_area = free_area, .brute_force_neighbors = false});
+}
+
+// The bench's street grid (bench/scale.cpp "grid"): 20 x 20 unit squares at pitch 2, with extra squares
+// closing a street segment (touching two squares along edges) or a crossing (touching four at corners).
+TEST(Cover, StreetGridWithTouchingBlockers) {
+  std::vector<Polygon> obs;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) obs.push_back(rect(2 * i + 1, 2 * j + 1, 2 * i + 2, 2 * j + 2));
+  int blockers = 0;
+  for (int i = 0; i + 1 < 20; ++i)
+    for (int j = 0; j + 1 < 20; ++j) {
+      const int h = (i * 7 + j * 13) % 20;
+      if (h == 0) obs.push_back(rect(2 * i + 2, 2 * j + 1, 2 * i + 3, 2 * j + 2)), ++blockers;
+      if (h == 7) obs.push_back(rect(2 * i + 2, 2 * j + 2, 2 * i + 3, 2 * j + 3)), ++blockers;
+    }
+  check_cover(make_scene("streets20", rect(0, 0, 41, 41), obs),
+              {.samples = 3000, .exact_free_area = 41.0 * 41.0 - 400 - blockers, .brute_force_neighbors = false});
+}
+
+TEST(Cover, ObstacleVerticesInABoxMatchAScan) {
+  std::vector<Polygon> obs;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) obs.push_back(rect(2 * i + 1, 2 * j + 1, 2 * i + 2, 2 * j + 2));
+  obs.push_back({{0.5, 0.5}, {24.5, 12.2}, {0.5, 12.7}});  // crosses many squares: crossing vertices too
+  const Scene s = make_scene("vertices", rect(0, 0, 25, 25), obs);
+  const FreeSpaceCover cover(s);
+  const auto& ovs = cover.obstacle_vertices();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 27.0), size(0.0, 6.0);
+  std::vector<int> got;
+  for (int t = 0; t < 2000; ++t) {
+    Box b;
+    const Vec2 c{u(rng), u(rng)};
+    // Some boxes snapped to the grid lines, so that vertices lie on their sides.
+    const double w = t % 3 == 0 ? std::round(size(rng)) : size(rng), h = t % 3 == 0 ? std::round(size(rng)) : size(rng);
+    const Vec2 lo = t % 3 == 0 ? Vec2{std::round(c.x), std::round(c.y)} : c;
+    b.add(lo);
+    b.add(lo + Vec2{w, h});
+    std::vector<int> want;
+    for (std::size_t i = 0; i < ovs.size(); ++i)
+      if (ovs[i].x >= b.lo.x && ovs[i].x <= b.hi.x && ovs[i].y >= b.lo.y && ovs[i].y <= b.hi.y)
+        want.push_back(static_cast<int>(i));
+    cover.obstacle_vertices_in(b, got);
+    ASSERT_EQ(got, want) << "box (" << b.lo.x << ", " << b.lo.y << ") - (" << b.hi.x << ", " << b.hi.y << ")";
+  }
 }
 
 TEST(Cover, CollinearChains) {
