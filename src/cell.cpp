@@ -178,7 +178,14 @@ std::vector<Polygon> convex_pieces(const Polygon& polygon) {
       rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
       clipped = true;
     }
-    if (!clipped) throw std::logic_error("convex_pieces: no ear found (polygon not simple?)");
+    if (!clipped) {
+      nlohmann::json ring = nlohmann::json::array(), left = nlohmann::json::array();
+      for (const Vec2& v : polygon) ring.push_back({v.x, v.y});
+      for (int i : rest) left.push_back(i);
+      InternalError::Data data;  // no scene here: the CLI's reproducer adds the one it loaded
+      data.detail = {{"check", "convex_pieces"}, {"polygon", std::move(ring)}, {"unclipped_vertices", std::move(left)}};
+      throw InternalError("convex_pieces: no ear found (polygon not simple?)", std::move(data));
+    }
   }
   pieces.push_back(rest);
   // Hertel-Mehlhorn: merge neighbours while the union stays convex.

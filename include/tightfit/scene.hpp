@@ -12,9 +12,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "tightfit/geometry.hpp"
 
@@ -25,6 +28,49 @@ namespace tightfit {
 class SceneError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// An internal failure -- a bug in tightfit (an LP that breaks down, a violated cover invariant, a
+/// planned path that fails certification), never a planning outcome or bad input -- carrying what is
+/// needed to reproduce it.  The data is structured (scene_json(), poses(), detail()) and also appended
+/// to what(), so that a log of what() alone still reproduces the failure.  Numbers in the JSON read
+/// back bit-exactly (nlohmann writes the shortest round-trip form: at most 17 significant digits).
+/// `tightfit plan --reproducer FILE` writes reproducer() to FILE (docs/limits.md).
+class InternalError : public std::logic_error {
+ public:
+  struct Data {
+    nlohmann::json scene = nullptr;  ///< scene_to_json() of the scene at fault; null when the check has none
+    std::vector<Pose> poses;  ///< the pose(s) at fault, in order; may be empty
+    nlohmann::json detail = nlohmann::json::object();  ///< anything else the failing check knows
+  };
+  /// `summary`: one line naming the check that failed and why (no data).
+  InternalError(const std::string& summary, Data data)
+      : std::logic_error(compose(summary, data)),
+        summary_(std::make_shared<const std::string>(summary)),
+        data_(std::make_shared<const Data>(std::move(data))) {}
+
+  const std::string& summary() const { return *summary_; }
+  const nlohmann::json& scene_json() const { return data_->scene; }
+  const std::vector<Pose>& poses() const { return data_->poses; }
+  const nlohmann::json& detail() const { return data_->detail; }
+  /// {"error": summary, "poses": [[x, y, theta], ...], "detail": {...}, "scene": {...}}: the
+  /// reproducer file's payload (the CLI adds the planner options).
+  nlohmann::json reproducer() const { return to_json(summary(), *data_); }
+
+ private:
+  static nlohmann::json to_json(const std::string& summary, const Data& d) {
+    nlohmann::json poses = nlohmann::json::array();
+    for (const Pose& q : d.poses) poses.push_back({q.x, q.y, q.theta});
+    return {{"error", summary}, {"poses", std::move(poses)}, {"detail", d.detail}, {"scene", d.scene}};
+  }
+  static std::string compose(const std::string& summary, const Data& d) {
+    nlohmann::json j = to_json(summary, d);
+    j.erase("error");
+    return summary + "; reproducer: " + j.dump();
+  }
+  // Shared so that copying the exception (as throw and catch may) cannot throw.
+  std::shared_ptr<const std::string> summary_;
+  std::shared_ptr<const Data> data_;
 };
 
 /// Documented limits that keep the geometry's tolerances meaningful and memory bounded.
