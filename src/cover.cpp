@@ -20,6 +20,7 @@
 
 #include "detail/cover_merge.hpp"
 #include "detail/cover_sweep.hpp"
+#include "detail/stop_poll.hpp"
 
 namespace tightfit {
 
@@ -66,11 +67,13 @@ std::string scene_json_fallback(const Scene& scene) {
   return os.str();
 }
 
-std::string scene_json(const Scene& scene) {
+nlohmann::json scene_json(const Scene& scene) {
 #if defined(__GNUC__) && !defined(_WIN32)
-  if (&scene_to_json != nullptr) return scene_to_json(scene).dump();
+  if (&scene_to_json != nullptr) return scene_to_json(scene);
 #endif
-  return scene_json_fallback(scene);
+  // The fallback's text is valid JSON unless the name holds a quote or a backslash: then null.
+  nlohmann::json j = nlohmann::json::parse(scene_json_fallback(scene), nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? nlohmann::json() : j;
 }
 
 HalfPlane supporting_half_plane(Vec2 a, Vec2 b) {
@@ -123,13 +126,21 @@ Region make_region(detail::MergePolygon&& p, Region::Family family) {
 
 /// One family's regions: the sweep's trapezoids, merged into larger convex regions when asked.
 void add_family(const detail::SweepResult& sweep, Region::Family family, const CoverOptions& options, double eps,
-                std::vector<Region>& out) {
+                std::vector<Region>& out, detail::StopPoll& poll) {
   std::vector<detail::MergePolygon> polys;
   polys.reserve(sweep.trapezoids.size());
-  for (const detail::SweepTrapezoid& t : sweep.trapezoids) polys.push_back(trapezoid_polygon(t, family));
+  for (const detail::SweepTrapezoid& t : sweep.trapezoids) {
+    poll.tick();
+    polys.push_back(trapezoid_polygon(t, family));
+  }
+  poll.now();
   if (options.merge_convex)
-    polys = detail::merge_convex(std::move(polys), eps, static_cast<std::size_t>(std::max(options.max_region_vertices, 0)));
-  for (detail::MergePolygon& p : polys) out.push_back(make_region(std::move(p), family));
+    polys = detail::merge_convex(std::move(polys), eps, static_cast<std::size_t>(std::max(options.max_region_vertices, 0)),
+                                 &poll);
+  for (detail::MergePolygon& p : polys) {
+    poll.tick();
+    out.push_back(make_region(std::move(p), family));
+  }
 }
 
 /// Vertices of { p : every edge evaluates <= t }, the region grown outwards by t.  Each vertex moves
@@ -184,7 +195,9 @@ bool boxes_meet(const Box& a, const Box& b, double eps) {
 /// ray cast to +x per polygon, and "on the polygon" within tol.  Independent of the sweep on purpose.
 class PointClassifier {
  public:
-  PointClassifier(const std::vector<Polygon>& polys, const Box& box, double tol) : polys_(polys), tol_(tol) {
+  /// `poll` is ticked per strip entry: with many small obstacles this is millions of entries.
+  PointClassifier(const std::vector<Polygon>& polys, const Box& box, double tol, detail::StopPoll& poll)
+      : polys_(polys), tol_(tol) {
     std::size_t m = 0;
     for (const Polygon& p : polys) m += p.size();
     ns_ = static_cast<int>(std::clamp<std::size_t>(m, 1, 1u << 16));
@@ -195,7 +208,10 @@ class PointClassifier {
       for (std::size_t i = 0; i < polys[pi].size(); ++i) {
         const Vec2 a = polys[pi][i], b = polys[pi][(i + 1) % polys[pi].size()];
         const int s0 = strip(std::fmin(a.y, b.y) - tol), s1 = strip(std::fmax(a.y, b.y) + tol);
-        for (int s = s0; s <= s1; ++s) strips_[static_cast<std::size_t>(s)].push_back({a, b, static_cast<int>(pi)});
+        for (int s = s0; s <= s1; ++s) {
+          poll.tick();
+          strips_[static_cast<std::size_t>(s)].push_back({a, b, static_cast<int>(pi)});
+        }
       }
     parity_.assign(polys.size(), 0);
     near_.assign(polys.size(), 0);
@@ -276,15 +292,21 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
   eps_ = kRelEps * diameter;
   locate_tol_ = kRelLocateTol * diameter;
 
+  // Polled between and within the stages below; each stage is a fraction of a second even for 40,000
+  // obstacle vertices, but together they take seconds (examples/scenes is far smaller: about 1 ms).
+  detail::StopPoll poll(&options.should_stop);
+  poll.now();
+
   // Vertical family.
-  const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_);
-  add_family(vertical, Region::Family::vertical, options, eps_, regions_);
+  const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_, &poll);
+  add_family(vertical, Region::Family::vertical, options, eps_, regions_, poll);
   // Horizontal family: the same sweep on the rotated scene.
   std::vector<Polygon> rotated = polys;
   for (Polygon& p : rotated)
     for (Vec2& v : p) v = to_horizontal_frame(v);
-  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_);
-  add_family(horizontal, Region::Family::horizontal, options, eps_, regions_);
+  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_, &poll);
+  add_family(horizontal, Region::Family::horizontal, options, eps_, regions_, poll);
+  poll.now();
 
   // Vertices of the forbidden set's boundary (section 6 contacts): input vertices and crossings.
   for (const Polygon& p : polys) obstacle_vertices_.insert(obstacle_vertices_.end(), p.begin(), p.end());
@@ -293,8 +315,10 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
             [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   obstacle_vertices_.erase(std::unique(obstacle_vertices_.begin(), obstacle_vertices_.end()), obstacle_vertices_.end());
 
+  poll.now();
   walls_.resize(regions_.size());
   for (std::size_t r = 0; r < regions_.size(); ++r) {
+    poll.tick();
     const Region& reg = regions_[r];
     for (std::size_t i = 0; i < reg.vertices.size(); ++i) {
       if (reg.artificial[i].empty()) continue;
@@ -308,11 +332,13 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
       walls_[r].push_back(std::move(w));
     }
   }
-  build_grid();
-  check_invariants(scene);
+  poll.now();
+  build_grid(poll);
+  poll.now();
+  check_invariants(scene, &options.should_stop);
 }
 
-void FreeSpaceCover::build_grid() {
+void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   grid_box_ = Box{};
   for (const Region& r : regions_) {
     grid_box_.add(r.box.lo);
@@ -348,6 +374,7 @@ void FreeSpaceCover::build_grid() {
   const double hair = 1e-7 * std::fmin(cw, ch) + eps_;
   Polygon q;
   for (std::size_t ri = 0; ri < regions_.size(); ++ri) {
+    poll.tick();
     const bool bounded = offset_vertices(regions_[ri], locate_tol_, q);
     const Box b = bounded ? bounding_box(q) : Box{};
     if (!bounded || !(b.lo.x >= grid_box_.lo.x && b.lo.y >= grid_box_.lo.y && b.hi.x <= grid_box_.hi.x &&
@@ -475,21 +502,30 @@ int FreeSpaceCover::deepest_region(Vec2 p, double tol, int hint) const {
   return best;
 }
 
-void FreeSpaceCover::check_invariants(const Scene& scene) const {
+void FreeSpaceCover::check_invariants(const Scene& scene) const { check_invariants(scene, nullptr); }
+
+void FreeSpaceCover::check_invariants(const Scene& scene, const std::function<bool()>* should_stop) const {
+  detail::StopPoll poll(should_stop);
   const std::vector<Polygon> polys = scene_polygons(scene);
   const Box box = scene_box(polys);
   const double diameter = box_diameter(box);
   const auto fail = [&](std::size_t r, const std::string& why) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "FreeSpaceCover invariant failed: region " << r << " ("
-       << (regions_[r].family == Region::Family::vertical ? "vertical" : "horizontal") << ", vertices";
-    for (const Vec2& v : regions_[r].vertices) os << " (" << v.x << ", " << v.y << ")";
-    os << "): " << why << "; scene: " << scene_json(scene);
-    throw std::logic_error(os.str());
+    const Region& reg = regions_[r];
+    nlohmann::json vertices = nlohmann::json::array();
+    for (const Vec2& v : reg.vertices) vertices.push_back({v.x, v.y});
+    InternalError::Data data;
+    data.scene = scene_json(scene);
+    data.detail = {{"check", "FreeSpaceCover::check_invariants"},
+                   {"region", r},
+                   {"family", reg.family == Region::Family::vertical ? "vertical" : "horizontal"},
+                   {"vertices", std::move(vertices)},
+                   {"why", why}};
+    throw InternalError("FreeSpaceCover invariant failed: region " + std::to_string(r) + ": " + why,
+                        std::move(data));
   };
-  PointClassifier classify(polys, box, kRelCheckTol * diameter);
+  PointClassifier classify(polys, box, kRelCheckTol * diameter, poll);
   for (std::size_t r = 0; r < regions_.size(); ++r) {
+    poll.tick();
     const Region& reg = regions_[r];
     const std::size_t n = reg.vertices.size();
     if (n < 3) fail(r, "fewer than 3 vertices");

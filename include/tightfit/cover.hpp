@@ -10,14 +10,20 @@
 // tightfit builds it.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
 
 namespace tightfit {
+
+namespace detail {
+class StopPoll;  // src/detail/stop_poll.hpp
+}
 
 /// The closed half-plane { x : dot(normal, x) + offset <= 0 } bounding a convex region; `normal` is the
 /// outward unit normal of the region edge.
@@ -53,12 +59,25 @@ struct CoverOptions {
   /// rows per robot point and region edge, and point location tests every edge; a curved boundary of
   /// thousands of vertices would otherwise become one region.
   int max_region_vertices = 32;
+  /// Polled during construction (every few hundred steps of the sweep, the merge and the self-check;
+  /// a poll costs one call): when it returns true the constructor gives up and throws CoverCancelled.
+  /// The planner passes its Termination here, so that a time limit or a stop request also bounds
+  /// building the cover of a large scene (40,000 obstacle vertices take seconds).  Empty: never stop.
+  std::function<bool()> should_stop = nullptr;
+};
+
+/// Thrown by the FreeSpaceCover constructor when CoverOptions::should_stop asked it to stop.  Not an
+/// error: nothing is built, and a later construction starts afresh.
+class CoverCancelled : public std::runtime_error {
+ public:
+  CoverCancelled() : std::runtime_error("building the free-space cover was stopped") {}
 };
 
 class FreeSpaceCover {
  public:
   /// Builds the cover.  Precondition: `scene` passed parse_scene.  O(m log m) for m polygon edges plus
-  /// O(k log k) for the k trapezoids merged.  Throws std::logic_error (with a reproducer) if an invariant fails.
+  /// O(k log k) for the k trapezoids merged.  Throws InternalError (with a reproducer) if an invariant
+  /// fails, CoverCancelled when options.should_stop says so.
   explicit FreeSpaceCover(const Scene& scene, const CoverOptions& options = {});
 
   const std::vector<Region>& regions() const { return regions_; }
@@ -80,7 +99,8 @@ class FreeSpaceCover {
   /// moving-edge / fixed-vertex contacts, section 6).
   const std::vector<Vec2>& obstacle_vertices() const { return obstacle_vertices_; }
 
-  /// Self-check of the cover's invariants (convexity, regions free); throws std::logic_error.
+  /// Self-check of the cover's invariants (convexity, regions free); throws InternalError (a
+  /// std::logic_error) with the scene and the region at fault.
   void check_invariants(const Scene& scene) const;
 
  private:
@@ -114,9 +134,10 @@ class FreeSpaceCover {
   };
   std::vector<std::vector<ArtificialWall>> walls_;  ///< per region
 
+  void check_invariants(const Scene& scene, const std::function<bool()>* should_stop) const;
   bool contains(int r, Vec2 p, double tol) const;
   int grid_cell(Vec2 p) const;  ///< -1 outside grid_box_
-  void build_grid();
+  void build_grid(detail::StopPoll& poll);
   std::vector<std::vector<int>> build_neighbors() const;
 };
 

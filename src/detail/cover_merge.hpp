@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/stop_poll.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/geometry.hpp"
 
@@ -123,8 +124,9 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
 /// region gets more than max_vertices vertices (0: no bound).  Pairs are
 /// taken by increasing width of the thinner region, then by decreasing width of the union, then by
 /// index (deterministic).  Surviving regions keep the order of their first original region.
+/// `poll` (may be null) is ticked once per candidate pair: it throws CoverCancelled to stop.
 inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions, double eps,
-                                              std::size_t max_vertices) {
+                                              std::size_t max_vertices, StopPoll* poll = nullptr) {
   struct Node {
     MergePolygon poly;
     double width = 0;
@@ -174,9 +176,13 @@ inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions,
       list.emplace_back(r, i);
     }
   };
-  for (std::size_t r = 0; r < nodes.size(); ++r) file_edges(r);
+  for (std::size_t r = 0; r < nodes.size(); ++r) {
+    if (poll != nullptr) poll->tick();
+    file_edges(r);
+  }
 
   while (!queue.empty()) {
+    if (poll != nullptr) poll->tick();
     const Candidate c = queue.top();
     queue.pop();
     if (!nodes[c.a].alive || !nodes[c.b].alive) continue;

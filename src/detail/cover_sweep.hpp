@@ -26,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/stop_poll.hpp"
 #include "tightfit/geometry.hpp"
 
 namespace tightfit::detail {
@@ -59,7 +60,8 @@ struct SweepEdge {
 /// left x, each compared only with edges whose x-range starts before it ends (and whose y-range meets
 /// its own).  O(m log m + P) for P pairs with overlapping x-ranges: near-linear for scenes of many
 /// small obstacles, O(m^2) in the worst case (many long edges).
-inline std::vector<Vec2> proper_crossings(const std::vector<SweepEdge>& edges) {
+/// `poll` (may be null) is ticked once per pair looked at.
+inline std::vector<Vec2> proper_crossings(const std::vector<SweepEdge>& edges, StopPoll* poll = nullptr) {
   std::vector<int> order(edges.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -73,6 +75,7 @@ inline std::vector<Vec2> proper_crossings(const std::vector<SweepEdge>& edges) {
     for (std::size_t oj = oi + 1; oj < order.size(); ++oj) {
       const SweepEdge& f = edges[static_cast<std::size_t>(order[oj])];
       if (f.l.x > e.r.x) break;
+      if (poll != nullptr) poll->tick();
       if (f.poly == e.poly) continue;  // polygons are simple: no crossings within one ring
       const double flo = std::fmin(f.l.y, f.r.y), fhi = std::fmax(f.l.y, f.r.y);
       if (flo > ehi || fhi < elo) continue;
@@ -124,11 +127,12 @@ inline std::vector<SweepEdge> sweep_edges(const std::vector<Polygon>& polys) {
 /// small and this is close to O(m log m) -- the goal stated in cover.hpp -- but a scene whose slabs are
 /// all crossed by many edges (e.g. a comb of n long teeth lying across n short ones) costs O(m^2 log m).
 /// A Bentley-Ottmann sweep with a balanced tree would reach O((m + I) log m); not needed yet.
-inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps) {
+/// `poll` (may be null) is ticked once per crossing pair and per slab: it throws CoverCancelled to stop.
+inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);
   if (edges.empty()) return result;
-  result.crossings = proper_crossings(edges);
+  result.crossings = proper_crossings(edges, poll);
 
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
   struct XVal {
@@ -142,7 +146,9 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     xs.push_back({e.r.x, true});
   }
   for (const Vec2& c : result.crossings) xs.push_back({c.x, false});
+  if (poll != nullptr) poll->now();
   std::sort(xs.begin(), xs.end(), [](const XVal& a, const XVal& b) { return a.x < b.x; });
+  if (poll != nullptr) poll->now();
   std::vector<double> cluster_lo, X;  // first value of each cluster, and its representative x
   {
     std::size_t i = 0;
@@ -167,6 +173,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   };
   const int K = static_cast<int>(X.size());
   for (SweepEdge& e : edges) {
+    if (poll != nullptr) poll->tick();
     e.s0 = cluster_of(e.l.x);
     e.s1 = cluster_of(e.r.x);
   }
@@ -177,7 +184,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     event_ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
   }
   for (const Vec2& c : result.crossings) event_ys[static_cast<std::size_t>(cluster_of(c.x))].push_back(c.y);
-  for (auto& v : event_ys) std::sort(v.begin(), v.end());
+  for (auto& v : event_ys) {
+    if (poll != nullptr) poll->tick();
+    std::sort(v.begin(), v.end());
+  }
 
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const SweepEdge& e, int k) {
@@ -202,6 +212,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   result.slabs = static_cast<std::size_t>(std::max(K - 1, 0));
 
   for (int k = 0; k + 1 < K; ++k) {
+    if (poll != nullptr) poll->tick();
     active.erase(std::remove_if(active.begin(), active.end(),
                                 [&](int i) { return edges[static_cast<std::size_t>(i)].s1 <= k; }),
                  active.end());
@@ -282,6 +293,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     return out;
   };
   for (SweepTrapezoid& t : result.trapezoids) {
+    if (poll != nullptr) poll->tick();
     if (t.k0 > 0 && t.yt0 > t.yb0)
       t.left_artificial = overlaps(t.yb0, t.yt0, slab_intervals[static_cast<std::size_t>(t.k0 - 1)], false);
     if (t.k1 + 1 < K && t.yt1 > t.yb1)
