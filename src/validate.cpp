@@ -501,12 +501,18 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
   v.start_ok = same_pose(path.front(), scene.start);
   v.goal_ok = same_pose(path.back(), scene.goal);
 
+  // Asked every 64 pose checks (a check is microseconds; the request may read a clock).
+  long polls = 0;
+  const auto stop_now = [&] {
+    if (!v.stopped && options.should_stop && ++polls % 64 == 0 && options.should_stop()) v.stopped = true;
+    return v.stopped;
+  };
   auto record = [&](std::size_t segment, double t, const Pose& q, const std::string& what) {
     if (!v.first_collision) v.first_collision = Validation::Hit{segment, t, q, what};
   };
   // The path's own poses: exact clearance (no cap), evaluated once and shared by both segments.
   std::vector<PoseCheck> ends(path.size());
-  for (std::size_t k = 0; k < path.size(); ++k) {
+  for (std::size_t k = 0; k < path.size() && !stop_now(); ++k) {
     ends[k] = checker.check(path[k]);
     ++v.checks;
     v.min_clearance = std::min(v.min_clearance, ends[k].collision ? 0.0 : ends[k].clearance);
@@ -523,7 +529,7 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
     int depth;
   };
   std::vector<Item> stack;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+  for (std::size_t i = 0; i + 1 < path.size() && !v.stopped; ++i) {
     const Pose& q0 = path[i];
     const Pose& q1 = path[i + 1];
     if (ends[i].collision || ends[i + 1].collision) {
@@ -542,7 +548,7 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
     bool collided = false, unresolved = false;
     stack.clear();
     stack.push_back({0.0, 1.0, ends[i].clearance, ends[i + 1].clearance, 0});
-    while (!stack.empty()) {
+    while (!stack.empty() && !stop_now()) {
       const Item it = stack.back();
       stack.pop_back();
       const double w = it.t - it.s;
@@ -592,8 +598,10 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
     }
   }
   if (v.collisions > 0) v.min_clearance = 0.0;
-  v.valid = v.start_ok && v.goal_ok && v.collisions == 0 && v.unresolved == 0;
-  if (!v.start_ok) {
+  v.valid = v.start_ok && v.goal_ok && v.collisions == 0 && v.unresolved == 0 && !v.stopped;
+  if (v.stopped) {
+    v.reason = "stopped on request before the check was complete";
+  } else if (!v.start_ok) {
     v.reason = "path starts at " + fmt_pose(path.front()) + ", scene start is " + fmt_pose(scene.start);
   } else if (!v.goal_ok) {
     v.reason = "path ends at " + fmt_pose(path.back()) + ", scene goal is " + fmt_pose(scene.goal);
@@ -621,6 +629,7 @@ nlohmann::json Validation::to_json() const {
   j["min_clearance"] = std::isfinite(min_clearance) ? nlohmann::json(min_clearance) : nlohmann::json(nullptr);
   j["start_ok"] = start_ok;
   j["goal_ok"] = goal_ok;
+  if (stopped) j["stopped"] = true;
   if (first_collision) {
     j["first_collision"] = {{"segment", first_collision->segment},
                             {"t", first_collision->t},

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -60,6 +61,9 @@ class PoseChecker {
 struct ValidationOptions {
   double tolerance = 0.0;             ///< allowed penetration; 0 means 1e-9 * robot diameter
   long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)
+  /// Asked every 64 pose checks; when it returns true the check stops, and the result is invalid with
+  /// `stopped` set (the planner passes its Termination, so that certifying honours the time limit).
+  std::function<bool()> should_stop = nullptr;
 };
 
 struct Validation {
@@ -71,6 +75,7 @@ struct Validation {
   double min_clearance = INFINITY;   ///< smallest distance seen at evaluated poses
   bool start_ok = false;             ///< first pose equals the scene start (1e-9 relative)
   bool goal_ok = false;              ///< last pose equals the scene goal (1e-9 relative)
+  bool stopped = false;              ///< ValidationOptions::should_stop ended the check early (invalid)
   struct Hit {
     std::size_t segment = 0;
     double t = 0.0;
