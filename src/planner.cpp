@@ -44,6 +44,8 @@ const char* to_string(PlanStatus s) {
   return "unknown";
 }
 
+std::atomic<bool> inject_certification_failure{false};
+
 Termination::Termination(double seconds) {
   if (seconds > 0.0) {
     has_deadline_ = true;
@@ -79,6 +81,7 @@ PlannerOptions options_from_scene(const Scene& scene, PlannerOptions o) {
     else if (key == "step") o.step = number(0, SceneLimits::max_abs_coordinate);
     else if (key == "time_limit_s") o.time_limit_s = number(0, 1e7);
     else if (key == "max_nodes") o.max_nodes = static_cast<long>(number(1, 1e12));
+    else if (key == "max_memory_mb") o.max_memory_mb = number(1, 1e9);
     else throw SceneError("scene.tightfit." + key + ": unknown setting");
   }
   return o;
@@ -155,8 +158,13 @@ class Search {
         search(res);
       }
     } catch (const std::bad_alloc&) {
+      // Give the search's memory back before anything else: the reason and the caller need some.
+      const long opened = opened_before_ + static_cast<long>(nodes_.size());
+      reset(careful_);
+      opened_before_ = opened;
       res.status = PlanStatus::limit;
-      res.reason = "out of memory after " + std::to_string(nodes_.size()) + " cells";
+      res.path.clear();
+      res.reason = "out of memory (std::bad_alloc) after " + std::to_string(opened) + " nodes";
     }
     res.stats.opened_nodes = opened_before_ + static_cast<long>(nodes_.size());
     res.stats.cells = cells_;
@@ -205,6 +213,7 @@ class Search {
     n.g = g;
     n.f = g + opt_.heuristic_weight * heuristic(q);
     n.parent = parent;
+    heap_bytes_ += n.name.regions.capacity() * sizeof(int) + n.name.guards.capacity() * sizeof(Guard);
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back(std::move(n));
     open_.push({nodes_.back().f, g, id});
@@ -256,20 +265,41 @@ class Search {
 
   void reset(bool careful) {
     careful_ = careful;
-    nodes_.clear();
-    filed_.clear();
+    nodes_ = {};  // not clear(): give the memory back (the careful search counts it afresh)
+    filed_ = {};
     open_ = {};
+    heap_bytes_ = 0;
+  }
+
+  /// The search's own count of the memory it holds (PlannerOptions::max_memory_mb): the node array,
+  /// each node's vectors, the open list and the cell index.  Allocator overhead is not counted; it is
+  /// an estimate, within a small factor of the heap growth (docs/limits.md).
+  std::size_t memory_bytes() const {
+    constexpr std::size_t map_entry = sizeof(std::uint64_t) + sizeof(std::vector<int>) + 2 * sizeof(void*);
+    return nodes_.capacity() * sizeof(Node) + heap_bytes_ + open_.size() * sizeof(Entry) +
+           filed_.bucket_count() * sizeof(void*) + filed_.size() * map_entry +
+           static_cast<std::size_t>(cells_) * sizeof(int);
+  }
+  std::string memory_reason() const {
+    std::ostringstream m;
+    m << "memory limit of " << opt_.max_memory_mb << " MiB reached (the search holds about "
+      << (memory_bytes() >> 20) << " MiB in " << nodes_.size() << " nodes)";
+    return m.str();
+  }
+  bool memory_limit_hit() const {
+    return static_cast<double>(memory_bytes()) > opt_.max_memory_mb * 1024.0 * 1024.0;
   }
 
   void search(PlanResult& res) {
     push(scene_.start, 0.0, -1);
     while (!open_.empty()) {
-      if (term_.expired() || node_limit_hit_) {
+      if (term_.expired() || node_limit_hit_ || memory_limit_hit()) {
         res.status = PlanStatus::limit;
         res.reason = term_.stop_requested() ? "stopped on request"
                      : node_limit_hit_
                          ? "node limit of " + std::to_string(opt_.max_nodes) + " cells reached"
-                         : "time limit reached";
+                     : term_.expired() ? "time limit reached"
+                                       : memory_reason();
         return;
       }
       const Entry top = open_.top();
@@ -306,6 +336,8 @@ class Search {
     const double g = nodes_[static_cast<std::size_t>(id)].g;
     const LinearizedCell cell(ctx_, base, nodes_[static_cast<std::size_t>(id)].name);
     remember(id, cell);
+    const Node& filed = nodes_[static_cast<std::size_t>(id)];
+    heap_bytes_ += filed.facets.capacity() * sizeof(HalfSpace) + filed.range_facet.capacity() + filed.crossable.capacity();
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(scene_.goal)) return true;
@@ -343,6 +375,7 @@ class Search {
       const double gq = g + distance(base, q, ctx_.radius);
       pending.push_back({gq + opt_.heuristic_weight * heuristic(q), q});
     }
+    heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     // Best (smallest f) last; ties by pose so that the order is deterministic.
     std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
       if (a.first != b.first) return a.first > b.first;
@@ -428,6 +461,7 @@ class Search {
   long closed_ = 0;
   long lps_ = 0;
   long cells_ = 0;  ///< distinct names expanded
+  std::size_t heap_bytes_ = 0;  ///< memory held by the nodes' own vectors (see memory_bytes())
   bool node_limit_hit_ = false;
   double min_step_ = 0.0;
   long opened_before_ = 0;  ///< nodes of the first search, when the careful one runs
@@ -443,15 +477,25 @@ CellPlanner::CellPlanner(const Scene& scene, PlannerOptions options)
     throw SceneError("alpha_max: must be in [0, 0.5] radians");
   if (!(options_.heuristic_weight >= 1.0)) throw SceneError("heuristic_weight: must be >= 1");
   if (options_.max_nodes < 1) throw SceneError("max_nodes: must be >= 1");
+  if (!(options_.max_memory_mb > 0.0)) throw SceneError("max_memory_mb: must be > 0");
 }
 
 CellPlanner::~CellPlanner() = default;
 
-void CellPlanner::setup() {
-  if (cover_) return;
+void CellPlanner::setup() { setup(Termination()); }
+
+bool CellPlanner::setup(const Termination& termination) {
+  if (cover_) return true;
   const auto t0 = Clock::now();
-  cover_ = std::make_unique<FreeSpaceCover>(scene_);
+  CoverOptions co;
+  co.should_stop = [&termination] { return termination.expired(); };
+  try {
+    cover_ = std::make_unique<FreeSpaceCover>(scene_, co);
+  } catch (const CoverCancelled&) {
+    return false;
+  }
   cover_time_s_ = seconds_since(t0);
+  return true;
 }
 
 // Every solve() builds its search afresh (the cover is the only state kept between queries), so there
@@ -462,26 +506,62 @@ const FreeSpaceCover* CellPlanner::cover() const { return cover_.get(); }
 
 PlanResult CellPlanner::solve() { return solve(Termination(options_.time_limit_s)); }
 
+namespace {
+std::string stop_reason(const Termination& t, const char* phase) {
+  return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
+}
+}  // namespace
+
 PlanResult CellPlanner::solve(const Termination& termination) {
   const auto t0 = Clock::now();
-  setup();
-  Search search(scene_, *cover_, options_, termination);
-  PlanResult res = search.run();
-  if (res.status == PlanStatus::solved && options_.certify) {
-    const auto tv = Clock::now();
-    const Validation v = validate_path(scene_, res.path);
-    res.stats.validate_time_s = seconds_since(tv);
-    if (!v.valid) {
-      // The cells are exact by construction, so this is an internal failure: say so with a reproducer.
-      std::ostringstream m;
-      m.precision(17);
-      m << "internal error: planned path failed certification (" << v.reason << ") scene="
-        << scene_to_json(scene_).dump();
-      throw std::logic_error(m.str());
+  PlanResult res;
+  try {
+    if (!setup(termination)) {
+      res.status = PlanStatus::limit;
+      res.reason = stop_reason(termination, "building the free-space cover");
+      res.stats.time_s = seconds_since(t0);
+      return res;
     }
+    {
+      Search search(scene_, *cover_, options_, termination);
+      res = search.run();
+    }  // the search's memory goes before the certification
+    if (res.status == PlanStatus::solved && options_.certify) {
+      const auto tv = Clock::now();
+      ValidationOptions vo;
+      vo.should_stop = [&termination] { return termination.expired(); };
+      const Validation v = validate_path(scene_, res.path, vo);
+      res.stats.validate_time_s = seconds_since(tv);
+      if (v.stopped) {
+        // Not certified, so not solved: the path is dropped with the rest of the search.
+        res.status = PlanStatus::limit;
+        res.reason = stop_reason(termination, "certifying the path");
+        res.path.clear();
+      } else if (!v.valid || inject_certification_failure.load()) {
+        // The cells are exact by construction, so this is an internal failure: say so with a reproducer.
+        InternalError::Data data;
+        data.scene = scene_to_json(scene_);
+        if (v.first_collision) data.poses.push_back(v.first_collision->pose);
+        nlohmann::json path = nlohmann::json::array();
+        for (const Pose& q : res.path) path.push_back({q.x, q.y, q.theta});
+        data.detail = {{"check", "certification"},
+                       {"validation", v.to_json()},
+                       {"injected", v.valid},
+                       {"path", std::move(path)}};
+        throw InternalError("planned path failed certification (" +
+                                (v.valid ? std::string("injected fault: TIGHTFIT_INJECT_FAULT=certify") : v.reason) + ")",
+                            std::move(data));
+      }
+    }
+  } catch (const std::bad_alloc&) {
+    // Out of memory outside the search's own handler (the cover, the certification): still a limit,
+    // and the planner is usable afterwards (a half-built cover is not kept).
+    res.status = PlanStatus::limit;
+    res.path.clear();
+    res.reason = "out of memory (std::bad_alloc)";
   }
   res.stats.steps = res.path.empty() ? 0 : static_cast<long>(res.path.size()) - 1;
-  res.stats.cover_regions = static_cast<long>(cover_->regions().size());
+  res.stats.cover_regions = cover_ ? static_cast<long>(cover_->regions().size()) : 0;
   res.stats.cover_time_s = cover_time_s_;
   res.stats.time_s = seconds_since(t0);
   return res;

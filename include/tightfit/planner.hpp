@@ -39,8 +39,17 @@ struct PlannerOptions {
   /// (weighted A*) is what makes the Table I scenes solve in under a second -- docs/planner.md has the
   /// measurements.  Paths are then at most w times longer than the shortest in the cell graph.
   double heuristic_weight = 3.0;
-  double time_limit_s = 60.0;   ///< wall-clock limit of solve(); <= 0 means none
+  /// Wall-clock limit of solve() (<= 0: none), for all of it: building the cover, the search and
+  /// certifying the path each poll the Termination (docs/limits.md has the measured overrun).
+  double time_limit_s = 60.0;
   long max_nodes = 2'000'000;   ///< limit on opened nodes (cells constructed)
+  /// Limit on the memory the search holds, in MiB, by the planner's own count of its containers (the
+  /// nodes with their names, facets and pending moves, the open list and the cell index; the cover is
+  /// not counted: it is sized by the scene, not the search).  Reaching it ends solve() with `limit`.
+  /// About 3 KiB per opened node on fish.json (the count tracks the process's resident-memory growth
+  /// there), so the default allows over a million nodes; a std::bad_alloc anywhere in solve() also
+  /// ends it with `limit` (docs/limits.md).
+  double max_memory_mb = 4096.0;
   bool certify = true;          ///< run validate_path on the result before calling it solved
 };
 
@@ -68,12 +77,21 @@ struct PlanResult {
   PlanStats stats;
 };
 
+/// Fault injection for the tests of the internal-error path only: while true, solve() treats every
+/// solved path as failing certification and throws its InternalError, as a bug in the cells would.
+/// The CLI sets it when the environment has TIGHTFIT_INJECT_FAULT=certify (docs/limits.md).
+extern std::atomic<bool> inject_certification_failure;
+
 /// Stops a solve() from outside: a deadline, a node budget (checked by the planner) and a flag that
 /// another thread (or a signal handler) may raise.  Modelled on OMPL's PlannerTerminationCondition.
 class Termination {
  public:
   Termination() = default;
   explicit Termination(double seconds);  ///< <= 0: no deadline
+  /// A deadline already fixed, e.g. counted from when the program started (the CLI's --time-limit
+  /// includes loading the scene); one in the past makes expired() true at once.
+  explicit Termination(std::chrono::steady_clock::time_point deadline)
+      : has_deadline_(true), deadline_(deadline) {}
   void request_stop() { stop_.store(true, std::memory_order_relaxed); }
   bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
   bool expired() const;  ///< deadline passed or stop requested
@@ -95,7 +113,11 @@ class CellPlanner {
   void setup();
   /// Forgets the last search; the cover is kept.
   void clear();
-  /// Plans from scene.start to scene.goal.  Never throws for a planning outcome.
+  /// Plans from scene.start to scene.goal.  Never throws for a planning outcome: the termination's
+  /// deadline or stop request, max_nodes, max_memory_mb and std::bad_alloc give `limit` with the
+  /// statistics so far, and the planner stays usable.  Builds the cover first if setup() was not called,
+  /// polling the termination meanwhile.  Throws InternalError (a std::logic_error) on an internal
+  /// failure, e.g. a planned path that fails certification, with the scene and the poses at fault.
   PlanResult solve(const Termination& termination);
   PlanResult solve();  ///< with options.time_limit_s
 
@@ -105,6 +127,8 @@ class CellPlanner {
  private:
   const Scene& scene_;
   PlannerOptions options_;
+  /// setup() polling `termination`; false when it stopped the construction (no cover is kept).
+  bool setup(const Termination& termination);
   std::unique_ptr<FreeSpaceCover> cover_;
   double cover_time_s_ = 0.0;
 };
