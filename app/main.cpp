@@ -1,22 +1,27 @@
 // tightfit: the command-line front end.
 //
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
-//                 [--max-nodes N] [--robot-points N] [--alpha-max RAD] [--heuristic-weight W]
-//                 [--no-certify]
+//                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
+//                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
 //   tightfit validate SCENE.json PATH.json [--tol T]
 //
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
 // scene or path file; nothing is written and an existing output file is left untouched),
 // 3 internal error.  Errors are one line on stderr: "tightfit: error: ..." or
 // "tightfit: internal error: ...".  SIGINT/SIGTERM stop the search; the path file (status "limit"
-// or whatever the planner reports) is still written.
+// or whatever the planner reports) is still written.  --time-limit counts from the start of `plan`,
+// so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
+// replays it (docs/limits.md).  TIGHTFIT_INJECT_FAULT=certify in the environment makes the planner
+// report a certification failure (for the tests of that path only).
 #include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -128,21 +133,45 @@ void require_finite(double v, const char* flag, double lo, const char* range) {
 }
 
 struct PlanArgs {
-  std::string scene_file, output, svg;
+  std::string scene_file, output, svg, reproducer;
   bool svg_cover = false, no_certify = false;
-  double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0;
+  double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0, max_memory_mb = 0.0;
   long max_nodes = 0;
   int robot_points = 0;
   CLI::Option *o_time = nullptr, *o_nodes = nullptr, *o_points = nullptr, *o_alpha = nullptr,
-              *o_weight = nullptr;
+              *o_weight = nullptr, *o_memory = nullptr;
 };
+
+/// The reproducer file: the scene as the planner saw it, its effective settings under "tightfit"
+/// (so that `tightfit plan FILE -o out.json` replays the failure), and under "reproducer" what failed.
+/// Scene numbers read back bit-exactly.
+std::string reproducer_text(const Scene& scene, const PlannerOptions& o, const std::exception& e,
+                            const std::vector<std::string>& command) {
+  const auto* ie = dynamic_cast<const InternalError*>(&e);
+  json j = ie != nullptr && ie->scene_json().is_object() ? ie->scene_json() : scene_to_json(scene);
+  j["tightfit"] = {{"robot_points", o.robot_points},      {"alpha_max", o.alpha_max},
+                   {"step", o.step},                      {"heuristic_weight", o.heuristic_weight},
+                   {"time_limit_s", std::max(o.time_limit_s, 0.0)}, {"max_nodes", o.max_nodes},
+                   {"max_memory_mb", o.max_memory_mb}};
+  json r = ie != nullptr ? ie->reproducer() : json{{"error", e.what()}, {"poses", json::array()}, {"detail", json::object()}};
+  r.erase("scene");  // it is the file itself
+  r["certify"] = o.certify;
+  r["command"] = command;
+  r["version"] = TIGHTFIT_VERSION;
+  j["reproducer"] = std::move(r);
+  std::string out = "{";  // one key a line, each value compact: diffable, and short for big scenes
+  for (const auto& item : j.items()) out += (out.size() > 1 ? ",\n  " : "\n  ") + json(item.key()).dump() + ": " + item.value().dump();
+  return out + "\n}\n";
+}
 
 struct ValidateArgs {
   std::string scene_file, path_file;
   double tol = 0.0;
 };
 
-int run_plan(const PlanArgs& a) {
+int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
+  // The time limit counts from here: loading a large scene takes a noticeable part of it.
+  const auto started = std::chrono::steady_clock::now();
   // Flags first (cheap), then the output locations, then the scene: bad input writes nothing.
   if (*a.o_time) require_finite(a.time_limit, "--time-limit", -INFINITY, "a finite number of seconds");
   if (*a.o_nodes && a.max_nodes < 1) throw UsageError("--max-nodes: must be at least 1");
@@ -152,8 +181,19 @@ int run_plan(const PlanArgs& a) {
     require_finite(a.heuristic_weight, "--heuristic-weight", 0.0, "a finite weight > 0");
     if (!(a.heuristic_weight > 0.0)) throw UsageError("--heuristic-weight: must be > 0");
   }
+  if (*a.o_memory) {
+    require_finite(a.max_memory_mb, "--max-memory-mb", 1.0, "a finite number of MiB >= 1");
+    if (a.max_memory_mb > 1e9) throw UsageError("--max-memory-mb: must be at most 1e9");
+  }
+  bool inject = false;
+  if (const char* f = std::getenv("TIGHTFIT_INJECT_FAULT"); f != nullptr && *f != '\0') {
+    if (std::string(f) != "certify")
+      throw UsageError(std::string("TIGHTFIT_INJECT_FAULT: unknown fault \"") + f + "\" (known: certify)");
+    inject = true;
+  }
   check_output_location(a.output, "-o");
   if (!a.svg.empty()) check_output_location(a.svg, "--svg");
+  if (!a.reproducer.empty()) check_output_location(a.reproducer, "--reproducer");
 
   const Scene scene = load_scene(a.scene_file);
   PlannerOptions opts = options_from_scene(scene, PlannerOptions{});
@@ -162,13 +202,39 @@ int run_plan(const PlanArgs& a) {
   if (*a.o_points) opts.robot_points = a.robot_points;
   if (*a.o_alpha) opts.alpha_max = a.alpha_max;
   if (*a.o_weight) opts.heuristic_weight = a.heuristic_weight;
+  if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
 
   CellPlanner planner(scene, opts);  // throws SceneError for bad options
-  Termination term(opts.time_limit_s);
+  const auto limit = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(opts.time_limit_s));
+  Termination term = opts.time_limit_s > 0.0 ? Termination(started + limit) : Termination();
   g_termination.store(&term);
   install_signal_handlers();
-  PlanResult result = planner.solve(term);
+  PlanResult result;
+  try {
+    inject_certification_failure.store(inject);
+    result = planner.solve(term);
+  } catch (const SceneError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // An internal error: the reproducer first (if asked for), then the one line, exit 3.
+    g_termination.store(nullptr);
+    const auto* ie = dynamic_cast<const InternalError*>(&e);
+    std::string line = "tightfit: internal error: ";
+    if (!a.reproducer.empty()) {
+      try {
+        write_file_atomically(a.reproducer, reproducer_text(scene, opts, e, command));
+        line += (ie != nullptr ? ie->summary() : std::string(e.what())) + " (reproducer written to " + a.reproducer + ")";
+      } catch (const std::exception& w) {
+        line += std::string(e.what()) + " (and the reproducer could not be written: " + w.what() + ")";
+      }
+    } else {
+      line += e.what();
+    }
+    std::cerr << one_line(line) << '\n';
+    return exit_internal;
+  }
   g_termination.store(nullptr);
 
   write_file_atomically(a.output, format_path_file(path_to_json(result)));
@@ -223,10 +289,14 @@ int run(int argc, char** argv) {
   plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover in the picture");
   pa.o_time = plan->add_option("--time-limit", pa.time_limit, "Wall-clock limit in seconds (<= 0: none)");
   pa.o_nodes = plan->add_option("--max-nodes", pa.max_nodes, "Limit on opened search nodes");
+  pa.o_memory = plan->add_option("--max-memory-mb", pa.max_memory_mb,
+                                 "Limit on the search's memory in MiB (default 4096; see docs/limits.md)");
   pa.o_points = plan->add_option("--robot-points", pa.robot_points, "Robot points (0: the robot's vertices)");
   pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one step, radians (0: automatic)");
   pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w in f = g + w h");
   plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator");
+  plan->add_option("--reproducer", pa.reproducer,
+                   "On an internal error (exit 3), write a scene file that replays it (JSON)");
 
   ValidateArgs va;
   CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
@@ -241,7 +311,7 @@ int run(int argc, char** argv) {
     std::cerr << "tightfit: error: " << one_line(e.what()) << " (see tightfit --help)\n";
     return exit_bad_input;
   }
-  if (plan->parsed()) return run_plan(pa);
+  if (plan->parsed()) return run_plan(pa, std::vector<std::string>(argv, argv + argc));
   return run_validate(va);
 }
 
