@@ -24,3 +24,11 @@ target_compile_definitions(tightfit_tests PRIVATE
   TIGHTFIT_PYTHON="${TIGHTFIT_SYSTEM_PYTHON}")
 add_dependencies(tightfit_tests tightfit)
 gtest_discover_tests(tightfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# std::bad_alloc for real: a program of its own because it replaces the global operator new, which in
+# tightfit_tests would take new/delete mismatch checking away from every other test under ASan.
+add_executable(tightfit_alloc_tests alloc/alloc_failure_test.cpp)
+target_link_libraries(tightfit_alloc_tests PRIVATE tightfit_lib GTest::gtest_main)
+target_compile_options(tightfit_alloc_tests PRIVATE ${TIGHTFIT_WARNINGS})
+target_compile_definitions(tightfit_alloc_tests PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
+gtest_discover_tests(tightfit_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,111 @@
+// std::bad_alloc for real (issue 3 section 3, "bad_alloc caught -> limit"): this program replaces the
+// global operator new so that a test can make the N-th allocation fail, and plans with the failure at
+// N spread over every allocation one solve() makes -- in the cover, the search and the certification.
+// Each must end with status `limit` ("out of memory"), never a crash, std::terminate (a throw through
+// a noexcept function) or a leak (the asan preset runs this too), and the planner must plan normally
+// afterwards.
+//
+// A program of its own: replacing operator new in tightfit_tests would take new/delete mismatch
+// checking away from all the other tests under AddressSanitizer.  Here new and delete are plain
+// malloc and free, which ASan still checks.  RLIMIT_AS was not used: ASan reserves terabytes of
+// address space, so a limit on it cannot work under the asan preset.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "tightfit/planner.hpp"
+#include "tightfit/scene.hpp"
+
+namespace {
+
+/// Allocations to let through before the one that fails; < 0: none fails.  Counting is always on.
+std::atomic<long> g_fail_after{-1};
+std::atomic<long> g_allocations{0};
+
+void* allocate(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  // Exactly one allocation fails (a transient failure): the handler, which itself allocates a reason
+  // string, is exercised the way it runs after the search's memory was given back.
+  if (g_fail_after.load(std::memory_order_relaxed) >= 0 && g_fail_after.fetch_sub(1) == 0) throw std::bad_alloc();
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+void* operator new(std::size_t n) { return allocate(n); }
+void* operator new[](std::size_t n) { return allocate(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  try {
+    return allocate(n);
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace tightfit;
+
+/// Counts the allocations of one call of f.
+template <class F>
+long allocations_of(F&& f) {
+  const long before = g_allocations.load();
+  f();
+  return g_allocations.load() - before;
+}
+
+TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers) {
+  const Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/peg_slot_3.json");
+  const PlannerOptions o = options_from_scene(scene);
+  PlanResult reference;
+  CellPlanner warm_up(scene, o);  // first calls may allocate once for good (static locals)
+  (void)warm_up.solve(Termination(60.0));
+  CellPlanner first(scene, o);
+  const long total = allocations_of([&] { reference = first.solve(Termination(60.0)); });
+  ASSERT_EQ(reference.status, PlanStatus::solved) << reference.reason;
+  ASSERT_GT(total, 100);
+
+  // The first 40 allocations one by one (the cover's start, the search's set-up), then 300 spread
+  // evenly over the rest: about 0.5 s in a Release build.
+  std::vector<long> points;
+  for (long n = 0; n < 40 && n < total; ++n) points.push_back(n);
+  for (long k = 0; k < 300; ++k) points.push_back(40 + (total - 41) * k / 299);
+  long limits = 0;
+  for (const long n : points) {
+    SCOPED_TRACE("allocation " + std::to_string(n) + " of " + std::to_string(total) + " fails");
+    CellPlanner planner(scene, o);
+    PlanResult r;
+    g_fail_after.store(n);
+    try {
+      r = planner.solve(Termination(60.0));
+    } catch (...) {
+      g_fail_after.store(-1);
+      ADD_FAILURE() << "solve() threw";
+      continue;
+    }
+    const bool failed = g_fail_after.load() < 0;  // the countdown passed zero: the allocation failed
+    g_fail_after.store(-1);
+    ASSERT_TRUE(failed) << "the solve made fewer allocations than counted";
+    EXPECT_EQ(r.status, PlanStatus::limit) << to_string(r.status) << ": " << r.reason;
+    EXPECT_NE(r.reason.find("out of memory (std::bad_alloc)"), std::string::npos) << r.reason;
+    EXPECT_TRUE(r.path.empty());
+    limits += r.status == PlanStatus::limit;
+    // The same planner again, with memory: the same path as without the failure.
+    const PlanResult again = planner.solve(Termination(60.0));
+    ASSERT_EQ(again.status, PlanStatus::solved) << again.reason;
+    EXPECT_EQ(again.path, reference.path);
+  }
+  EXPECT_EQ(limits, static_cast<long>(points.size()));
+}
+
+}  // namespace
