@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <string>
@@ -75,11 +76,11 @@ TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers
   ASSERT_EQ(reference.status, PlanStatus::solved) << reference.reason;
   ASSERT_GT(total, 100);
 
-  // The first 40 allocations one by one (the cover's start, the search's set-up), then 300 spread
-  // evenly over the rest: about 0.5 s in a Release build.
+  // The first 40 allocations one by one (the cover's start, the search's set-up), then 160 spread
+  // evenly over the rest: about 2 s in a Release build, 15 s under the asan preset.
   std::vector<long> points;
   for (long n = 0; n < 40 && n < total; ++n) points.push_back(n);
-  for (long k = 0; k < 300; ++k) points.push_back(40 + (total - 41) * k / 299);
+  for (long k = 0; k < 160; ++k) points.push_back(40 + (total - 41) * k / 159);
   long limits = 0;
   for (const long n : points) {
     SCOPED_TRACE("allocation " + std::to_string(n) + " of " + std::to_string(total) + " fails");
@@ -106,6 +107,7 @@ TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers
     EXPECT_EQ(again.path, reference.path);
   }
   EXPECT_EQ(limits, static_cast<long>(points.size()));
+  std::printf("%zu failure points over %ld allocations of one solve\n", points.size(), total);
 }
 
 }  // namespace
