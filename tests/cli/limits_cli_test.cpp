@@ -22,12 +22,14 @@ using tightfit_test::CliRun;
 using tightfit_test::slurp;
 
 class CliLimits : public ::testing::Test {
- protected:
+ public:
   CliRun run(const std::vector<std::string>& args) const { return dir_.run(args); }
   std::string path(const std::string& name) const { return dir_.path(name); }
   static std::string scene(const std::string& name) {
     return std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json";
   }
+
+ protected:
   tightfit_test::TempDir dir_{std::string("cli-limits-") +
                               ::testing::UnitTest::GetInstance()->current_test_info()->name()};
 };
@@ -41,14 +43,23 @@ struct ScopedEnv {
 
 json read_json(const std::string& file) { return json::parse(slurp(file)); }
 
+double timed_run(const CliLimits& t, const std::vector<std::string>& args, CliRun& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  r = t.run(args);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 TEST_F(CliLimits, TimeLimitOfOneSecondOnFishIsHonouredWithinTenPercent) {
   // fish needs 7-16 s.  The limit counts from the start of `plan` (it includes loading the scene); what
-  // the process adds outside it is exec, exit and the path file, measured at 0.03 s on a busy 2-core
-  // machine (wall 1.03 s, stats.time_s 1.001 s).  The fixed allowance of 0.15 s is five times that.
+  // the process adds outside it is the shell, exec, exit and the path file.  That is measured here by
+  // the same command stopped after one node: 0.01-0.03 s in Release, 0.16-0.18 s under the asan preset
+  // (its start-up and leak check).  The fixed allowance is that plus 0.1 s.
+  CliRun baseline;
+  const double overhead = timed_run(*this, {"plan", scene("fish"), "-o", path("one.json"), "--max-nodes", "1"}, baseline);
+  ASSERT_EQ(baseline.exit_code, 1) << baseline.err;
   const std::string out = path("out.json");
-  const auto t0 = std::chrono::steady_clock::now();
-  const CliRun r = run({"plan", scene("fish"), "-o", out, "--time-limit", "1"});
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CliRun r;
+  const double wall = timed_run(*this, {"plan", scene("fish"), "-o", out, "--time-limit", "1"}, r);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const json p = read_json(out);
   EXPECT_EQ(p.at("status"), "limit");
@@ -56,7 +67,7 @@ TEST_F(CliLimits, TimeLimitOfOneSecondOnFishIsHonouredWithinTenPercent) {
   EXPECT_GT(p.at("stats").at("closed_nodes").get<long>(), 0);
   EXPECT_LE(p.at("stats").at("time_s").get<double>(), 1.1);
   EXPECT_GE(wall, 1.0);
-  EXPECT_LE(wall, 1.1 * 1.0 + 0.15);
+  EXPECT_LE(wall, 1.1 * 1.0 + overhead + 0.1) << "a process that plans one node takes " << overhead << " s";
   EXPECT_TRUE(r.err.starts_with("tightfit: limit  opened ")) << r.err;
 }
 

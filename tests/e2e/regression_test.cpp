@@ -52,10 +52,11 @@ TEST(Regression, EverySceneEndsWithItsExpectedStatus) {
       const Validation v = validate_path(scene, r.path);
       EXPECT_TRUE(v.valid) << v.reason;
     }
-    // "within_time_limit": solve() returned within 10 % of time_limit_s, plus 10 ms for the work done
-    // before the first poll of the Termination (copying the polygons, sorting the sweep's edges).
+    // "within_time_limit": solve() returned within 10 % of time_limit_s, plus 30 ms for the work done
+    // between two polls of the Termination and for unwinding what was built (measured: up to 11 ms
+    // over a 0.05 s limit in Release, 16 ms under the asan preset with other tests running).
     if (meta.value("within_time_limit", false)) {
-      EXPECT_LE(seconds, 1.1 * options.time_limit_s + 0.01);
+      EXPECT_LE(seconds, 1.1 * options.time_limit_s + 0.03);
     }
   }
 }

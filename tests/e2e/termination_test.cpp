@@ -39,18 +39,21 @@ PlanResult plan_with_defaults(const Scene& s, double& seconds) {
   return r;
 }
 
-/// `no_path` by exhaustion, well within the default limits: under a quarter of the time limit (the
-/// slowest case takes 1.7 s in Release, 8.2 s under the asan preset) and a tenth of the node limit
-/// (measured on 2 cores: the numbers in each test's comment).
+/// `no_path` by exhaustion, well within the default limits.  "Within" the time limit is what the status
+/// says (a search stopped by it answers `limit`); "well within" is asserted on the node counts, which
+/// do not depend on the machine: under a fiftieth of the node limit and under `max_closed` (several
+/// times the count measured, in each test's comment).  Wall time is not asserted: the slowest case
+/// takes 0.9 s in Release, 6.6 s under the asan preset, and 19.7 s there with other builds running.
 void expect_exhausted_well_within_limits(const PlanResult& r, double seconds, long max_closed) {
   const PlannerOptions defaults;
+  ::testing::Test::RecordProperty("seconds", std::to_string(seconds));
   EXPECT_EQ(r.status, PlanStatus::no_path) << to_string(r.status) << ": " << r.reason;
   EXPECT_TRUE(r.reason.starts_with("search exhausted ")) << r.reason;
   EXPECT_TRUE(r.path.empty());
   EXPECT_GT(r.stats.closed_nodes, 0);
   EXPECT_LE(r.stats.closed_nodes, max_closed);
-  EXPECT_LT(r.stats.opened_nodes, defaults.max_nodes / 10);
-  EXPECT_LT(seconds, defaults.time_limit_s / 4) << "closed " << r.stats.closed_nodes;
+  EXPECT_LT(r.stats.opened_nodes, defaults.max_nodes / 50);
+  EXPECT_LT(r.stats.time_s, defaults.time_limit_s);
 }
 
 TEST(Termination, StartAndGoalInTwoSealedPocketsIsNoPath) {
@@ -68,12 +71,13 @@ TEST(Termination, StartAndGoalInTwoSealedPocketsIsNoPath) {
 }
 
 TEST(Termination, GoalInASealedPocketIsNoPathAfterTheWholeOpenSpace) {
-  // The start is in the open part of a 7 x 7 box: the search must exhaust all of it (and run the
-  // careful second search) before it may say no_path.  Measured: 10,568 cells closed, 1.1-1.7 s.
-  json j = unit_square_robot_in(7);
-  j["obstacles"] = ring(4.5, 4.5, 6, 6);
+  // The start is in the open part of a 6 x 6 box: the search must exhaust all of it (and run the
+  // careful second search) before it may say no_path.  Measured: 9,200 cells closed, 0.8-0.9 s
+  // (6.6 s under the asan preset).
+  json j = unit_square_robot_in(6);
+  j["obstacles"] = ring(3.5, 3.5, 5, 5);
   j["start"] = {1.5, 1.5, 0};
-  j["goal"] = {5.25, 5.25, 0};
+  j["goal"] = {4.25, 4.25, 0};
   const Scene s = parse_scene(j);
   double seconds = 0;
   const PlanResult r = plan_with_defaults(s, seconds);
