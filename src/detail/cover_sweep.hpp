@@ -38,6 +38,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/stop_poll.hpp"
 #include "tightfit/geometry.hpp"
 
 namespace tightfit::detail {
@@ -77,7 +78,8 @@ struct SweepCrossing {
 /// boxes meet (closed), found by a sweep over x with the active edges' y-ranges in a max segment tree:
 /// O((m + P) log m) for P pairs of meeting boxes -- P is O(m) for scattered obstacles and for long
 /// parallel bars, and at most a constant times the crossings I plus m for edges of bounded aspect.
-inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>& edges) {
+/// `poll` (may be null) is ticked once per event and per candidate pair.
+inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>& edges, StopPoll* poll = nullptr) {
   const std::size_t m = edges.size();
   std::vector<SweepCrossing> out;
   if (m < 2) return out;
@@ -124,6 +126,7 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   std::vector<int> found;
   std::vector<Visit> stack;
   for (const Event& ev : events) {
+    if (poll != nullptr) poll->tick();
     if (ev.kind == 1) {
       set_leaf(ev.edge, -INFINITY);
       continue;
@@ -155,6 +158,7 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
       return ea.l.x < eb.l.x || (ea.l.x == eb.l.x && a < b);
     });
     for (int ei : found) {
+      if (poll != nullptr) poll->tick();
       const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
       if (e.poly == f.poly) continue;  // polygons are simple: no crossings within one ring
       if (!segments_cross_properly(e.l, e.r, f.l, f.r)) continue;
@@ -361,11 +365,12 @@ class SweepStatus {
 /// events, then at each event line O((t + 1) log m) for its t touched edges and gaps (see the file
 /// comment): each vertex, crossing and vertical edge touches O(1) gaps plus the edges within 1e3 eps of
 /// it, so O((m + I) log m) in all for I crossings.
-inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps) {
+/// `poll` (may be null) is ticked per crossing candidate and per event line: it throws CoverCancelled.
+inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);
   if (edges.empty()) return result;
-  const std::vector<SweepCrossing> crossings = proper_crossings(edges);
+  const std::vector<SweepCrossing> crossings = proper_crossings(edges, poll);
   result.crossings.reserve(crossings.size());
   for (const SweepCrossing& c : crossings) result.crossings.push_back(c.p);
 
@@ -381,7 +386,9 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     xs.push_back({e.r.x, true});
   }
   for (const Vec2& c : result.crossings) xs.push_back({c.x, false});
+  if (poll != nullptr) poll->now();
   std::sort(xs.begin(), xs.end(), [](const XVal& a, const XVal& b) { return a.x < b.x; });
+  if (poll != nullptr) poll->now();
   std::vector<double> cluster_lo, X;  // first value of each cluster, and its representative x
   {
     std::size_t i = 0;
@@ -406,6 +413,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   };
   const int K = static_cast<int>(X.size());
   for (SweepEdge& e : edges) {
+    if (poll != nullptr) poll->tick();
     e.s0 = cluster_of(e.l.x);
     e.s1 = cluster_of(e.r.x);
   }
@@ -416,7 +424,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     event_ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
   }
   for (const Vec2& c : result.crossings) event_ys[static_cast<std::size_t>(cluster_of(c.x))].push_back(c.y);
-  for (auto& v : event_ys) std::sort(v.begin(), v.end());
+  for (auto& v : event_ys) {
+    if (poll != nullptr) poll->tick();
+    std::sort(v.begin(), v.end());
+  }
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
   // re-sorted), and vertical edges on it.
@@ -490,6 +501,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   };
 
   for (int k = 0; k < K; ++k) {
+    if (poll != nullptr) poll->tick();
     const auto ks = static_cast<std::size_t>(k);
     const double xl = X[ks];
     const bool has_next = k + 1 < K;
