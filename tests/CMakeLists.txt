@@ -6,6 +6,7 @@ find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 # scripts/install-deps.sh), not whatever python3 comes first on PATH.
 find_program(TIGHTFIT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 include(GoogleTest)
+add_subdirectory(support)
 
 # One test program; the folders say what kind of test each file is (unit, property, e2e, cli).
 # TIGHTFIT_TEST_GLOB narrows the program to some files while one stage is being worked on.
@@ -13,7 +14,7 @@ set(TIGHTFIT_TEST_GLOB "unit/*.cpp;property/*.cpp;e2e/*.cpp;cli/*.cpp" CACHE STR
 file(GLOB TIGHTFIT_TEST_SOURCES CONFIGURE_DEPENDS ${TIGHTFIT_TEST_GLOB})
 add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
 target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR})
-target_link_libraries(tightfit_tests PRIVATE tightfit_lib GTest::gtest_main
+target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_random_scene GTest::gtest_main
                       Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY})
 target_compile_options(tightfit_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_tests PRIVATE
