@@ -9,6 +9,16 @@ foreach(src ${TIGHTFIT_BENCH_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 
+# stress plans random scenes from tests/support (shared with the stress test).
+if(TARGET stress)
+  if(NOT TARGET tightfit_random_scene)
+    add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
+  endif()
+  target_link_libraries(stress PRIVATE tightfit_random_scene)
+  target_compile_definitions(stress PRIVATE
+    TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py")
+endif()
+
 # ompl_compare compares tightfit with OMPL's planners: only this target links OMPL.  OMPL's (and
 # Boost's / Eigen's) headers are SYSTEM includes so that their warnings do not trip -Werror.  Without
 # OMPL the target is left out of the default build.
