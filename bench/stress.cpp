@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -93,7 +94,8 @@ struct Row {
   long solved = 0;
   long outcome[kOutcomes] = {};
   long oracle_rejects = 0;
-  std::vector<double> times;
+  std::vector<double> times;  // wall clock, what the time limit applies to
+  double cpu_s = 0.0;         // process CPU time: less sensitive to other load on the machine
   std::vector<double> opened;
 };
 
@@ -128,7 +130,7 @@ void print_row(const char* label, const Row& r, bool oracle) {
   std::printf("| %s | %ld | %ld |", label, r.scenes, r.solved);
   for (int o = 0; o < kOutcomes; ++o) std::printf(" %ld |", r.outcome[o]);
   if (oracle) std::printf(" %ld |", r.oracle_rejects);
-  std::printf(" %.1f | %.3f | %.3f | %.0f | %.0f |\n", total(r.times), median(r.times), maximum(r.times),
+  std::printf(" %.1f | %.1f | %.3f | %.3f | %.0f | %.0f |\n", total(r.times), r.cpu_s, median(r.times), maximum(r.times),
               median(r.opened), maximum(r.opened));
 }
 
@@ -175,6 +177,7 @@ int main(int argc, char** argv) {
     PlanResult result;
     std::string detail;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     try {
       CellPlanner planner(rs.scene, opts);
       result = planner.solve(Termination(args.time_limit));
@@ -194,6 +197,7 @@ int main(int argc, char** argv) {
       detail = std::string("exception: ") + e.what();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
 
     Row& row = rows[gen.clearance];
     const std::string scene_file = args.out + "/" + name + ".json";
@@ -228,6 +232,7 @@ int main(int argc, char** argv) {
       ++r->scenes;
       ++r->outcome[outcome];
       r->times.push_back(seconds);
+      r->cpu_s += cpu;
       r->opened.push_back(static_cast<double>(result.stats.opened_nodes));
     }
     if (keep) {
@@ -255,10 +260,10 @@ int main(int argc, char** argv) {
   std::printf("| clearance %% | scenes | solved |");
   for (int o = 0; o < kOutcomes; ++o) std::printf(" %s |", kOutcomeName[o]);
   if (args.oracle) std::printf(" oracle rejects |");
-  std::printf(" total s | median s | max s | median opened | max opened |\n|---|---|---|");
+  std::printf(" total s | cpu s | median s | max s | median opened | max opened |\n|---|---|---|");
   for (int o = 0; o < kOutcomes; ++o) std::printf("---|");
   if (args.oracle) std::printf("---|");
-  std::printf("---|---|---|---|---|\n");
+  std::printf("---|---|---|---|---|---|\n");
   for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
     char label[32];
     std::snprintf(label, sizeof label, "%g", it->first * 100);
