@@ -448,7 +448,7 @@ bool make_candidate(Rng& rng, const RandomSceneOptions& opt, int legs, Candidate
   std::vector<Vec2> centre{{0.0, 0.0}};
   std::vector<double> radius;
   for (int j = 0; j <= legs; ++j) radius.push_back(R + D * (0.5 * opt.clearance + rng.uniform(0.02, 0.12)));
-  std::vector<double> heading, phi;
+  std::vector<double> phi;
   double h = rng.uniform(-kPi, kPi);
   std::vector<Prim> prims;
   for (int j = 0; j <= legs; ++j) {
@@ -459,7 +459,6 @@ bool make_candidate(Rng& rng, const RandomSceneOptions& opt, int legs, Candidate
   }
   for (int i = 1; i <= legs; ++i) {
     if (i > 1) h += rng.sign() * rng.uniform(0.3, 2.0);
-    heading.push_back(h);
     double theta = narrowest_orientation(robot, h, rng);
     if (!phi.empty()) theta = phi.back() + angle_diff(theta, phi.back());  // the shorter turn
     phi.push_back(theta);

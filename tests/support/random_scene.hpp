@@ -68,7 +68,7 @@ struct RandomScene {
 
 /// The scene for (seed, options): the same inputs give the same scene, byte for byte.
 /// Throws std::invalid_argument for options out of range, std::runtime_error when max_attempts
-/// candidates all fail.  Cost: a few milliseconds per candidate (dominated by validate_path).
+/// candidates all fail.  Cost: about a millisecond per candidate (mostly validate_path).
 RandomScene make_random_scene(std::uint64_t seed, const RandomSceneOptions& options = {});
 
 /// A route as a path file ("status": "solved"), e.g. for tests/oracle/validate_path.py.
