@@ -5,13 +5,14 @@
 //
 // * The generator: deterministic, every route certified (by tightfit and by the Python oracle), every
 //   corridor exactly as tight as asked, the leg counts and clearances all present.
-// * The planner on 48 scenes, one leg each, 8 per clearance from 10 % to 0.5 % -- the scenes of
-//   `build/bench/stress --legs 1 --seed 1 --count 48`: every scene must be solved (the route exists,
+// * The planner on 36 scenes, one leg each, 6 per clearance from 10 % to 0.5 % -- the scenes of
+//   `build/bench/stress --legs 1 --seed 1 --count 36`: every scene must be solved (the route exists,
 //   so no_path would be a completeness bug, and the planner is deterministic, so "limit" would mean
-//   it got slower) and every path must pass validate_path and the oracle.  Multi-leg scenes take
-//   about 5x longer to plan (median 0.5-1.7 s against 0.07 s, with a tail of 10 s and more), so they
-//   are left to the bench to keep this test within its budget (about 16 s of CPU in Release, split
-//   over six tests that ctest runs two at a time).
+//   it got much slower) and every path must pass validate_path and the oracle.  Multi-leg scenes
+//   take far longer to plan (median 0.5 s for two legs and 1.7 s for three, against 0.07 s for
+//   one, with a tail beyond 10 s), so they are left to the bench.  Cost: about 19 s of CPU for
+//   planning and the oracle, measured on the shared 2-core machine under a load of 4.5.  It is split
+//   over six tests, which ctest runs two at a time.
 #include <gtest/gtest.h>
 
 #include <cmath>
