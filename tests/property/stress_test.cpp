@@ -10,9 +10,9 @@
 //   so no_path would be a completeness bug, and the planner is deterministic, so "limit" would mean
 //   it got much slower) and every path must pass validate_path and the oracle.  Multi-leg scenes
 //   take far longer to plan (median 0.5 s for two legs and 1.7 s for three, against 0.07 s for
-//   one, with a tail beyond 10 s), so they are left to the bench.  Cost: about 19 s of CPU for
-//   planning and the oracle, measured on the shared 2-core machine under a load of 4.5.  It is split
-//   over six tests, which ctest runs two at a time.
+//   one, with a tail beyond 10 s), so they are left to the bench.  Cost, measured under ctest on the
+//   shared 2-core machine: 14 s for the six tests together at load 1.3 (19 s at load 4.5).  ctest
+//   runs them two at a time.
 #include <gtest/gtest.h>
 
 #include <cmath>
