@@ -5,13 +5,14 @@
 //
 // * The generator: deterministic, every route certified (by tightfit and by the Python oracle), every
 //   corridor exactly as tight as asked, the leg counts and clearances all present.
-// * The planner on 36 scenes, one leg each, 6 per clearance from 10 % to 0.5 % -- the scenes of
-//   `build/bench/stress --legs 1 --seed 1 --count 36`: every scene must be solved (the route exists,
+// * The planner on 48 scenes, one leg each, 8 per clearance from 10 % to 0.5 % -- the scenes of
+//   `build/bench/stress --legs 1 --seed 1 --count 48`: every scene must be solved (the route exists,
 //   so no_path would be a completeness bug, and the planner is deterministic, so "limit" would mean
 //   it got much slower) and every path must pass validate_path and the oracle.  Multi-leg scenes
 //   take far longer to plan (median 0.5 s for two legs and 1.7 s for three, against 0.07 s for
 //   one, with a tail beyond 10 s), so they are left to the bench.  Cost, measured under ctest on the
-//   shared 2-core machine: 14 s for the six tests together at load 1.3 (19 s at load 4.5).  ctest
+//   shared 2-core machine with 36 scenes: 14 s for the six tests together at load 1.3 (19 s at load
+//   4.5); 48 scenes add a third.  ctest
 //   runs them two at a time.
 #include <gtest/gtest.h>
 
@@ -225,14 +226,15 @@ TEST(RandomScene, RoutesPassTheIndependentChecker) {
 
 // The planner on the fixed-seed subset: one test per clearance (ctest runs them in parallel).
 class StressSubset : public ::testing::TestWithParam<int> {};
+constexpr int kSubsetSize = 48;  // about the 50 of issue 3 section 1
 
 TEST_P(StressSubset, EverySceneSolvedAndEveryPathCertified) {
-  const int k = GetParam();  // scene i = k, k + 6, ... of `stress --legs 1 --seed 1 --count 36`
+  const int k = GetParam();  // scene i = k, k + 6, ... of `stress --legs 1 --seed 1 --count 48`
   const double c = kClearanceMix[k];
   TempDir dir("plan" + std::to_string(k));
   std::vector<std::pair<std::string, std::string>> pairs;
   std::vector<std::string> names;
-  for (int i = k; i < 36; i += kMixSize) {
+  for (int i = k; i < kSubsetSize; i += kMixSize) {
     const RandomScene rs = make_random_scene(1 + i, options_for(c, 1));
     const std::string name = "seed " + std::to_string(rs.seed);
     PlannerOptions opts;
