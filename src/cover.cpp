@@ -239,7 +239,9 @@ class PointClassifier {
           for (int c = c0; c <= c1; ++c) filed.push_back({r * nx_ + c, e});
         }
       }
+    poll.now();
     std::stable_sort(filed.begin(), filed.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    poll.now();
     cell_start_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
     for (const auto& [c, e] : filed) ++cell_start_[static_cast<std::size_t>(c) + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
@@ -257,6 +259,7 @@ class PointClassifier {
         const Vec2 a = polys[pi][i], b = polys[pi][(i + 1) % polys[pi].size()];
         const int r0 = std::max(row(std::fmin(a.y, b.y)) - 1, 0), r1 = std::min(row(std::fmax(a.y, b.y)) + 1, ny_ - 1);
         for (int r = r0; r <= r1; ++r) {
+          poll.tick();
           const double y = corner_y(r);
           if ((a.y > y) != (b.y > y)) row_xs[static_cast<std::size_t>(r)].push_back({crossing_x(a, b, y), static_cast<int>(pi)});
         }
@@ -268,6 +271,7 @@ class PointClassifier {
       odd_list.clear();
       std::size_t j = xs.size();
       for (int c = nx_ - 1; c >= 0; --c) {
+        poll.tick();
         const double x = corner_x(c);
         while (j > 0 && xs[j - 1].first > x) {  // crossings of the ray from the corner: x > corner
           const int pi = xs[--j].second;
@@ -287,6 +291,7 @@ class PointClassifier {
       }
       for (int pi : odd_list) odd[static_cast<std::size_t>(pi)] = 0;
       for (int c = 0; c < nx_; ++c) {
+        poll.tick();
         const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
         corner_polys_.insert(corner_polys_.end(), corner_sets[static_cast<std::size_t>(c)].begin(),
                              corner_sets[static_cast<std::size_t>(c)].end());
