@@ -33,11 +33,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)result;
   } catch (const tightfit::SceneError&) {
     // accepted: the scene is unusable for planning
-  } catch (const tightfit::InternalError& e) {
-    // A known open bug class (tests/regression/known/README.md): the cover's self-check rejects a
-    // region next to a nearly vertical edge.  It is reported with its reproducer, as the library
-    // promises, and printed here, but not counted as a crash until it is fixed.
-    std::fprintf(stderr, "fuzz_plan: internal error (known, open): %.200s\n", e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz_plan: finding: planner threw: %s\n", e.what());
     std::abort();

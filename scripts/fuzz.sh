@@ -3,7 +3,8 @@
 # copy of the seed corpus fuzz/corpus/scene/.  Exits non-zero on a finding (crash, sanitizer report,
 # exception other than SceneError, timeout, out of memory); the reproducer is written to
 # build-fuzz/findings/ and can be replayed with build-fuzz/<target> <file>.
-#   FUZZ_TIME=30 (seconds per target)  CXX=clang++-14  FUZZ_JOBS=2 (build jobs)
+#   FUZZ_TIME=30 (seconds per target)  FUZZ_SEED=1 (0: random; CI keeps 1 so a run can be replayed)
+#   CXX=clang++-14  FUZZ_JOBS=2 (build jobs)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -26,7 +27,7 @@ for target in fuzz_scene fuzz_plan; do
   mkdir -p "$work"
   echo "fuzz: $target for ${fuzz_time}s"
   if ! "$build/$target" "$work" fuzz/corpus/scene \
-      -max_total_time="$fuzz_time" -rss_limit_mb=2048 -max_len=4096 -timeout=20 -dict=fuzz/scene.dict \
+      -max_total_time="$fuzz_time" -seed="${FUZZ_SEED:-1}" -rss_limit_mb=2048 -max_len=4096 -timeout=20 -dict=fuzz/scene.dict \
       -print_final_stats=1 -artifact_prefix="$build/findings/$target-" \
       >"$build/$target.log" 2>&1; then
     echo "fuzz: FINDING in $target (log: $build/$target.log, reproducer in $build/findings/):" >&2

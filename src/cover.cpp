@@ -346,22 +346,29 @@ class PointClassifier {
   /// Whether edge e crosses the path from p' down to the row line and along it to the corner c', with
   /// p' = p + (d', d) and c' = c + (d', d) for infinitesimals 0 < d << d': the points whose ray
   /// parities are what the half-open rule computes for p and c.  Ties are decided by that perturbation.
+  /// Where the edge meets the vertical leg's lower end is decided from the row crossing already computed,
+  /// not from a second division: two roundings of one crossing (an edge through the point straight below
+  /// p, or a nearly vertical edge) once disagreed and counted it on both legs or on neither.
   static bool crosses_path(const StripEdge& e, Vec2 p, double cx, double cy) {
     const Vec2 a = e.a, b = e.b;
-    // Along the row line (at height cy + d), x in (cx, p.x].
+    const bool rising = (b.y - a.y) * (b.x - a.x) > 0;
+    bool on_row = false;     // crosses the row line (height cy + d) at x in (cx, p.x']
+    bool above_row = false;  // at x = p.x' the edge is above the row line
     if ((a.y > cy) != (b.y > cy)) {
       const double x = crossing_x(a, b, cy);
-      if (x > cx && x <= p.x) return !crosses_vertical(a, b, p, cy);
+      on_row = x > cx && x <= p.x;
+      above_row = x <= p.x ? rising : !rising;  // x == p.x: p.x' = p.x + d' lies right of the crossing
+    } else {
+      above_row = a.y > cy;  // the whole edge lies on one side of the row line
     }
-    return crosses_vertical(a, b, p, cy);
+    return on_row != (above_row && crosses_vertical_below(a, b, p));
   }
-  /// Edge a-b crosses the vertical segment at x = p.x + d' from height cy + d up to p.y + d.
-  static bool crosses_vertical(Vec2 a, Vec2 b, Vec2 p, double cy) {
+  /// Edge a-b, known to lie above the row line at x = p.x + d', crosses that vertical below p.y + d.
+  static bool crosses_vertical_below(Vec2 a, Vec2 b, Vec2 p) {
     if ((a.x > p.x) == (b.x > p.x)) return false;
     const double y = a.y + (p.x - a.x) * (b.y - a.y) / (b.x - a.x);
     const bool rising = (b.y - a.y) * (b.x - a.x) > 0;  // at height y + slope d'
-    const bool falling_or_flat = !rising;
-    return (y > cy || (y == cy && rising)) && (y < p.y || (y == p.y && falling_or_flat));
+    return y < p.y || (y == p.y && !rising);
   }
   int col(double x) const {
     return static_cast<int>(std::clamp(std::floor((x - lo_.x) / cw_), 0.0, static_cast<double>(nx_ - 1)));

@@ -169,6 +169,27 @@ TEST(Cover, RotatedByOneDegreeMakesSliversThatStillWork) {
   check_cover(c, {.exact_free_area = 200.0 - 9 * 4 - 9 * 4});
 }
 
+TEST(Cover, NearlyVerticalAndNearlyHorizontalEdges) {
+  // Found by fuzz_plan (tests/regression/cover_near_vertical_edge.json): a gap between two bars whose
+  // left side leans by 4.72e-7 over its height.  The thin region beside it was right, but the
+  // self-check's ray parity rounded one crossing twice and called its centroid "inside obstacle 0".
+  // The fuzzer's lean, then leans from well resolved down to a few ulps, both ways, and each scene
+  // turned by 90 degrees.
+  std::vector<double> tops = {-0.458768944};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> exponent(-15.0, -3.0), coin(0.0, 1.0);
+  for (int i = 0; i < 60; ++i) tops.push_back(-0.458768472 + (coin(rng) < 0.5 ? -1 : 1) * std::pow(10.0, exponent(rng)));
+  for (const double x1 : tops) {
+    const double x0 = -0.458768472;
+    const Scene s = make_scene("lean", rect(-5, -6, 5, 6),
+                               {{{x0, -0.5}, {x1, 0.5}, {-5, 0.5}, {-5, -0.5}}, rect(0.458768944, -0.5, 5, 0.5)});
+    const double free_area = 120.0 - (5.0 - 0.5 * (std::fabs(x0) + std::fabs(x1))) - (5.0 - 0.458768944);
+    SCOPED_TRACE("top of the leaning side at x = " + std::to_string(x1));
+    check_cover(s, {.samples = 500, .exact_free_area = free_area});
+    check_cover(cover_test::rotated(s, std::numbers::pi / 2, {0, 0}), {.samples = 500, .exact_free_area = free_area});
+  }
+}
+
 TEST(Cover, LShapedBoundary) {
   const Scene s = make_scene("L", {{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}}, {rect(1, 1, 2, 2), rect(6, 1, 8, 3)});
   check_cover(s, {.exact_free_area = 64.0 - 1 - 4});
