@@ -9,12 +9,13 @@ foreach(src ${TIGHTFIT_BENCH_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 
-# stress plans random scenes from tests/support (shared with the stress test).
+# stress and scale plan generated scenes from tests/support (shared with the stress and scale tests).
+if(NOT TARGET tightfit_scene_generators)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
+endif()
+target_link_libraries(scale PRIVATE tightfit_scene_generators)
 if(TARGET stress)
-  if(NOT TARGET tightfit_random_scene)
-    add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
-  endif()
-  target_link_libraries(stress PRIVATE tightfit_random_scene)
+  target_link_libraries(stress PRIVATE tightfit_scene_generators)
   target_compile_definitions(stress PRIVATE
     TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py")
 endif()
