@@ -357,6 +357,68 @@ class SweepStatus {
   int root_ = -1;
 };
 
+/// The event lines of a sweep: the x's of the edges' end points and of the crossings, clustered within
+/// eps.  A vertex's own x represents its cluster, so that trapezoid corners on vertices are exact.
+struct EventLines {
+  std::vector<double> lo;               ///< the first x of each cluster, ascending
+  std::vector<double> x;                ///< each cluster's representative x
+  std::vector<std::vector<double>> ys;  ///< the arrangement's points on each line, ascending y
+  /// The cluster holding v (precondition: lo.front() <= v).  O(log K).
+  int of(double v) const { return static_cast<int>(std::upper_bound(lo.begin(), lo.end(), v) - lo.begin()) - 1; }
+};
+
+/// Clusters the event x's and sets each edge's first and last event line (s0, s1).  Shared by the sweep
+/// and its slab-by-slab test oracle (tests/unit/cover_sweep_reference.hpp), which must agree on the
+/// lines to be compared trapezoid by trapezoid.  O((m + I) log(m + I)); `poll` (may be null) is ticked.
+inline EventLines make_event_lines(std::vector<SweepEdge>& edges, const std::vector<Vec2>& crossings, double eps,
+                                   StopPoll* poll) {
+  struct XVal {
+    double x;
+    bool vertex;
+  };
+  std::vector<XVal> xs;
+  xs.reserve(2 * edges.size() + crossings.size());
+  for (const SweepEdge& e : edges) {
+    xs.push_back({e.l.x, true});
+    xs.push_back({e.r.x, true});
+  }
+  for (const Vec2& c : crossings) xs.push_back({c.x, false});
+  if (poll != nullptr) poll->now();
+  std::sort(xs.begin(), xs.end(), [](const XVal& a, const XVal& b) { return a.x < b.x; });
+  if (poll != nullptr) poll->now();
+  EventLines lines;
+  for (std::size_t i = 0; i < xs.size();) {
+    std::size_t j = i + 1;
+    while (j < xs.size() && xs[j].x - xs[j - 1].x <= eps) ++j;
+    double rep = xs[i].x;
+    for (std::size_t t = i; t < j; ++t)
+      if (xs[t].vertex) {
+        rep = xs[t].x;
+        break;
+      }
+    lines.lo.push_back(xs[i].x);
+    lines.x.push_back(rep);
+    i = j;
+  }
+  for (SweepEdge& e : edges) {
+    if (poll != nullptr) poll->tick();
+    e.s0 = lines.of(e.l.x);
+    e.s1 = lines.of(e.r.x);
+  }
+  // Points of the arrangement on each event line, for the "no vertex between them" merge rule.
+  lines.ys.resize(lines.x.size());
+  for (const SweepEdge& e : edges) {
+    lines.ys[static_cast<std::size_t>(e.s0)].push_back(e.l.y);
+    lines.ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
+  }
+  for (const Vec2& c : crossings) lines.ys[static_cast<std::size_t>(lines.of(c.x))].push_back(c.y);
+  for (auto& v : lines.ys) {
+    if (poll != nullptr) poll->tick();
+    std::sort(v.begin(), v.end());
+  }
+  return lines;
+}
+
 /// The vertical trapezoidal decomposition of (interior of polys[0]) minus (union of polys[1..]).
 /// eps: absolute tolerance (about 1e-12 of the scene diameter) for merging event x's, for deciding that
 /// a wall collapsed to a point and for matching walls of adjacent slabs.
@@ -375,59 +437,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   for (const SweepCrossing& c : crossings) result.crossings.push_back(c.p);
 
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
-  struct XVal {
-    double x;
-    bool vertex;
-  };
-  std::vector<XVal> xs;
-  xs.reserve(2 * edges.size() + result.crossings.size());
-  for (const SweepEdge& e : edges) {
-    xs.push_back({e.l.x, true});
-    xs.push_back({e.r.x, true});
-  }
-  for (const Vec2& c : result.crossings) xs.push_back({c.x, false});
-  if (poll != nullptr) poll->now();
-  std::sort(xs.begin(), xs.end(), [](const XVal& a, const XVal& b) { return a.x < b.x; });
-  if (poll != nullptr) poll->now();
-  std::vector<double> cluster_lo, X;  // first value of each cluster, and its representative x
-  {
-    std::size_t i = 0;
-    while (i < xs.size()) {
-      std::size_t j = i + 1;
-      while (j < xs.size() && xs[j].x - xs[j - 1].x <= eps) ++j;
-      // Prefer a vertex's own x as representative so that trapezoid corners on vertices are exact.
-      double rep = xs[i].x;
-      for (std::size_t t = i; t < j; ++t)
-        if (xs[t].vertex) {
-          rep = xs[t].x;
-          break;
-        }
-      cluster_lo.push_back(xs[i].x);
-      X.push_back(rep);
-      i = j;
-    }
-  }
-  const auto cluster_of = [&](double x) {
-    const auto it = std::upper_bound(cluster_lo.begin(), cluster_lo.end(), x);
-    return static_cast<int>(it - cluster_lo.begin()) - 1;
-  };
+  const EventLines lines = make_event_lines(edges, result.crossings, eps, poll);
+  const std::vector<double>& X = lines.x;
+  const std::vector<std::vector<double>>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
-  for (SweepEdge& e : edges) {
-    if (poll != nullptr) poll->tick();
-    e.s0 = cluster_of(e.l.x);
-    e.s1 = cluster_of(e.r.x);
-  }
-  // Points of the arrangement on each event line, for the "no vertex between them" merge rule.
-  std::vector<std::vector<double>> event_ys(static_cast<std::size_t>(K));
-  for (const SweepEdge& e : edges) {
-    event_ys[static_cast<std::size_t>(e.s0)].push_back(e.l.y);
-    event_ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
-  }
-  for (const Vec2& c : result.crossings) event_ys[static_cast<std::size_t>(cluster_of(c.x))].push_back(c.y);
-  for (auto& v : event_ys) {
-    if (poll != nullptr) poll->tick();
-    std::sort(v.begin(), v.end());
-  }
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
   // re-sorted), and vertical edges on it.
@@ -443,7 +456,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     }
   }
   for (const SweepCrossing& c : crossings) {
-    const auto k = static_cast<std::size_t>(cluster_of(c.p.x));
+    const auto k = static_cast<std::size_t>(lines.of(c.p.x));
     keys[k].push_back(c.first);
     keys[k].push_back(c.second);
   }

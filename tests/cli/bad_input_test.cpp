@@ -31,17 +31,7 @@ using tightfit_test::CliRun;
 using tightfit_test::slurp;
 using TempDir = tightfit_test::TempDir;
 
-/// A unit-square robot in a 10 x 10 box with one square obstacle between start and goal.
-json square_scene() {
-  return json::parse(R"({
-    "name": "t",
-    "robot": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
-    "obstacles": [[[4, 4], [6, 4], [6, 6], [4, 6]]],
-    "boundary": [[0, 0], [10, 0], [10, 10], [0, 10]],
-    "start": [2, 5, 0],
-    "goal": [8, 5, 0]
-  })");
-}
+using tightfit_test::easy_scene;
 
 /// `text` with its first occurrence of `from` replaced by `to` (which must occur).
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
@@ -51,7 +41,7 @@ std::string replace_once(std::string text, const std::string& from, const std::s
 }
 
 std::string with(const char* key, const json& value) {
-  json j = square_scene();
+  json j = easy_scene();
   j[key] = value;
   return j.dump();
 }
@@ -66,16 +56,17 @@ struct BadFile {
 };
 
 std::vector<BadFile> bad_files() {
-  const std::string base = square_scene().dump();  // {"boundary":[[0,0],...],...,"start":[2,5,0]}
+  const std::string base = easy_scene().dump();  // {"boundary":[[0,0],...],...,"start":[2,5,0]}
   std::vector<BadFile> v;
   // ---- files
   v.push_back({"empty", "", "empty file"});
   v.push_back({"not_json", "hello world", "scene: not JSON: parse error at line 1, column 1: syntax error "
                                           "while parsing value - invalid literal; last read: 'h' (byte 1)"});
-  v.push_back({"truncated", base.substr(0, base.size() / 2),
-               "scene.obstacles[0][1][0]: not JSON: parse error at line 1, column " +
-                   std::to_string(base.size() / 2 + 1) + ": syntax error while parsing ", true});
-  v.push_back({"invalid_utf8", replace_once(base, "\"t\"", "\"t\xff\xfe\""), "scene: invalid UTF-8 at byte "});
+  const std::size_t cut = base.find("[6,4]") + 1;  // just inside the obstacle's second vertex: "...["
+  v.push_back({"truncated", base.substr(0, cut),
+               "scene.obstacles[0][1][0]: not JSON: parse error at line 1, column " + std::to_string(cut + 1) +
+                   ": syntax error while parsing ", true});
+  v.push_back({"invalid_utf8", replace_once(base, "\"easy\"", "\"easy\xff\xfe\""), "scene: invalid UTF-8 at byte "});
   v.back().prefix_only = true;
   {
     std::string deep = "scene.junk";
@@ -86,7 +77,7 @@ std::vector<BadFile> bad_files() {
   }
   v.push_back({"duplicate_key", replace_once(base, "{", "{\"goal\":[1,1,0],"), "scene: duplicate key \"goal\""});
   {
-    json j = square_scene();
+    json j = easy_scene();
     j.erase("start");
     v.push_back({"missing_key", j.dump(), "scene: missing key \"start\""});
   }
@@ -169,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadSceneFile, ::testing::Range<std::size_t>(0, b
 
 TEST(BadSceneFileDetail, NanLiteralNamesTheToken) {
   TempDir dir("bad-input");
-  const std::string scene = dir.write("nan.json", replace_once(square_scene().dump(), "[2,5,0]", "[2,NaN,0]"));
+  const std::string scene = dir.write("nan.json", replace_once(easy_scene().dump(), "[2,5,0]", "[2,NaN,0]"));
   const CliRun r = dir.run({"plan", scene, "-o", dir.path("out.json")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("invalid literal; last read: '2,N'"), std::string::npos) << r.err;
@@ -207,7 +198,7 @@ const BadPose bad_poses[] = {
 
 TEST_P(CollidingPose, Exits1AndWritesThePathFile) {
   const BadPose& c = bad_poses[GetParam()];
-  json j = square_scene();
+  json j = easy_scene();
   j["obstacles"] = c.obstacles;
   j["start"] = c.start;
   j["goal"] = c.goal;

@@ -2,6 +2,8 @@
 // stdout and stderr captured.  Shared by the CLI test files.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +23,19 @@ inline std::string slurp(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A unit-square robot in a 10 x 10 box with one square obstacle between start and goal: the CLI
+/// tests' easy scene, solved in a few cells.
+inline nlohmann::json easy_scene() {
+  return nlohmann::json::parse(R"({
+    "name": "easy",
+    "robot": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
+    "obstacles": [[[4, 4], [6, 4], [6, 6], [4, 6]]],
+    "boundary": [[0, 0], [10, 0], [10, 10], [0, 10]],
+    "start": [2, 5, 0],
+    "goal": [8, 5, 0]
+  })");
 }
 
 inline std::string shell_quote(const std::string& s) {

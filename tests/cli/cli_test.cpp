@@ -44,17 +44,7 @@ class Cli : public ::testing::Test {
                               ::testing::UnitTest::GetInstance()->current_test_info()->name()};
 };
 
-/// A unit-square robot in a 10 x 10 box with one square obstacle between start and goal.
-json easy_scene() {
-  return json::parse(R"({
-    "name": "easy",
-    "robot": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
-    "obstacles": [[[4, 4], [6, 4], [6, 6], [4, 6]]],
-    "boundary": [[0, 0], [10, 0], [10, 10], [0, 10]],
-    "start": [2, 5, 0],
-    "goal": [8, 5, 0]
-  })");
-}
+using tightfit_test::easy_scene;
 
 /// The start is walled in by four overlapping bars; the goal is outside.
 json enclosed_scene() {

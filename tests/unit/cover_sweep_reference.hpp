@@ -63,54 +63,11 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
   if (edges.empty()) return result;
   result.crossings = reference_proper_crossings(edges);
 
-  // ---- events: cluster the x's of vertices and crossings ------------------------------------------
-  struct XVal {
-    double x;
-    bool vertex;
-  };
-  std::vector<XVal> xs;
-  xs.reserve(2 * edges.size() + result.crossings.size());
-  for (const detail::SweepEdge& e : edges) {
-    xs.push_back({e.l.x, true});
-    xs.push_back({e.r.x, true});
-  }
-  for (const Vec2& c : result.crossings) xs.push_back({c.x, false});
-  std::sort(xs.begin(), xs.end(), [](const XVal& a, const XVal& b) { return a.x < b.x; });
-  std::vector<double> cluster_lo, X;  // first value of each cluster, and its representative x
-  {
-    std::size_t i = 0;
-    while (i < xs.size()) {
-      std::size_t j = i + 1;
-      while (j < xs.size() && xs[j].x - xs[j - 1].x <= eps) ++j;
-      // Prefer a vertex's own x as representative so that trapezoid corners on vertices are exact.
-      double rep = xs[i].x;
-      for (std::size_t t = i; t < j; ++t)
-        if (xs[t].vertex) {
-          rep = xs[t].x;
-          break;
-        }
-      cluster_lo.push_back(xs[i].x);
-      X.push_back(rep);
-      i = j;
-    }
-  }
-  const auto cluster_of = [&](double x) {
-    const auto it = std::upper_bound(cluster_lo.begin(), cluster_lo.end(), x);
-    return static_cast<int>(it - cluster_lo.begin()) - 1;
-  };
+  // ---- events: the sweep's own clustering (both must cut the plane at the same lines) -------------
+  const detail::EventLines lines = detail::make_event_lines(edges, result.crossings, eps, nullptr);
+  const std::vector<double>& X = lines.x;
+  const std::vector<std::vector<double>>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
-  for (detail::SweepEdge& e : edges) {
-    e.s0 = cluster_of(e.l.x);
-    e.s1 = cluster_of(e.r.x);
-  }
-  // Points of the arrangement on each event line, for the "no vertex between them" merge rule.
-  std::vector<std::vector<double>> event_ys(static_cast<std::size_t>(K));
-  for (const detail::SweepEdge& e : edges) {
-    event_ys[static_cast<std::size_t>(e.s0)].push_back(e.l.y);
-    event_ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
-  }
-  for (const Vec2& c : result.crossings) event_ys[static_cast<std::size_t>(cluster_of(c.x))].push_back(c.y);
-  for (auto& v : event_ys) std::sort(v.begin(), v.end());
 
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const detail::SweepEdge& e, int k) {
