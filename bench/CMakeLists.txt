@@ -14,6 +14,7 @@ if(NOT TARGET tightfit_scene_generators)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
 endif()
 target_link_libraries(scale PRIVATE tightfit_scene_generators)
+target_link_libraries(table1 PRIVATE tightfit_scene_generators)  # turned_scene.hpp
 if(TARGET stress)
   target_link_libraries(stress PRIVATE tightfit_scene_generators)
   target_compile_definitions(stress PRIVATE

@@ -1,5 +1,6 @@
-// Reproduces the paper's Table I (and Table II's rail clearances) beside tightfit's figures, and the
-// clearance table of the two parametric families.  Run: build/bench/table1 [SCENES_DIR]
+// Reproduces the paper's Table I (and Table II's rail clearances) beside tightfit's figures, the
+// clearance table of the two parametric families, and the examples turned by 1 degree (slanted walls:
+// the cover gains slivers).  Run: build/bench/table1 [SCENES_DIR]
 // Prints markdown tables; every figure is measured on this machine by this program.
 #include <algorithm>
 #include <chrono>
@@ -9,10 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "tightfit/cover.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
 
 #include <nlohmann/json.hpp>
+
+#include <numbers>
+
+#include "turned_scene.hpp"
 
 using namespace tightfit;
 
@@ -53,27 +59,52 @@ struct Run {
 /// Plans `file` with a fresh planner at least 3 times and until 1 s has been spent (at most 25 runs):
 /// a millisecond plan timed once is mostly noise.  The search is deterministic, so every run gives
 /// the same result; only the time varies.
-Run plan(const std::string& file) {
+Run plan(const Scene& scene) {
   Run r;
+  std::vector<double> times;
+  double total = 0.0;
+  while (times.size() < 3 || (total < 1.0 && times.size() < 25)) {
+    CellPlanner planner(scene, options_from_scene(scene));
+    r.result = planner.solve();
+    times.push_back(r.result.stats.time_s);
+    total += r.result.stats.time_s;
+  }
+  std::sort(times.begin(), times.end());
+  r.median_s = times[times.size() / 2];
+  r.runs = static_cast<int>(times.size());
+  r.ok = true;
+  return r;
+}
+
+Run plan(const std::string& file) {
   try {
-    const Scene scene = load_scene(file);
+    Run r = plan(load_scene(file));
     r.edges = edge_count(file);
-    std::vector<double> times;
-    double total = 0.0;
-    while (times.size() < 3 || (total < 1.0 && times.size() < 25)) {
-      CellPlanner planner(scene, options_from_scene(scene));
-      r.result = planner.solve();
-      times.push_back(r.result.stats.time_s);
-      total += r.result.stats.time_s;
-    }
-    std::sort(times.begin(), times.end());
-    r.median_s = times[times.size() / 2];
-    r.runs = static_cast<int>(times.size());
-    r.ok = true;
+    return r;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
   }
-  return r;
+  return {};
+}
+
+/// Width of a convex region: the least, over its edges, of the farthest vertex from the edge's line.
+double width(const Region& r) {
+  double w = INFINITY;
+  const std::size_t n = r.vertices.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = r.vertices[i], d = r.vertices[(i + 1) % n] - a;
+    double far = 0.0;
+    for (const Vec2& v : r.vertices) far = std::fmax(far, std::fabs(cross(d, v - a)) / norm(d));
+    w = std::fmin(w, far);
+  }
+  return w;
+}
+
+double thinnest_region(const Scene& scene) {
+  const FreeSpaceCover cover(scene);
+  double w = INFINITY;
+  for (const Region& r : cover.regions()) w = std::fmin(w, width(r));
+  return w;
 }
 
 }  // namespace
@@ -117,6 +148,27 @@ int main(int argc, char** argv) {
     if (first_s > 0.0)
       std::printf("\ntime at %s %% / time at %s %% = %.2f (target <= 2)\n", clearances[5],
                   clearances[0], last_s / first_s);
+  }
+  // The prototype found that scenes turned by 1 degree give slivers thinner than a 2 % gap.
+  // tightfit keeps them; this measures what they cost.  fish is left out (turned, it takes 25 s a run).
+  const std::pair<const char*, double> turned_rows[] = {
+      {"wrench", 5},      {"feeder", 3},      {"rail", 3},          {"rail_2", 2},  {"peg_slot_10", 10},
+      {"peg_slot_2", 2},  {"peg_slot_0.5", 0.5}, {"bend_10", 10}, {"bend_2", 2},  {"bend_0.5", 0.5}};
+  std::printf("\n## Turned by 1 degree about the origin (start and goal turned too)\n\n");
+  std::printf("| example | clearance %% | gap per side (c D / 2) | thinnest region | thinnest turned |"
+              " closed | closed turned | time s | time s turned | status turned |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, clearance] : turned_rows) {
+    const std::string file = dir + "/" + name + ".json";
+    if (!std::filesystem::exists(file)) continue;
+    const Scene given = load_scene(file);
+    const Scene turned = parse_scene(scene_to_json(tightfit_support::turned(given, std::numbers::pi / 180.0)));
+    const Run a = plan(given), b = plan(turned);
+    std::printf("| %s | %g | %.4f | %.2e | %.2e | %ld | %ld | %.4f | %.4f | %s |\n", name, clearance,
+                clearance / 100.0 * given.robot_diameter() / 2, thinnest_region(given), thinnest_region(turned),
+                a.result.stats.closed_nodes, b.result.stats.closed_nodes, a.median_s, b.median_s,
+                to_string(b.result.status));
+    std::fflush(stdout);
   }
   return 0;
 }

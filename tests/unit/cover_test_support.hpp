@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tightfit/cover.hpp"
+#include "turned_scene.hpp"
 
 namespace tightfit::cover_test {
 
@@ -34,12 +35,7 @@ inline Scene make_scene(std::string name, Polygon boundary, std::vector<Polygon>
 }
 
 inline Scene rotated(const Scene& s, double theta, Vec2 center) {
-  Scene r = s;
-  const auto rot = [&](Polygon& p) {
-    for (Vec2& v : p) v = rotate(v - center, theta) + center;
-  };
-  rot(r.boundary);
-  for (Polygon& o : r.obstacles) rot(o);
+  Scene r = tightfit_support::turned(s, theta, center);
   r.name += "-rotated";
   return r;
 }
