@@ -150,9 +150,9 @@ int main(int argc, char** argv) {
                   clearances[0], last_s / first_s);
   }
   // The prototype found that scenes turned by 1 degree give slivers thinner than a 2 % gap.
-  // tightfit keeps them; this measures what they cost.  fish is left out (turned, it takes 25 s a run).
+  // tightfit keeps them; this measures what they cost.  (fish turned takes about 25 s a run.)
   const std::pair<const char*, double> turned_rows[] = {
-      {"wrench", 5},      {"feeder", 3},      {"rail", 3},          {"rail_2", 2},  {"peg_slot_10", 10},
+      {"wrench", 5},      {"feeder", 3},      {"rail", 3},          {"rail_2", 2},  {"fish", 5}, {"peg_slot_10", 10},
       {"peg_slot_2", 2},  {"peg_slot_0.5", 0.5}, {"bend_10", 10}, {"bend_2", 2},  {"bend_0.5", 0.5}};
   std::printf("\n## Turned by 1 degree about the origin (start and goal turned too)\n\n");
   std::printf("| example | clearance %% | gap per side (c D / 2) | thinnest region | thinnest turned |"
