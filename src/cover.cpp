@@ -342,7 +342,11 @@ class PointClassifier {
     int poly;
   };
   /// x where edge a-b crosses the line at y; one expression for corners and queries (see above).
-  static double crossing_x(Vec2 a, Vec2 b, double y) { return a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y); }
+  /// Clamped to the edge's x-extent: rounding may land an ulp beyond its far end, and crosses_path
+  /// relies on a crossing left of p.x meaning the edge reaches left of p.x.
+  static double crossing_x(Vec2 a, Vec2 b, double y) {
+    return std::clamp(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), std::fmin(a.x, b.x), std::fmax(a.x, b.x));
+  }
   /// Whether edge e crosses the path from p' down to the row line and along it to the corner c', with
   /// p' = p + (d', d) and c' = c + (d', d) for infinitesimals 0 < d << d': the points whose ray
   /// parities are what the half-open rule computes for p and c.  Ties are decided by that perturbation.
