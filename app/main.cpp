@@ -176,11 +176,13 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_time) require_finite(a.time_limit, "--time-limit", -INFINITY, "a finite number of seconds");
   if (*a.o_nodes && a.max_nodes < 1) throw UsageError("--max-nodes: must be at least 1");
   if (*a.o_points && a.robot_points < 0) throw UsageError("--robot-points: must be at least 0");
-  if (*a.o_alpha) require_finite(a.alpha_max, "--alpha-max", 0.0, "a finite angle >= 0");
-  if (*a.o_weight) {
-    require_finite(a.heuristic_weight, "--heuristic-weight", 0.0, "a finite weight > 0");
-    if (!(a.heuristic_weight > 0.0)) throw UsageError("--heuristic-weight: must be > 0");
+  // The ranges are the planner's own (CellPlanner's constructor); checked here too so that the message
+  // names the flag.
+  if (*a.o_alpha) {
+    require_finite(a.alpha_max, "--alpha-max", 0.0, "a finite angle in [0, 0.5] radians");
+    if (a.alpha_max > 0.5) throw UsageError("--alpha-max: " + std::to_string(a.alpha_max) + " is not in [0, 0.5] radians");
   }
+  if (*a.o_weight) require_finite(a.heuristic_weight, "--heuristic-weight", 1.0, "a finite weight >= 1");
   if (*a.o_memory) {
     require_finite(a.max_memory_mb, "--max-memory-mb", 1.0, "a finite number of MiB >= 1");
     if (a.max_memory_mb > 1e9) throw UsageError("--max-memory-mb: must be at most 1e9");
@@ -286,15 +288,15 @@ int run(int argc, char** argv) {
   plan->add_option("scene", pa.scene_file, "Scene file (JSON)")->required();
   plan->add_option("-o,--output", pa.output, "Path file to write (JSON; written whatever the outcome)")->required();
   plan->add_option("--svg", pa.svg, "Also write a picture of the scene and the path");
-  plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover in the picture");
+  plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover's regions in the picture (with --svg)");
   pa.o_time = plan->add_option("--time-limit", pa.time_limit, "Wall-clock limit in seconds (<= 0: none)");
   pa.o_nodes = plan->add_option("--max-nodes", pa.max_nodes, "Limit on opened search nodes");
   pa.o_memory = plan->add_option("--max-memory-mb", pa.max_memory_mb,
                                  "Limit on the search's memory in MiB (default 4096; see docs/limits.md)");
   pa.o_points = plan->add_option("--robot-points", pa.robot_points, "Robot points (0: the robot's vertices)");
-  pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one step, radians (0: automatic)");
-  pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w in f = g + w h");
-  plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator");
+  pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one cell, radians, at most 0.5 (0: the default, 0.2)");
+  pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w >= 1 in f = g + w h (default 4)");
+  plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
   plan->add_option("--reproducer", pa.reproducer,
                    "On an internal error (exit 3), write a scene file that replays it (JSON)");
 

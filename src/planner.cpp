@@ -545,6 +545,8 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       Search search(scene_, *cover_, options_, termination);
       res = search.run();
     }  // the search's memory goes before the certification
+    // Said in the path file too: a reader of "solved" must be able to tell it was not checked.
+    if (res.status == PlanStatus::solved && !options_.certify) res.reason += " (not certified: certify is off)";
     if (res.status == PlanStatus::solved && options_.certify) {
       const auto tv = Clock::now();
       ValidationOptions vo;

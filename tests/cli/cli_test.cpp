@@ -95,7 +95,9 @@ TEST_F(Cli, BadFlagsExit2WithOneLine) {
       {"plan", scene, "-o", out, "--max-nodes", "1.5"},          // not an integer
       {"plan", scene, "-o", out, "--robot-points", "-3"},        // out of range
       {"plan", scene, "-o", out, "--alpha-max", "-0.1"},         // out of range
+      {"plan", scene, "-o", out, "--alpha-max", "0.7"},          // above the planner's 0.5
       {"plan", scene, "-o", out, "--heuristic-weight", "inf"},   // not finite
+      {"plan", scene, "-o", out, "--heuristic-weight", "0.5"},   // below the planner's 1
       {"validate", scene},                                       // path missing
       {"validate", scene, out, "--tol", "-1"},                   // out of range
   };
@@ -106,7 +108,26 @@ TEST_F(Cli, BadFlagsExit2WithOneLine) {
     EXPECT_EQ(r.exit_code, 2) << shown << "\n" << r.err;
     EXPECT_EQ(r.err_lines().size(), 1u) << shown << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << shown;
+    // A flag out of range is named as the flag the user typed.
+    for (const char* flag : {"--alpha-max", "--heuristic-weight"}) {
+      if (args.size() > 4 && args[4] == flag) {
+        EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+      }
+    }
   }
+}
+
+TEST_F(Cli, NoCertifySaysSoInThePathFile) {
+  const std::string scene = write("easy.json", easy_scene().dump());
+  const std::string out = path("out.json");
+  const CliRun r = run({"plan", scene, "-o", out, "--no-certify"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json p = json::parse(slurp(out));
+  EXPECT_EQ(p.at("status"), "solved");
+  EXPECT_NE(p.at("reason").get<std::string>().find("not certified"), std::string::npos) << p.at("reason");
+  // Certified by default, and then the reason does not say otherwise.
+  ASSERT_EQ(run({"plan", scene, "-o", out}).exit_code, 0);
+  EXPECT_EQ(json::parse(slurp(out)).at("reason"), "goal reached");
 }
 
 TEST_F(Cli, MalformedSceneExit2NamesTheFieldAndWritesNothing) {
