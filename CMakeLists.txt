@@ -32,6 +32,12 @@ target_link_libraries(tightfit PRIVATE tightfit_lib CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The library example the README quotes; built by default so that it keeps compiling.
+add_executable(plan_example examples/plan_example.cpp)
+target_link_libraries(plan_example PRIVATE tightfit_lib)
+target_compile_options(plan_example PRIVATE ${TIGHTFIT_WARNINGS})
+set_target_properties(plan_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 if(TIGHTFIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

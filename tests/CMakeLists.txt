@@ -21,9 +21,10 @@ target_compile_definitions(tightfit_tests PRIVATE
   TIGHTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
   TIGHTFIT_CLI="$<TARGET_FILE:tightfit>"
+  TIGHTFIT_PLAN_EXAMPLE="$<TARGET_FILE:plan_example>"
   TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py"
   TIGHTFIT_PYTHON="${TIGHTFIT_SYSTEM_PYTHON}")
-add_dependencies(tightfit_tests tightfit)
+add_dependencies(tightfit_tests tightfit plan_example)
 gtest_discover_tests(tightfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # std::bad_alloc for real: a program of its own because it replaces the global operator new, which in

@@ -72,9 +72,9 @@ class TempDir {
     std::ofstream(path(name), std::ios::binary) << text;
     return path(name);
   }
-  /// Runs the CLI (TIGHTFIT_CLI) with `args`, stdin from /dev/null.
-  CliRun run(const std::vector<std::string>& args) const {
-    std::string cmd = shell_quote(TIGHTFIT_CLI);
+  /// Runs the CLI (TIGHTFIT_CLI, or another program) with `args`, stdin from /dev/null.
+  CliRun run(const std::vector<std::string>& args, const std::string& program = TIGHTFIT_CLI) const {
+    std::string cmd = shell_quote(program);
     for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
     cmd.append(" >").append(shell_quote(path("stdout.txt")));
     cmd.append(" 2>").append(shell_quote(path("stderr.txt"))).append(" </dev/null");

@@ -38,7 +38,9 @@ class Cli : public ::testing::Test {
   std::string write(const std::string& name, const std::string& text) const {
     return dir_.write(name, text);
   }
-  CliRun run(const std::vector<std::string>& args) const { return dir_.run(args); }
+  CliRun run(const std::vector<std::string>& args, const std::string& program = TIGHTFIT_CLI) const {
+    return dir_.run(args, program);
+  }
 
   tightfit_test::TempDir dir_{std::string("cli-test-") +
                               ::testing::UnitTest::GetInstance()->current_test_info()->name()};
@@ -115,6 +117,17 @@ TEST_F(Cli, BadFlagsExit2WithOneLine) {
       }
     }
   }
+}
+
+TEST_F(Cli, TheReadmesLibraryExamplePlansACertifiedPath) {
+  // examples/plan_example.cpp, quoted in the README: its path file passes `tightfit validate`.
+  const std::string scene = std::string(TIGHTFIT_SCENES_DIR) + "/wrench.json";
+  const std::string out = path("wrench.path.json");
+  const CliRun r = run({scene, out}, TIGHTFIT_PLAN_EXAMPLE);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.starts_with("solved: goal reached")) << r.out;
+  EXPECT_EQ(run({"validate", scene, out}).exit_code, 0);
+  EXPECT_EQ(run({}, TIGHTFIT_PLAN_EXAMPLE).exit_code, 2);  // usage
 }
 
 TEST_F(Cli, NoCertifySaysSoInThePathFile) {
