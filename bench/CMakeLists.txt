@@ -9,6 +9,19 @@ foreach(src ${TIGHTFIT_BENCH_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 
+# bench_polytope is a Google Benchmark program and times GLPK beside the hand-written LP solver.
+# Without Google Benchmark or GLPK it is left out of the default build.
+find_package(benchmark QUIET)
+find_library(TIGHTFIT_GLPK_LIBRARY glpk)
+find_path(TIGHTFIT_GLPK_INCLUDE_DIR glpk.h)
+if(benchmark_FOUND AND TIGHTFIT_GLPK_LIBRARY AND TIGHTFIT_GLPK_INCLUDE_DIR)
+  target_include_directories(bench_polytope PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${TIGHTFIT_GLPK_INCLUDE_DIR})
+  target_link_libraries(bench_polytope PRIVATE benchmark::benchmark ${TIGHTFIT_GLPK_LIBRARY})
+else()
+  message(STATUS "Google Benchmark or GLPK not found: bench_polytope is not built by default")
+  set_target_properties(bench_polytope PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
+
 # stress and scale plan generated scenes from tests/support (shared with the stress and scale tests).
 if(NOT TARGET tightfit_scene_generators)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)

@@ -1,26 +1,34 @@
-// Times intersect_halfspaces (canonical form, section 4.5) and solve_lp (Seidel) on synthetic cells.
+// The 3-variable hot path on synthetic cells, on Google Benchmark: intersect_halfspaces (the canonical
+// form, section 4.5), solve_lp (the hand-written Seidel solver, section 4.6), and GLPK's simplex on the
+// same LPs -- the library the hand-written solver replaces, and against which
+// tests/property/lp_oracle_test.cpp checks it.
 //
-// Two families, both in a box [-1, 1]^3:
-//  * random:  half-spaces at distance 0.3 (1 + 10 u) from the origin: about 20 facets at n = 400;
-//  * cell:    like a motion cell -- a third of the planes pass through the base point 0 (b = 0 exactly,
-//             normals in a cone, so 0 is a vertex of the cell), the rest as in `random`.
-// Each row: the median over 30 instances of the time per call (best of 5 runs of repeated calls: the
-// machine is shared, and the best run is the least disturbed).
+// Two families of n half-spaces, both in the box [-1, 1]^3:
+//  * cone = 0 (random): half-spaces at distance 0.3 (1 + 10 u) from the origin, about 20 facets at
+//    n = 400;
+//  * cone = 1 (like a motion cell): a third of the planes pass through the base point 0 (b = 0 exactly,
+//    normals in a cone, so 0 is a vertex of the cell), the rest as in random.
+// Each benchmark cycles through 30 fixed instances per (family, n); the counters give their mean facet
+// and vertex counts.  Run: build/bench/bench_polytope [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
 
-#include "tightfit/polytope.hpp"
-
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
+#include <map>
 #include <random>
+#include <utility>
 #include <vector>
+
+#include "glpk_lp.hpp"
+#include "tightfit/polytope.hpp"
 
 namespace {
 
 using tightfit::HalfSpace;
 using tightfit::Vec3;
+
+constexpr Vec3 kLo{-1, -1, -1}, kHi{1, 1, 1};
+constexpr int kInstances = 30;
 
 struct Rng {
   std::mt19937_64 gen;
@@ -33,6 +41,11 @@ struct Rng {
       if (l > 0.1 && l <= 1.0) return {v[0] / l, v[1] / l, v[2] / l};
     }
   }
+};
+
+struct Instance {
+  std::vector<HalfSpace> hs;
+  Vec3 objective;
 };
 
 std::vector<HalfSpace> make_cell(Rng& rng, int n, bool cone) {
@@ -51,47 +64,72 @@ std::vector<HalfSpace> make_cell(Rng& rng, int n, bool cone) {
   return hs;
 }
 
-template <class F>
-double time_us(F&& f, int reps) {
-  double best = INFINITY;
-  for (int run = 0; run < 5; ++run) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r) f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / reps);
+/// The 30 instances of (family, n), made once: the same seeds as the table this bench printed before.
+const std::vector<Instance>& instances(bool cone, int n) {
+  static std::map<std::pair<bool, int>, std::vector<Instance>> cache;
+  auto& v = cache[{cone, n}];
+  if (v.empty()) {
+    Rng rng(static_cast<std::uint64_t>(n) * 2 + (cone ? 1 : 0));
+    for (int k = 0; k < kInstances; ++k) {
+      Instance inst;
+      inst.hs = make_cell(rng, n, cone);
+      inst.objective = rng.unit();
+      v.push_back(std::move(inst));
+    }
   }
-  return best;
+  return v;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+/// Mean facet and vertex counts of the family's cells, as counters.
+void count_cells(benchmark::State& state, const std::vector<Instance>& v) {
+  double facets = 0, vertices = 0;
+  for (const Instance& inst : v) {
+    const auto poly = tightfit::intersect_halfspaces(inst.hs, kLo, kHi);
+    facets += static_cast<double>(poly.facets.size());
+    vertices += static_cast<double>(poly.vertices.size());
+  }
+  state.counters["facets"] = facets / static_cast<double>(v.size());
+  state.counters["vertices"] = vertices / static_cast<double>(v.size());
 }
+
+void BM_CanonicalForm(benchmark::State& state) {
+  const auto& v = instances(state.range(0) != 0, static_cast<int>(state.range(1)));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    auto poly = tightfit::intersect_halfspaces(v[k++ % v.size()].hs, kLo, kHi);
+    benchmark::DoNotOptimize(poly);
+  }
+  count_cells(state, v);
+}
+
+void BM_SolveLp(benchmark::State& state) {
+  const auto& v = instances(state.range(0) != 0, static_cast<int>(state.range(1)));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Instance& inst = v[k++ % v.size()];
+    auto r = tightfit::solve_lp(inst.hs, inst.objective, kLo, kHi);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void BM_GlpkSimplex(benchmark::State& state) {
+  const auto& v = instances(state.range(0) != 0, static_cast<int>(state.range(1)));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Instance& inst = v[k++ % v.size()];
+    auto r = tightfit_support::glpk_max(inst.hs, inst.objective, kLo, kHi);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void families(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"cone", "n"})->ArgsProduct({{0, 1}, {100, 400, 1500}})->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_CanonicalForm)->Apply(families);
+BENCHMARK(BM_SolveLp)->Apply(families);
+BENCHMARK(BM_GlpkSimplex)->Apply(families);
 
 }  // namespace
 
-int main() {
-  const Vec3 lo{-1, -1, -1}, hi{1, 1, 1};
-  std::printf("%-7s %6s %8s %10s %14s %12s\n", "family", "n", "facets", "vertices", "clip [us]", "lp [us]");
-  volatile double sink = 0.0;  // keeps the optimizer from dropping the calls
-  for (const bool cone : {false, true}) {
-    for (const int n : {100, 400, 1500}) {
-      Rng rng(static_cast<std::uint64_t>(n) * 2 + cone);
-      std::vector<double> clip_t, lp_t;
-      double facets = 0, vertices = 0;
-      const int instances = 30, reps = n >= 1500 ? 10 : 40;
-      for (int k = 0; k < instances; ++k) {
-        const auto hs = make_cell(rng, n, cone);
-        const Vec3 c = rng.unit();
-        const auto poly = tightfit::intersect_halfspaces(hs, lo, hi);
-        facets += static_cast<double>(poly.facets.size()) / instances;
-        vertices += static_cast<double>(poly.vertices.size()) / instances;
-        clip_t.push_back(time_us([&] { sink = sink + static_cast<double>(tightfit::intersect_halfspaces(hs, lo, hi).facets.size()); }, reps));
-        lp_t.push_back(time_us([&] { sink = sink + tightfit::solve_lp(hs, c, lo, hi).value; }, reps));
-      }
-      std::printf("%-7s %6d %8.1f %10.1f %14.2f %12.2f\n", cone ? "cell" : "random", n, facets, vertices,
-                  median(clip_t), median(lp_t));
-    }
-  }
-  return 0;
-}
+BENCHMARK_MAIN();
