@@ -30,6 +30,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "tightfit/cover.hpp"
 #include "tightfit/path.hpp"
@@ -320,6 +323,14 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // glibc gives the top of the heap back to the kernel whenever 128 kB are free there, until a large
+  // block has been freed (then it raises that threshold itself).  Every cell builds and frees about
+  // 100 kB of rows, so a single plan paid a page fault per page per cell: wrench took 0.20 s in a
+  // fresh process against 0.10 s in a process that had planned before (page faults: 9,400; 4,600 once
+  // LinearizedCell sized its rows once; 540 with this).
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
   try {
     return run(argc, argv);
   } catch (const SceneError& e) {

@@ -249,6 +249,14 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
   const Placement at(base);
   const auto& regions = ctx.cover->regions();
 
+  // Sized once: grown by doubling, these vectors (about 100 kB for 100 robot points) moved the heap's
+  // top up and down on every cell, and the page faults of that churn cost as much as the cell itself
+  // (wrench in a fresh process: 0.20 s against 0.10 s once the heap had grown).
+  std::size_t sources = name_.guards.size();
+  for (int rid : name_.regions) sources += regions[static_cast<std::size_t>(rid)].edges.size();
+  sources_.reserve(sources);
+  constraints_.reserve(2 * secants.size() * sources);
+
   auto add_rows = [&](const ConstraintSource& src, Vec2 n_eps, double a_alpha) {
     // A slack a rounding error below zero is clamped: the base pose is in the cell by construction.
     const double b = std::max(src.slack0, 0.0);
