@@ -57,9 +57,14 @@ int point_in_polygon(const Polygon& poly, Vec2 p, double tol) {
 }
 
 double signed_area(const Polygon& poly) {
+  // Relative to the first vertex: the shoelace sum on raw coordinates carries an absolute error of
+  // about ulp(|x| |y|), which outweighs the area of a sliver (a fuzzed cover region 1e-9 x 3.4e-7 at
+  // |x| = 17 came out as zero area and failed the cover's self-check).
+  if (poly.empty()) return 0.0;
   double s = 0.0;
   const std::size_t n = poly.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) s += cross(poly[j], poly[i]);
+  const Vec2 o = poly[0];
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) s += cross(poly[j] - o, poly[i] - o);
   return 0.5 * s;
 }
 

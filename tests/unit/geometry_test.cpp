@@ -78,6 +78,21 @@ TEST(PointInPolygon, InsideBoundaryOutsideOnAConcavePolygon) {
   EXPECT_EQ(point_in_polygon(u, {1.5, 0.5}), 1);
 }
 
+TEST(Constructions, AreaOfASliverFarFromTheOrigin) {
+  // The cover region of tests/regression/cover_sliver_zero_area.json: 1e-9 high, 3.4e-7 long, at
+  // x = 17.  Its area, 1.7e-16, is below the rounding error of a shoelace sum on raw coordinates.
+  const double y0 = -6.175426482, y1 = -6.175426481, x = 16.999999659999972;
+  const Polygon sliver = {{17.0, y0}, {17.0, y1}, {x, y0}};
+  const double exact = 0.5 * (y1 - y0) * (17.0 - x);  // differences of nearby doubles are exact
+  EXPECT_GT(signed_area(sliver), 0.0);
+  EXPECT_NEAR(signed_area(sliver), exact, 1e-6 * exact);
+  // A thin rectangle far out (its corners rounded to the doubles there; the differences are exact).
+  Polygon moved = {{0, 0}, {3, 0}, {3, 1e-9}, {0, 1e-9}};
+  for (Vec2& v : moved) v = v + Vec2{1e6, -1e6};
+  const double area = (moved[1].x - moved[0].x) * (moved[2].y - moved[1].y);
+  EXPECT_NEAR(signed_area(moved), area, 1e-6 * area);
+}
+
 TEST(Constructions, AreaDistancesIntersection) {
   const Polygon sq = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   EXPECT_DOUBLE_EQ(signed_area(sq), 4.0);
