@@ -103,22 +103,10 @@ double best_ms(int reps, F&& f) {
   return best;
 }
 
-/// Minimum width of a convex polygon: one of the two supporting lines runs through an edge.
-double min_width(const Polygon& p) {
-  double w = INFINITY;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 a = p[i], d = p[(i + 1) % p.size()] - a;
-    double far = 0;
-    for (const Vec2& v : p) far = std::max(far, std::fabs(cross(d, v - a)) / norm(d));
-    w = std::min(w, far);
-  }
-  return w;
-}
-
 /// 10th percentile and median of the regions' minimum widths.
 std::pair<double, double> width_stats(const FreeSpaceCover& cover) {
   std::vector<double> w;
-  for (const Region& r : cover.regions()) w.push_back(min_width(r.vertices));
+  for (const Region& r : cover.regions()) w.push_back(convex_min_width(r.vertices));
   if (w.empty()) return {0, 0};
   std::sort(w.begin(), w.end());
   const auto at = [&](double q) { return w[static_cast<std::size_t>(q * static_cast<double>(w.size() - 1) + 0.5)]; };

@@ -87,23 +87,10 @@ Run plan(const std::string& file) {
   return {};
 }
 
-/// Width of a convex region: the least, over its edges, of the farthest vertex from the edge's line.
-double width(const Region& r) {
-  double w = INFINITY;
-  const std::size_t n = r.vertices.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = r.vertices[i], d = r.vertices[(i + 1) % n] - a;
-    double far = 0.0;
-    for (const Vec2& v : r.vertices) far = std::fmax(far, std::fabs(cross(d, v - a)) / norm(d));
-    w = std::fmin(w, far);
-  }
-  return w;
-}
-
 double thinnest_region(const Scene& scene) {
   const FreeSpaceCover cover(scene);
   double w = INFINITY;
-  for (const Region& r : cover.regions()) w = std::fmin(w, width(r));
+  for (const Region& r : cover.regions()) w = std::fmin(w, convex_min_width(r.vertices));
   return w;
 }
 

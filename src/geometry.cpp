@@ -56,6 +56,27 @@ int point_in_polygon(const Polygon& poly, Vec2 p, double tol) {
   return inside ? 1 : -1;
 }
 
+// Rotating calipers: the vertex farthest from edge i moves forward monotonically with i.
+double convex_min_width(const Polygon& p) {
+  const std::size_t n = p.size();
+  if (n < 3) return 0.0;
+  const auto dist = [&](std::size_t i, std::size_t v) {  // of vertex v from the line of edge i
+    const Vec2 a = p[i], d = p[(i + 1) % n] - a;
+    const double len = norm(d);
+    return len > 0 ? std::fabs(cross(d, p[v % n] - a)) / len : 0.0;
+  };
+  std::size_t j = 0;
+  for (std::size_t v = 1; v < n; ++v)
+    if (dist(0, v) > dist(0, j)) j = v;
+  double w = dist(0, j);
+  std::size_t steps = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    while (steps < 2 * n && dist(i, j + 1) >= dist(i, j)) j = (j + 1) % n, ++steps;
+    w = std::fmin(w, dist(i, j));
+  }
+  return w;
+}
+
 double signed_area(const Polygon& poly) {
   // Relative to the first vertex: the shoelace sum on raw coordinates carries an absolute error of
   // about ulp(|x| |y|), which outweighs the area of a sliver (a fuzzed cover region 1e-9 x 3.4e-7 at

@@ -90,6 +90,9 @@ int point_in_polygon(const Polygon& poly, Vec2 p, double tol = 0.0);
 // ---- constructions ----------------------------------------------------------------------------
 
 double signed_area(const Polygon& poly);  ///< positive for counter-clockwise rings
+/// Minimum width of a convex counter-clockwise polygon: the smallest distance between two parallel
+/// supporting lines (one of them runs through an edge).  0 for fewer than 3 vertices.  O(n).
+double convex_min_width(const Polygon& p);
 Box bounding_box(const Polygon& poly);
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
 double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);

@@ -42,29 +42,6 @@ struct MergePolygon {
   std::vector<std::vector<std::pair<Vec2, Vec2>>> artificial;
 };
 
-/// Minimum width of a convex counter-clockwise polygon: the smallest distance between two parallel
-/// supporting lines, attained with one line through an edge.  Rotating calipers, O(n): the vertex
-/// farthest from edge i moves forward monotonically with i.
-inline double convex_min_width(const Polygon& p) {
-  const std::size_t n = p.size();
-  if (n < 3) return 0.0;
-  const auto dist = [&](std::size_t i, std::size_t v) {  // of vertex v from the line of edge i
-    const Vec2 a = p[i], d = p[(i + 1) % n] - a;
-    const double len = norm(d);
-    return len > 0 ? std::fabs(cross(d, p[v % n] - a)) / len : 0.0;
-  };
-  std::size_t j = 0;
-  for (std::size_t v = 1; v < n; ++v)
-    if (dist(0, v) > dist(0, j)) j = v;
-  double w = dist(0, j);
-  std::size_t steps = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    while (steps < 2 * n && dist(i, j + 1) >= dist(i, j)) j = (j + 1) % n, ++steps;
-    w = std::fmin(w, dist(i, j));
-  }
-  return w;
-}
-
 /// Edge i is a single artificial piece from end to end (either orientation).
 inline bool edge_wholly_artificial(const MergePolygon& r, std::size_t i) {
   if (r.artificial[i].size() != 1) return false;

@@ -2,7 +2,11 @@
 // integer oracle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
+#include <vector>
 
 #include "tightfit/geometry.hpp"
 
@@ -91,6 +95,36 @@ TEST(Constructions, AreaOfASliverFarFromTheOrigin) {
   for (Vec2& v : moved) v = v + Vec2{1e6, -1e6};
   const double area = (moved[1].x - moved[0].x) * (moved[2].y - moved[1].y);
   EXPECT_NEAR(signed_area(moved), area, 1e-6 * area);
+}
+
+TEST(Constructions, ConvexMinWidthMatchesBruteForce) {
+  // Brute force: over every edge, the farthest vertex from its line; the least of those.
+  const auto brute = [](const Polygon& p) {
+    double w = INFINITY;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 a = p[i], d = p[(i + 1) % p.size()] - a;
+      double far = 0.0;
+      for (const Vec2& v : p) far = std::fmax(far, std::fabs(cross(d, v - a)) / norm(d));
+      w = std::fmin(w, far);
+    }
+    return w;
+  };
+  EXPECT_DOUBLE_EQ(convex_min_width({{0, 0}, {4, 0}, {4, 1}, {0, 1}}), 1.0);
+  EXPECT_EQ(convex_min_width({{0, 0}, {1, 0}}), 0.0);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 500; ++k) {
+    // Points on a random ellipse at sorted angles: a convex counter-clockwise ring, 3 to 40 vertices.
+    const int n = 3 + static_cast<int>(u(rng) * 38);
+    std::vector<double> angles;
+    for (int i = 0; i < n; ++i) angles.push_back(2 * std::numbers::pi * u(rng));
+    std::sort(angles.begin(), angles.end());
+    const double ax = 0.01 + 10 * u(rng), ay = 0.01 + 10 * u(rng), turn = u(rng) * 3.0;
+    Polygon p;
+    for (double t : angles) p.push_back(rotate({ax * std::cos(t), ay * std::sin(t)}, turn) + Vec2{5, -3});
+    if (!(signed_area(p) > 0)) continue;
+    EXPECT_NEAR(convex_min_width(p), brute(p), 1e-12 * (ax + ay)) << "case " << k;
+  }
 }
 
 TEST(Constructions, AreaDistancesIntersection) {
