@@ -102,24 +102,23 @@ void BM_CanonicalForm(benchmark::State& state) {
   count_cells(state, v);
 }
 
-void BM_SolveLp(benchmark::State& state) {
+/// Times `solve` (one LP) cycling through the family's instances.
+template <class Solve>
+void time_lp(benchmark::State& state, Solve solve) {
   const auto& v = instances(state.range(0) != 0, static_cast<int>(state.range(1)));
   std::size_t k = 0;
   for (auto _ : state) {
-    const Instance& inst = v[k++ % v.size()];
-    auto r = tightfit::solve_lp(inst.hs, inst.objective, kLo, kHi);
+    auto r = solve(v[k++ % v.size()]);
     benchmark::DoNotOptimize(r);
   }
 }
 
+void BM_SolveLp(benchmark::State& state) {
+  time_lp(state, [](const Instance& i) { return tightfit::solve_lp(i.hs, i.objective, kLo, kHi); });
+}
+
 void BM_GlpkSimplex(benchmark::State& state) {
-  const auto& v = instances(state.range(0) != 0, static_cast<int>(state.range(1)));
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const Instance& inst = v[k++ % v.size()];
-    auto r = tightfit_support::glpk_max(inst.hs, inst.objective, kLo, kHi);
-    benchmark::DoNotOptimize(r);
-  }
+  time_lp(state, [](const Instance& i) { return tightfit_support::glpk_max(i.hs, i.objective, kLo, kHi); });
 }
 
 void families(benchmark::internal::Benchmark* b) {
