@@ -37,20 +37,37 @@ int oracle(const std::string& scene, const PlanResult& r, const std::string& tag
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-class Example : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(Example, SolvedAndCertified) {
-  const std::string file = scene_file(GetParam());
-  const Scene scene = load_scene(file);
-  CellPlanner planner(scene, options_from_scene(scene));
+/// What every example must show: `scene` (the contents of `file`) planned with `options` is solved,
+/// its path runs from exactly the start to exactly the goal, and both validate_path and the
+/// independent checker certify it.  The result goes to `out` when given.
+void expect_solved_and_certified(const std::string& file, const Scene& scene, const PlannerOptions& options,
+                                 const std::string& tag, PlanResult* out = nullptr) {
+  CellPlanner planner(scene, options);
   const PlanResult r = planner.solve(Termination(120.0));
+  if (out != nullptr) *out = r;
   ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
   ASSERT_GE(r.path.size(), 2u);
   EXPECT_EQ(r.path.front(), scene.start);
   EXPECT_EQ(r.path.back(), scene.goal);
   const Validation v = validate_path(scene, r.path);
   EXPECT_TRUE(v.valid) << v.to_json().dump();
-  EXPECT_EQ(oracle(file, r, GetParam()), 0) << "the independent checker rejects the path";
+  EXPECT_EQ(oracle(file, r, tag), 0) << "the independent checker rejects the path";
+}
+
+/// Test names from scene names ("bend_0.5" -> "bend_0_5").
+std::string param_name(const ::testing::TestParamInfo<const char*>& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (c == '.') c = '_';
+  return n;
+}
+
+class Example : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Example, SolvedAndCertified) {
+  const std::string file = scene_file(GetParam());
+  const Scene scene = load_scene(file);
+  expect_solved_and_certified(file, scene, options_from_scene(scene), GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Example,
@@ -58,12 +75,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Example,
                                            "peg_slot_10", "peg_slot_5", "peg_slot_3", "peg_slot_2",
                                            "peg_slot_1", "peg_slot_0.5", "bend_10", "bend_5",
                                            "bend_3", "bend_2", "bend_1", "bend_0.5"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '.') c = '_';
-                           return n;
-                         });
+                         param_name);
 
 // The issue's prototype found that scenes turned by 1 degree give sliver regions thinner than a 2 %
 // gap.  tightfit keeps the slivers (docs/planner.md, "Known limitations") and must still solve: every
@@ -84,25 +96,13 @@ TEST_P(TurnedByOneDegree, SolvedAndCertified) {
   std::filesystem::create_directories(dir);
   const std::string file = (dir / (scene.name + ".json")).string();
   write_file_atomically(file, scene_to_json(scene).dump());
-  CellPlanner planner(scene, options_from_scene(scene));
-  const PlanResult r = planner.solve(Termination(120.0));
-  ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
-  EXPECT_EQ(r.path.front(), scene.start);
-  EXPECT_EQ(r.path.back(), scene.goal);
-  const Validation v = validate_path(scene, r.path);
-  EXPECT_TRUE(v.valid) << v.to_json().dump();
-  EXPECT_EQ(oracle(file, r, scene.name), 0) << "the independent checker rejects the path";
+  expect_solved_and_certified(file, scene, options_from_scene(scene), scene.name);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, TurnedByOneDegree,
                          ::testing::Values("wrench", "feeder", "rail", "rail_2", "peg_slot_10", "peg_slot_2",
                                            "peg_slot_0.5", "bend_10", "bend_2", "bend_0.5"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '.') c = '_';
-                           return n;
-                         });
+                         param_name);
 
 // Issue 3 section 1: the cells are exact for the polygon, so the robot's own vertices are enough as
 // its points.  The Table I scenes ask for the paper's point counts (edge samples); here they run
@@ -114,16 +114,9 @@ TEST_P(VerticesOnly, SolvedAndCertified) {
   const Scene scene = load_scene(file);
   PlannerOptions opts = options_from_scene(scene);
   opts.robot_points = 0;
-  CellPlanner planner(scene, opts);
-  const PlanResult r = planner.solve(Termination(120.0));
-  ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
+  PlanResult r;
+  expect_solved_and_certified(file, scene, opts, std::string(GetParam()) + "_vertices", &r);
   EXPECT_EQ(r.stats.robot_points, static_cast<long>(scene.robot.size()));
-  EXPECT_EQ(r.path.front(), scene.start);
-  EXPECT_EQ(r.path.back(), scene.goal);
-  const Validation v = validate_path(scene, r.path);
-  EXPECT_TRUE(v.valid) << v.to_json().dump();
-  EXPECT_EQ(oracle(file, r, std::string(GetParam()) + "_vertices"), 0)
-      << "the independent checker rejects the path";
 }
 
 INSTANTIATE_TEST_SUITE_P(TableOne, VerticesOnly,
