@@ -31,7 +31,7 @@ json path_to_json(const PlanResult& result) {
       {"lps", s.lps},                     {"time_s", s.time_s},
       {"robot_points", s.robot_points},   {"cover_regions", s.cover_regions},
       {"alpha_max", s.alpha_max},         {"cover_time_s", s.cover_time_s},
-      {"validate_time_s", s.validate_time_s},
+      {"validate_time_s", s.validate_time_s}, {"field_time_s", s.field_time_s},
   };
   json j = json::object();
   j["status"] = to_string(result.status);

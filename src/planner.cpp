@@ -27,6 +27,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "detail/heuristic_field.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/validate.hpp"
@@ -163,6 +164,13 @@ class Search {
       res.path = {scene_.start, scene_.goal};
       return res;
     }
+    {
+      const auto t0 = Clock::now();
+      detail::HeuristicFieldOptions fo;
+      fo.should_stop = [this] { return term_.expired(); };
+      field_.emplace(scene_, cover_, detail::inscribed_disc(scene_.robot), fo);
+      res.stats.field_time_s = seconds_since(t0);
+    }
     try {
       search(res);
       if (res.status == PlanStatus::no_path) {
@@ -211,7 +219,22 @@ class Search {
   /// Section 4.8's optimistic distance to the goal, with the rotation still to do weighted by 2R
   /// rather than R (g keeps R): in a tight passage the turn is the hard part, and the search should
   /// not trade it for translation.  Measured: bend 0.5 % 383 -> 122 cells, fish 21,452 -> 18,607.
-  double heuristic(const Pose& q) const { return distance(q, scene_.goal, 2.0 * ctx_.radius); }
+  ///
+  /// Plus the detour the walls force (the heuristic field's grid distance of the robot's disc centre
+  /// minus its distance in the open), less R: a detour shorter than the robot's radius is within what
+  /// turning the robot alone changes for that point, and within the grid's error, so it is no evidence
+  /// of a wall.  Measured (closed cells): two 10 x 10 mazes 5,796 / 10,271 -> 274 / 385, fish 10,595 ->
+  /// 2,224, while wrench, feeder, rail, peg_slot and bend are unchanged (259, 410, 415, 35, 28); without
+  /// the R dead zone wrench 366, feeder 459, rail 460; with h = max(Euclidean, field) the mazes 181 /
+  /// 298 but feeder 639 and peg_slot_0.5 48.  A pose the field does not reach gets the field's largest
+  /// value on top: late, never pruned, so no_path still means the cells were exhausted.
+  double heuristic(const Pose& q) const {
+    const double euclid = distance(q, scene_.goal, 2.0 * ctx_.radius);
+    if (!field_ || !field_->available()) return euclid;
+    const double geo = field_->distance(q);
+    if (!std::isfinite(geo)) return euclid + field_->max_distance();
+    return euclid + std::max(0.0, geo - field_->octile(q) - ctx_.radius);
+  }
 
   /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
   bool push(const Pose& q, double g, int parent) {
@@ -473,6 +496,7 @@ class Search {
   const PlannerOptions& opt_;
   const Termination& term_;
   CellContext ctx_;
+  std::optional<detail::HeuristicField> field_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
   std::unordered_map<std::uint64_t, std::vector<int>> filed_;  ///< expanded cells by range

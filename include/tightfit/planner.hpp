@@ -68,6 +68,7 @@ struct PlanStats {
   double time_s = 0.0;
   double cover_time_s = 0.0;
   double validate_time_s = 0.0;
+  double field_time_s = 0.0;  ///< building the heuristic's 2-D cost-to-go field
 };
 
 struct PlanResult {

@@ -1,0 +1,279 @@
+// The 2-D cost-to-go field of the search's heuristic; see heuristic_field.hpp.
+#include "detail/heuristic_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace tightfit::detail {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+double boundary_distance(const Polygon& poly, Vec2 p) {
+  double d = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+
+/// Felzenszwalb and Huttenlocher's 1-D squared distance transform: d[q] = min_p (q - p)^2 + f[p]
+/// over the sites p where f is finite (+inf where there is none).  O(n).
+void distance_transform_1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+                           std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  d.assign(static_cast<std::size_t>(n), INFINITY);
+  v.clear();
+  z.clear();
+  auto F = [&f](int i) { return f[static_cast<std::size_t>(i)]; };
+  for (int q = 0; q < n; ++q) {
+    if (!std::isfinite(F(q))) continue;
+    // Drop the parabolas of the lower envelope that q's parabola hides.
+    double sx = -INFINITY;
+    while (!v.empty()) {
+      const int p = v.back();
+      sx = ((F(q) + 1.0 * q * q) - (F(p) + 1.0 * p * p)) / (2.0 * q - 2.0 * p);
+      if (sx <= z.back()) {
+        v.pop_back();
+        z.pop_back();
+        sx = -INFINITY;
+        continue;
+      }
+      break;
+    }
+    v.push_back(q);
+    z.push_back(sx);  // q's parabola is lowest from sx on
+  }
+  if (v.empty()) return;
+  std::size_t k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (k + 1 < v.size() && z[k + 1] <= q) ++k;
+    const int p = v[k];
+    d[static_cast<std::size_t>(q)] = 1.0 * (q - p) * (q - p) + F(p);
+  }
+}
+
+}  // namespace
+
+InscribedDisc inscribed_disc(const Polygon& polygon, int samples) {
+  const Box b = bounding_box(polygon);
+  InscribedDisc best;
+  best.centre = polygon.front();
+  for (int i = 0; i < samples; ++i)
+    for (int j = 0; j < samples; ++j) {
+      const Vec2 p{b.lo.x + (i + 0.5) * (b.hi.x - b.lo.x) / samples,
+                   b.lo.y + (j + 0.5) * (b.hi.y - b.lo.y) / samples};
+      if (point_in_polygon(polygon, p) <= 0) continue;
+      const double d = boundary_distance(polygon, p);
+      if (d > best.radius) best = {p, d};
+    }
+  if (best.radius == 0.0) {
+    // A polygon too thin for the samples: the midpoint of its first edge's inward side, radius 0.
+    best.centre = polygon.front();
+  }
+  return best;
+}
+
+HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover,
+                               const InscribedDisc& disc, const HeuristicFieldOptions& options)
+    : c_(disc.centre) {
+  box_ = bounding_box(scene.boundary);
+  const double w = box_.hi.x - box_.lo.x, h = box_.hi.y - box_.lo.y;
+  s_ = std::max(std::sqrt(w * h / static_cast<double>(std::max(options.max_cells, 16L))), disc.radius / 4.0);
+  nx_ = std::max(1, static_cast<int>(std::ceil(w / s_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(h / s_)));
+  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  long polled = 0;
+  auto stop = [&](long work) {
+    polled += work;
+    if (polled < 4096) return false;
+    polled = 0;
+    return options.should_stop && options.should_stop();
+  };
+
+  // 1. Blocked cells: every cell a polygon edge touches (supercover, column by column).
+  std::vector<char> blocked(n, 0);
+  auto col = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - box_.lo.x) / s_)), 0, nx_ - 1); };
+  auto row = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - box_.lo.y) / s_)), 0, ny_ - 1); };
+  auto rasterize = [&](const Polygon& poly) {
+    for (std::size_t e = 0; e < poly.size(); ++e) {
+      const Vec2 a = poly[e], b = poly[(e + 1) % poly.size()];
+      const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+      const int i0 = col(x0), i1 = col(x1);
+      for (int i = i0; i <= i1; ++i) {
+        // The segment's y-range over this column's x-interval (clipped to the segment).
+        const double cx0 = std::max(x0, box_.lo.x + i * s_), cx1 = std::min(x1, box_.lo.x + (i + 1) * s_);
+        double ya, yb;
+        if (b.x == a.x) {
+          ya = a.y, yb = b.y;
+        } else {
+          ya = a.y + (cx0 - a.x) / (b.x - a.x) * (b.y - a.y);
+          yb = a.y + (cx1 - a.x) / (b.x - a.x) * (b.y - a.y);
+        }
+        const int j0 = row(std::min(ya, yb)), j1 = row(std::max(ya, yb));
+        for (int j = j0; j <= j1; ++j) blocked[static_cast<std::size_t>(j) * nx_ + i] = 1;
+      }
+      if (stop(i1 - i0 + 1)) return false;
+    }
+    return true;
+  };
+  for (const Polygon& o : scene.obstacles)
+    if (!rasterize(o)) return;
+  if (!rasterize(scene.boundary)) return;
+
+  // 2. Cells no edge touches are wholly free or wholly forbidden, and so is every 4-connected
+  // component of them: classify one centre per component with the cover.
+  auto centre = [&](std::size_t k) {
+    return Vec2{box_.lo.x + (static_cast<double>(k % nx_) + 0.5) * s_,
+                box_.lo.y + (static_cast<double>(k / nx_) + 0.5) * s_};
+  };
+  std::vector<int> found;
+  std::vector<std::size_t> stack;
+  std::vector<char> seen(n, 0);
+  for (std::size_t k0 = 0; k0 < n; ++k0) {
+    if (blocked[k0] || seen[k0]) continue;
+    cover.regions_containing(centre(k0), 0.0, found);
+    const bool free = !found.empty();
+    stack.assign(1, k0);
+    seen[k0] = 1;
+    std::vector<std::size_t> component;
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      component.push_back(k);
+      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int d = 0; d < 4; ++d) {
+        const int a = i + di[d], b = j + dj[d];
+        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
+        if (blocked[m] || seen[m]) continue;
+        seen[m] = 1;
+        stack.push_back(m);
+      }
+    }
+    if (!free)
+      for (std::size_t k : component) blocked[k] = 1;
+    if (stop(static_cast<long>(component.size()))) return;
+  }
+
+  // 3. Squared distance (in cells) from each centre to the nearest blocked centre.
+  std::vector<double> edt(n);
+  {
+    std::vector<double> f, d, z;
+    std::vector<int> v;
+    for (int j = 0; j < ny_; ++j) {
+      f.assign(static_cast<std::size_t>(nx_), 0.0);
+      for (int i = 0; i < nx_; ++i) f[static_cast<std::size_t>(i)] = blocked[static_cast<std::size_t>(j) * nx_ + i] ? 0.0 : INFINITY;
+      distance_transform_1d(f, d, v, z);
+      for (int i = 0; i < nx_; ++i) edt[static_cast<std::size_t>(j) * nx_ + i] = d[static_cast<std::size_t>(i)];
+    }
+    for (int i = 0; i < nx_; ++i) {
+      f.assign(static_cast<std::size_t>(ny_), 0.0);
+      for (int j = 0; j < ny_; ++j) f[static_cast<std::size_t>(j)] = edt[static_cast<std::size_t>(j) * nx_ + i];
+      distance_transform_1d(f, d, v, z);
+      for (int j = 0; j < ny_; ++j) edt[static_cast<std::size_t>(j) * nx_ + i] = d[static_cast<std::size_t>(j)];
+    }
+    if (stop(static_cast<long>(n))) return;
+  }
+
+  const Vec2 goal_c = place(scene.goal, c_);
+  goal_c_ = goal_c;
+  const Vec2 start_c = place(scene.start, c_);
+  auto run = [&](double erosion) -> bool {
+    // Open cells: not blocked, centre at least `erosion` from every blocked centre.
+    const double e2 = erosion > 0.0 ? (erosion / s_) * (erosion / s_) : 0.0;
+    auto open = [&](std::size_t k) { return !blocked[k] && edt[k] >= e2; };
+    dist_.assign(n, kInf);
+    using Item = std::pair<float, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    const int seed = cell_of(goal_c);
+    if (seed < 0) return false;
+    dist_[static_cast<std::size_t>(seed)] = 0.0f;
+    heap.push({0.0f, static_cast<std::uint32_t>(seed)});
+    const float straight = static_cast<float>(s_), diagonal = static_cast<float>(s_ * std::sqrt(2.0));
+    while (!heap.empty()) {
+      const auto [dk, k32] = heap.top();
+      heap.pop();
+      const std::size_t k = k32;
+      if (dk > dist_[k]) continue;
+      if (stop(1)) return false;
+      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int a = i + di, b = j + dj;
+          if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+          const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
+          if (!open(m)) continue;
+          // No corner cutting: a diagonal step needs both cells beside it open, so that a wall
+          // rasterized as a staircase cannot be crossed between two of its cells.
+          if (di != 0 && dj != 0 &&
+              (!open(static_cast<std::size_t>(j) * nx_ + a) || !open(static_cast<std::size_t>(b) * nx_ + i)))
+            continue;
+          const float nd = dk + (di != 0 && dj != 0 ? diagonal : straight);
+          if (nd < dist_[m]) {
+            dist_[m] = nd;
+            heap.push({nd, static_cast<std::uint32_t>(m)});
+          }
+        }
+    }
+    return std::isfinite(distance_at(start_c));
+  };
+  const double erosion = disc.radius - 1.5 * s_;
+  if (erosion > 0.0 && run(erosion)) {
+    eroded_ = true;
+    available_ = true;
+  } else if (run(0.0)) {
+    available_ = true;
+  } else {
+    dist_.clear();
+    return;
+  }
+  for (float d : dist_)
+    if (std::isfinite(d)) max_distance_ = std::max(max_distance_, static_cast<double>(d));
+}
+
+int HeuristicField::cell_of(Vec2 p) const {
+  const double fx = (p.x - box_.lo.x) / s_, fy = (p.y - box_.lo.y) / s_;
+  if (!(fx >= 0.0 && fy >= 0.0)) return -1;
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  if (i >= nx_ || j >= ny_) return -1;
+  return j * nx_ + i;
+}
+
+double HeuristicField::distance_at(Vec2 p) const {
+  if (dist_.empty()) return INFINITY;
+  const int k = cell_of(p);
+  if (k < 0) return INFINITY;
+  const double here = dist_[static_cast<std::size_t>(k)];
+  if (std::isfinite(here)) return here;
+  // A point in a cell the field does not reach (a blocked cell along a wall): the best neighbour
+  // plus the way to its centre.
+  double best = INFINITY;
+  const int i = k % nx_, j = k / nx_;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      const int a = i + di, b = j + dj;
+      if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+      const double d = dist_[static_cast<std::size_t>(b * nx_ + a)];
+      if (!std::isfinite(d)) continue;
+      const Vec2 c{box_.lo.x + (a + 0.5) * s_, box_.lo.y + (b + 0.5) * s_};
+      best = std::min(best, d + norm(p - c));
+    }
+  return best;
+}
+
+double HeuristicField::octile(const Pose& q) const {
+  const Vec2 d = place(q, c_) - goal_c_;
+  const double ax = std::fabs(d.x), ay = std::fabs(d.y);
+  return std::max(ax, ay) + (std::sqrt(2.0) - 1.0) * std::min(ax, ay);
+}
+
+double HeuristicField::distance(const Pose& q) const { return distance_at(place(q, c_)); }
+
+}  // namespace tightfit::detail
