@@ -402,6 +402,7 @@ class Search {
                          c[2] + 0.9 * (corner[2] - c[2])});
       }
     if (auto ray = goal_ray(cell)) moves.push_back(*ray);
+    guide_moves(base, g, nodes_[static_cast<std::size_t>(id)].pending);
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     for (const Vec3& x : moves) {
@@ -425,6 +426,24 @@ class Search {
              std::tie(b.second.x, b.second.y, b.second.theta);
     });
     return false;
+  }
+
+  /// Long moves along the heuristic field's 2-D guide: the robot translated (theta fixed) so that its
+  /// disc centre reaches a waypoint 64, 32, 16 or 8 grid steps down the field, the farthest whose whole
+  /// swept area is free (PoseChecker::translation_free, exact for the polygon).  A cell spans at most
+  /// +-R of translation, so in an open room these moves replace tens of cells each.
+  void guide_moves(const Pose& base, double g, std::vector<std::pair<double, Pose>>& pending) {
+    if (!field_ || !field_->available()) return;
+    const Vec2 c = field_->robot_point(base);
+    for (int cells = 64; cells >= 8; cells /= 2) {
+      const Vec2 d = field_->waypoint(c, cells) - c;
+      if (norm(d) <= 1.5 * ctx_.radius) return;  // no farther than the cell's own moves
+      const Pose q{base.x + d.x, base.y + d.y, base.theta};
+      double clearance = 0.0;
+      if (!checker_.translation_free(base, q, base.theta, 0.0, 0.0, clearance)) continue;
+      pending.push_back({g + distance(base, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q), q});
+      return;
+    }
   }
 
   /// Generates the node's best pending move that is not explored yet, then puts the node back on the
@@ -497,6 +516,7 @@ class Search {
   const Termination& term_;
   CellContext ctx_;
   std::optional<detail::HeuristicField> field_;
+  PoseChecker checker_{scene_};
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
   std::unordered_map<std::uint64_t, std::vector<int>> filed_;  ///< expanded cells by range

@@ -268,6 +268,27 @@ double HeuristicField::distance_at(Vec2 p) const {
   return best;
 }
 
+Vec2 HeuristicField::waypoint(Vec2 p, int cells) const {
+  if (dist_.empty()) return p;
+  int k = cell_of(p);
+  if (k < 0 || !std::isfinite(dist_[static_cast<std::size_t>(k)])) return p;
+  for (int step = 0; step < cells; ++step) {
+    if (dist_[static_cast<std::size_t>(k)] == 0.0f) return goal_c_;
+    const int i = k % nx_, j = k / nx_;
+    int best = k;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int a = i + di, b = j + dj;
+        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+        if (dist_[static_cast<std::size_t>(b * nx_ + a)] < dist_[static_cast<std::size_t>(best)]) best = b * nx_ + a;
+      }
+    if (best == k) break;
+    k = best;
+  }
+  if (dist_[static_cast<std::size_t>(k)] == 0.0f) return goal_c_;
+  return {box_.lo.x + (k % nx_ + 0.5) * s_, box_.lo.y + (k / nx_ + 0.5) * s_};
+}
+
 double HeuristicField::octile(const Pose& q) const {
   const Vec2 d = place(q, c_) - goal_c_;
   const double ax = std::fabs(d.x), ay = std::fabs(d.y);

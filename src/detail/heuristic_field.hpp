@@ -46,7 +46,7 @@ InscribedDisc inscribed_disc(const Polygon& polygon, int samples = 48);
 struct HeuristicFieldOptions {
   /// Upper bound on the number of grid cells: the grid's cell size s is the larger of
   /// extent / sqrt(max_cells) and rho / 2 (no finer than the erosion needs).
-  long max_cells = 1L << 18;
+  long max_cells = 1L << 16;
   /// Polled every few thousand cells; true stops the construction (the field is then unavailable).
   std::function<bool()> should_stop = nullptr;
 };
@@ -76,6 +76,12 @@ class HeuristicField {
   /// (sqrt 2 - 1) min(dx, dy), the length of an 8-connected path in open space.  distance(q) minus
   /// this is the detour the walls force, 0 in the open.
   double octile(const Pose& q) const;
+  /// The point `cells` grid steps down the field's steepest descent from world point p (each step to
+  /// the neighbour nearest the goal), or c's goal position once the descent reaches the goal's cell:
+  /// a waypoint of the 2-D guide.  p itself when the field does not reach it.  O(cells).
+  Vec2 waypoint(Vec2 p, int cells) const;
+  /// The robot point c at pose q, world frame.
+  Vec2 robot_point(const Pose& q) const { return place(q, c_); }
   /// The largest finite distance in the field (0 when not available).
   double max_distance() const { return max_distance_; }
 
