@@ -27,7 +27,11 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "detail/cell_index.hpp"
 #include "detail/heuristic_field.hpp"
+#include "detail/move_generation.hpp"
+#include "detail/pose_metric.hpp"
+#include "detail/search_budget.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/validate.hpp"
@@ -95,33 +99,12 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Section 4.8: Euclidean distance in (x, y, R theta).
-double distance(const Pose& a, const Pose& b, double R) {
-  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
-                   R * R * (a.theta - b.theta) * (a.theta - b.theta));
-}
-
-/// FNV-1a over a cell name: covered() compares a pose's name with hundreds of filed cells' names,
-/// and comparing the digests first keeps that from being a vector comparison each time.
-std::uint64_t name_digest(const CellName& name) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](long v) {
-    h ^= static_cast<std::uint64_t>(v);
-    h *= 1099511628211ull;
-  };
-  for (int r : name.regions) mix(r);
-  for (const Guard& g : name.guards) mix(g.vertex), mix(g.piece), mix(g.edge);
-  mix(name.angle_bucket), mix(name.x_bucket), mix(name.y_bucket);
-  return h;
-}
+using detail::pose_distance;
 
 struct Node {
   Pose pose;
-  CellName name;
+  CellName name;  ///< moved into the cell index when the node is expanded
   std::uint64_t digest = 0;  ///< name_digest(name)
-  std::vector<HalfSpace> facets;  ///< canonical form of the expanded cell, in steps from `pose`
-  std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
-  std::vector<char> crossable;    ///< per facet: a way out of the cell (LinearizedCell::facet_is_crossable)
   /// Moves not yet generated, as (f of the child, child pose), best last: a cell is expanded one
   /// facet at a time, as in the paper's section 4.7, and goes back on the open list after each.
   std::vector<std::pair<double, Pose>> pending;
@@ -131,20 +114,14 @@ struct Node {
   bool closed = false;
 };
 
+/// One query's A*: the nodes and open list, with its parts -- the heuristic field, the cell index,
+/// move generation and the budget -- each in its own unit under src/detail/.
 class Search {
  public:
   Search(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
          const Termination& term)
-      : scene_(scene), cover_(cover), opt_(opt), term_(term) {
-    ctx_.scene = &scene;
-    ctx_.cover = &cover;
-    ctx_.points = robot_points(scene.robot, opt.robot_points);
-    ctx_.pieces = convex_pieces(scene.robot);
-    ctx_.radius = scene.robot_radius();
-    ctx_.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
-    ctx_.step = opt.step > 0.0 ? opt.step : ctx_.radius;
-    ctx_.tol = 1e-12 * std::max(1.0, scene_extent());
-    ctx_.locate_tol = 1e-9 * scene.robot_diameter();
+      : scene_(scene), opt_(opt), term_(term), budget_(opt, term), checker_(scene),
+        ctx_(make_context(scene, cover, opt)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.
@@ -168,7 +145,7 @@ class Search {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.should_stop = [this] { return term_.expired(); };
-      field_.emplace(scene_, cover_, detail::inscribed_disc(scene_.robot), fo);
+      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), fo);
       res.stats.field_time_s = seconds_since(t0);
     }
     try {
@@ -197,9 +174,19 @@ class Search {
   }
 
  private:
-  double scene_extent() const {
-    const Box b = bounding_box(scene_.boundary);
-    return std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+  static CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt) {
+    CellContext ctx;
+    ctx.scene = &scene;
+    ctx.cover = &cover;
+    ctx.points = robot_points(scene.robot, opt.robot_points);
+    ctx.pieces = convex_pieces(scene.robot);
+    ctx.radius = scene.robot_radius();
+    ctx.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
+    ctx.step = opt.step > 0.0 ? opt.step : ctx.radius;
+    const Box b = bounding_box(scene.boundary);
+    ctx.tol = 1e-12 * std::max({1.0, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
+    ctx.locate_tol = 1e-9 * scene.robot_diameter();
+    return ctx;
   }
 
   /// A start or goal pose must be free and every robot point must lie in a region.
@@ -229,7 +216,7 @@ class Search {
   /// 298 but feeder 639 and peg_slot_0.5 48.  A pose the field does not reach gets the field's largest
   /// value on top: late, never pruned, so no_path still means the cells were exhausted.
   double heuristic(const Pose& q) const {
-    const double euclid = distance(q, scene_.goal, 2.0 * ctx_.radius);
+    const double euclid = pose_distance(q, scene_.goal, 2.0 * ctx_.radius);
     if (!field_ || !field_->available()) return euclid;
     const double geo = field_->distance(q);
     if (!std::isfinite(geo)) return euclid + field_->max_distance();
@@ -238,14 +225,11 @@ class Search {
 
   /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
   bool push(const Pose& q, double g, int parent) {
-    if (opened_before_ + static_cast<long>(nodes_.size()) >= opt_.max_nodes) {
-      node_limit_hit_ = true;
-      return false;
-    }
+    if (!budget_.admit_node(opened_before_ + static_cast<long>(nodes_.size()))) return false;
     CellName name = cell_name(ctx_, q);
     if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
-    const std::uint64_t digest = name_digest(name);
-    if (covered(q, name, digest, parent)) return false;
+    const std::uint64_t digest = detail::name_digest(name);
+    if (index_.explores(q, name, digest, parent, careful_)) return false;
     Node n;
     n.pose = q;
     n.name = std::move(name);
@@ -260,53 +244,10 @@ class Search {
     return true;
   }
 
-  /// A pose is explored when an expanded cell other than its parent contains it (section 4.5: cells
-  /// are compared by their canonical form, not by name; names multiply in open areas, where many
-  /// point->region matchings describe much the same cell).  Names alone would also be wrong: the
-  /// first pose to reach a name may sit where the linearized cell is pinched (a peg tilted at a
-  /// slot's mouth), and an aligned pose of that name must still be tried.  A child lies on its
-  /// parent's boundary, so the parent is not asked.  Cells are filed by rotation and translation
-  /// range; a cell reaches one range beyond its own.
-  bool covered(const Pose& q, const CellName& name, std::uint64_t digest, int parent) const {
-    for (long da = -1; da <= 1; ++da)
-      for (long dx = -1; dx <= 1; ++dx)
-        for (long dy = -1; dy <= 1; ++dy) {
-          const auto it = filed_.find(range_key(name.angle_bucket + da, name.x_bucket + dx,
-                                                name.y_bucket + dy));
-          if (it == filed_.end()) continue;
-          for (int id : it->second)
-            if (id != parent && inside(nodes_[static_cast<std::size_t>(id)], q, name, digest)) return true;
-        }
-    return false;
-  }
-
-  /// q in n's cell (with the tolerance), but not on a side of its rotation or translation range: a
-  /// rotation facet is on the boundary of every cell based at the same angle, and the poses there
-  /// start the next range.  For a cell of another name, not on a crossable wall either -- or, in the
-  /// careful search, only deep inside (5 % of the translation range from every facet).
-  bool inside(const Node& n, const Pose& q, const CellName& name, std::uint64_t digest) const {
-    const Vec3 x{q.x - n.pose.x, q.y - n.pose.y, ctx_.radius * (q.theta - n.pose.theta)};
-    const bool same = n.digest == digest && n.name == name;
-    const double deep = 0.05 * ctx_.step;
-    for (std::size_t f = 0; f < n.facets.size(); ++f) {
-      const HalfSpace& h = n.facets[f];
-      double slack = ctx_.locate_tol;
-      if (!same && careful_) slack = -deep;
-      else if (n.range_facet[f] || (!same && n.crossable[f])) slack = -ctx_.locate_tol;
-      if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + slack) return false;
-    }
-    return true;
-  }
-
-  static std::uint64_t range_key(long a, long x, long y) {
-    auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffu; };
-    return (u(a) << 42) | (u(x) << 21) | u(y);
-  }
-
   void reset(bool careful) {
     careful_ = careful;
     nodes_ = {};  // not clear(): give the memory back (the careful search counts it afresh)
-    filed_ = {};
+    index_.clear();
     open_ = {};
     heap_bytes_ = 0;
   }
@@ -315,38 +256,23 @@ class Search {
   /// each node's vectors, the open list and the cell index.  Allocator overhead is not counted; it is
   /// an estimate, within a small factor of the heap growth (docs/limits.md).
   std::size_t memory_bytes() const {
-    constexpr std::size_t map_entry = sizeof(std::uint64_t) + sizeof(std::vector<int>) + 2 * sizeof(void*);
-    return nodes_.capacity() * sizeof(Node) + heap_bytes_ + open_.size() * sizeof(Entry) +
-           filed_.bucket_count() * sizeof(void*) + filed_.size() * map_entry +
-           static_cast<std::size_t>(cells_) * sizeof(int);
-  }
-  std::string memory_reason() const {
-    std::ostringstream m;
-    m << "memory limit of " << opt_.max_memory_mb << " MiB reached (the search holds about "
-      << (memory_bytes() >> 20) << " MiB in " << nodes_.size() << " nodes)";
-    return m.str();
-  }
-  bool memory_limit_hit() const {
-    return static_cast<double>(memory_bytes()) > opt_.max_memory_mb * 1024.0 * 1024.0;
+    return nodes_.capacity() * sizeof(Node) + heap_bytes_ + open_.size() * sizeof(Entry) + index_.memory_bytes();
   }
 
   void search(PlanResult& res) {
     push(scene_.start, 0.0, -1);
     while (!open_.empty()) {
-      if (term_.expired() || node_limit_hit_ || memory_limit_hit()) {
+      const std::size_t memory = memory_bytes();
+      if (const auto cause = budget_.exceeded(memory); cause != detail::SearchBudget::Cause::none) {
         res.status = PlanStatus::limit;
-        res.reason = term_.stop_requested() ? "stopped on request"
-                     : node_limit_hit_
-                         ? "node limit of " + std::to_string(opt_.max_nodes) + " cells reached"
-                     : term_.expired() ? "time limit reached"
-                                       : memory_reason();
+        res.reason = budget_.reason(cause, memory, static_cast<long>(nodes_.size()));
         return;
       }
       const Entry top = open_.top();
       open_.pop();
       Node& node = nodes_[static_cast<std::size_t>(top.id)];
       if (!node.closed) {
-        if (covered(node.pose, node.name, node.digest, node.parent)) continue;
+        if (index_.explores(node.pose, node.name, node.digest, node.parent, careful_)) continue;
         node.closed = true;
         ++closed_;
         if (expand(top.id)) {
@@ -358,9 +284,9 @@ class Search {
       }
       generate_next(top.id);
     }
-    if (node_limit_hit_) {
+    if (budget_.node_limit_hit()) {
       res.status = PlanStatus::limit;
-      res.reason = "node limit of " + std::to_string(opt_.max_nodes) + " cells reached";
+      res.reason = budget_.reason(detail::SearchBudget::Cause::nodes, memory_bytes(), static_cast<long>(nodes_.size()));
       return;
     }
     res.status = PlanStatus::no_path;
@@ -369,43 +295,24 @@ class Search {
                  ")";
   }
 
-  /// Builds the node's cell and lists its moves: the centroid of every crossable facet and the step
-  /// towards the goal, each certified (and shortened if need be).  True when the goal is in the cell.
+  /// Builds the node's cell, files it, and lists its moves (detail/move_generation.hpp), each
+  /// certified (and shortened if need be).  True when the goal is in the cell.
   bool expand(int id) {
-    const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
-    const double g = nodes_[static_cast<std::size_t>(id)].g;
-    const LinearizedCell cell(ctx_, base, nodes_[static_cast<std::size_t>(id)].name);
-    remember(id, cell);
-    const Node& filed = nodes_[static_cast<std::size_t>(id)];
-    heap_bytes_ += filed.facets.capacity() * sizeof(HalfSpace) + filed.range_facet.capacity() + filed.crossable.capacity();
+    Node& node = nodes_[static_cast<std::size_t>(id)];
+    const Pose base = node.pose;
+    const double g = node.g;
+    const LinearizedCell cell(ctx_, base, node.name);
+    index_.file(id, base, std::move(node.name), node.digest, cell);
+    ++cells_;
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(scene_.goal)) return true;
 
-    std::vector<Vec3> moves;
-    const Polytope& P = cell.polytope();
-    for (std::size_t f = 0; f < P.facets.size(); ++f)
-      if (cell.facet_is_crossable(f)) {
-        // The centroid crosses the facet in its middle; the facet's corner nearest the goal (drawn
-        // a tenth of the way back to the centroid, off the other constraints) crosses it where it
-        // leads on -- at a narrow mouth, the aligned corner of a wide facet.
-        const Vec3 c = P.facet_centroid(f);
-        moves.push_back(c);
-        double best = INFINITY;
-        Vec3 corner = c;
-        for (int v : P.facets[f].vertices) {
-          const Vec3& p = P.vertices[static_cast<std::size_t>(v)];
-          const double d = distance(cell.pose_at(p), scene_.goal, ctx_.radius);
-          if (d < best) best = d, corner = p;
-        }
-        moves.push_back({c[0] + 0.9 * (corner[0] - c[0]), c[1] + 0.9 * (corner[1] - c[1]),
-                         c[2] + 0.9 * (corner[2] - c[2])});
-      }
-    if (auto ray = goal_ray(cell)) moves.push_back(*ray);
-    guide_moves(base, g, nodes_[static_cast<std::size_t>(id)].pending);
-
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
-    for (const Vec3& x : moves) {
+    auto add = [&](const Pose& q) {
+      pending.push_back({g + pose_distance(base, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q), q});
+    };
+    for (const Vec3& x : detail::cell_moves(cell, ctx_, scene_.goal)) {
       const double lambda = cell.step_fraction(x);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
@@ -414,10 +321,13 @@ class Search {
       // a pinch point where constraints meet, each cell's facet centroid halfway to it: they add
       // cells, not progress.  Measured against 1e-5 D: closed cells bend_0.5 57 -> 45,
       // peg_slot_0.5 48 -> 34, rail 464 -> 425.
-      if (distance(base, q, ctx_.radius) < min_step_) continue;
-      const double gq = g + distance(base, q, ctx_.radius);
-      pending.push_back({gq + opt_.heuristic_weight * heuristic(q), q});
+      if (pose_distance(base, q, ctx_.radius) < min_step_) continue;
+      add(q);
     }
+    // Measured (closed cells): open rooms 60 and 100 across 207 / 346 -> 39 / 62, wrench 259 -> 223,
+    // feeder 410 -> 391, rail 415 -> 382.
+    if (field_)
+      if (auto q = detail::guide_move(*field_, checker_, base, 1.5 * ctx_.radius)) add(*q);
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     // Best (smallest f) last; ties by pose so that the order is deterministic.
     std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
@@ -426,24 +336,6 @@ class Search {
              std::tie(b.second.x, b.second.y, b.second.theta);
     });
     return false;
-  }
-
-  /// Long moves along the heuristic field's 2-D guide: the robot translated (theta fixed) so that its
-  /// disc centre reaches a waypoint 64, 32, 16 or 8 grid steps down the field, the farthest whose whole
-  /// swept area is free (PoseChecker::translation_free, exact for the polygon).  A cell spans at most
-  /// +-R of translation, so in an open room these moves replace tens of cells each.
-  void guide_moves(const Pose& base, double g, std::vector<std::pair<double, Pose>>& pending) {
-    if (!field_ || !field_->available()) return;
-    const Vec2 c = field_->robot_point(base);
-    for (int cells = 64; cells >= 8; cells /= 2) {
-      const Vec2 d = field_->waypoint(c, cells) - c;
-      if (norm(d) <= 1.5 * ctx_.radius) return;  // no farther than the cell's own moves
-      const Pose q{base.x + d.x, base.y + d.y, base.theta};
-      double clearance = 0.0;
-      if (!checker_.translation_free(base, q, base.theta, 0.0, 0.0, clearance)) continue;
-      pending.push_back({g + distance(base, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q), q});
-      return;
-    }
   }
 
   /// Generates the node's best pending move that is not explored yet, then puts the node back on the
@@ -455,40 +347,10 @@ class Search {
       pending.pop_back();
       const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
       const double g = nodes_[static_cast<std::size_t>(id)].g;
-      if (push(q, g + distance(base, q, ctx_.radius), id)) break;
+      if (push(q, g + pose_distance(base, q, ctx_.radius), id)) break;
     }
     const Node& n = nodes_[static_cast<std::size_t>(id)];
     if (!n.pending.empty()) open_.push({n.pending.back().first, n.g, id});
-  }
-
-  /// The farthest point of the straight step towards the goal that stays in the cell.  Where it stops
-  /// at a contact the name does not change and push() drops it.
-  std::optional<Vec3> goal_ray(const LinearizedCell& cell) const {
-    const Vec3 x = cell.step_to(scene_.goal);
-    double t = 1.0;
-    for (const HalfSpace& h : cell.constraints()) {
-      const double ax = h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2];
-      if (ax > 0.0 && h.b < t * ax) t = h.b / ax;
-    }
-    const Vec3 range{ctx_.step, ctx_.step, ctx_.radius * ctx_.alpha_max};
-    for (std::size_t d = 0; d < 3; ++d)
-      if (std::fabs(x[d]) * t > range[d]) t = range[d] / std::fabs(x[d]);
-    if (t <= 0.0) return std::nullopt;
-    return Vec3{t * x[0], t * x[1], t * x[2]};
-  }
-
-  /// Files an expanded cell under its name with its canonical form (section 4.5), for covered().
-  void remember(int id, const LinearizedCell& cell) {
-    Node& n = nodes_[static_cast<std::size_t>(id)];
-    const Polytope& P = cell.polytope();
-    for (const Polytope::Facet& f : P.facets) {
-      const Vec3& v = P.vertices[static_cast<std::size_t>(f.vertices.front())];
-      n.facets.push_back({f.normal, f.normal[0] * v[0] + f.normal[1] * v[1] + f.normal[2] * v[2], -1});
-      n.range_facet.push_back(f.constraint < 0 ? 1 : 0);
-      n.crossable.push_back(cell.facet_is_crossable(static_cast<std::size_t>(&f - P.facets.data())) ? 1 : 0);
-    }
-    filed_[range_key(n.name.angle_bucket, n.name.x_bucket, n.name.y_bucket)].push_back(id);
-    ++cells_;
   }
 
   std::vector<Pose> trace(int id) const {
@@ -511,21 +373,20 @@ class Search {
   };
 
   const Scene& scene_;
-  const FreeSpaceCover& cover_;
   const PlannerOptions& opt_;
   const Termination& term_;
+  detail::SearchBudget budget_;
+  PoseChecker checker_;
   CellContext ctx_;
   std::optional<detail::HeuristicField> field_;
-  PoseChecker checker_{scene_};
+  detail::CellIndex index_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
-  std::unordered_map<std::uint64_t, std::vector<int>> filed_;  ///< expanded cells by range
   std::priority_queue<Entry> open_;
   long closed_ = 0;
   long lps_ = 0;
-  long cells_ = 0;  ///< distinct names expanded
+  long cells_ = 0;  ///< cells expanded (filed in the index) over both searches
   std::size_t heap_bytes_ = 0;  ///< memory held by the nodes' own vectors (see memory_bytes())
-  bool node_limit_hit_ = false;
   double min_step_ = 0.0;
   long opened_before_ = 0;  ///< nodes of the first search, when the careful one runs
   bool careful_ = false;  ///< the second, careful search before saying no_path

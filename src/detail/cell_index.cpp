@@ -1,0 +1,92 @@
+// The search's index of expanded cells; see cell_index.hpp.
+#include "detail/cell_index.hpp"
+
+namespace tightfit::detail {
+
+std::uint64_t name_digest(const CellName& name) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](long v) {
+    h ^= static_cast<std::uint64_t>(v);
+    h *= 1099511628211ull;
+  };
+  for (int r : name.regions) mix(r);
+  for (const Guard& g : name.guards) mix(g.vertex), mix(g.piece), mix(g.edge);
+  mix(name.angle_bucket), mix(name.x_bucket), mix(name.y_bucket);
+  return h;
+}
+
+CellIndex::CellIndex(double radius, double step, double locate_tol)
+    : radius_(radius), step_(step), locate_tol_(locate_tol) {}
+
+std::uint64_t CellIndex::range_key(long a, long x, long y) {
+  auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffu; };
+  return (u(a) << 42) | (u(x) << 21) | u(y);
+}
+
+void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t digest, const LinearizedCell& cell) {
+  FiledCell c;
+  c.id = id;
+  c.base = base;
+  c.digest = digest;
+  c.name = std::move(name);
+  const Polytope& P = cell.polytope();
+  c.facets.reserve(P.facets.size());
+  c.range_facet.reserve(P.facets.size());
+  c.crossable.reserve(P.facets.size());
+  for (std::size_t f = 0; f < P.facets.size(); ++f) {
+    const Polytope::Facet& facet = P.facets[f];
+    const Vec3& v = P.vertices[static_cast<std::size_t>(facet.vertices.front())];
+    c.facets.push_back({facet.normal, facet.normal[0] * v[0] + facet.normal[1] * v[1] + facet.normal[2] * v[2], -1});
+    c.range_facet.push_back(facet.constraint < 0 ? 1 : 0);
+    c.crossable.push_back(cell.facet_is_crossable(f) ? 1 : 0);
+  }
+  heap_bytes_ += c.facets.capacity() * sizeof(HalfSpace) + c.range_facet.capacity() + c.crossable.capacity() +
+                 c.name.regions.capacity() * sizeof(int) + c.name.guards.capacity() * sizeof(Guard) + sizeof(int);
+  const long key_a = c.name.angle_bucket, key_x = c.name.x_bucket, key_y = c.name.y_bucket;
+  cells_.push_back(std::move(c));
+  by_range_[range_key(key_a, key_x, key_y)].push_back(static_cast<int>(cells_.size()) - 1);
+}
+
+bool CellIndex::explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const {
+  for (long da = -1; da <= 1; ++da)
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = by_range_.find(range_key(name.angle_bucket + da, name.x_bucket + dx, name.y_bucket + dy));
+        if (it == by_range_.end()) continue;
+        for (int i : it->second) {
+          const FiledCell& c = cells_[static_cast<std::size_t>(i)];
+          // A child lies on its parent's boundary, so the parent is not asked.
+          if (c.id != parent && inside(c, q, name, digest, careful)) return true;
+        }
+      }
+  return false;
+}
+
+bool CellIndex::inside(const FiledCell& c, const Pose& q, const CellName& name, std::uint64_t digest,
+                       bool careful) const {
+  const Vec3 x{q.x - c.base.x, q.y - c.base.y, radius_ * (q.theta - c.base.theta)};
+  const bool same = c.digest == digest && c.name == name;
+  const double deep = 0.05 * step_;
+  for (std::size_t f = 0; f < c.facets.size(); ++f) {
+    const HalfSpace& h = c.facets[f];
+    double slack = locate_tol_;
+    if (!same && careful) slack = -deep;
+    else if (c.range_facet[f] || (!same && c.crossable[f])) slack = -locate_tol_;
+    if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + slack) return false;
+  }
+  return true;
+}
+
+std::size_t CellIndex::memory_bytes() const {
+  constexpr std::size_t map_entry = sizeof(std::uint64_t) + sizeof(std::vector<int>) + 2 * sizeof(void*);
+  return cells_.capacity() * sizeof(FiledCell) + heap_bytes_ + by_range_.bucket_count() * sizeof(void*) +
+         by_range_.size() * map_entry;
+}
+
+void CellIndex::clear() {
+  cells_ = {};  // not clear(): give the memory back
+  by_range_ = {};
+  heap_bytes_ = 0;
+}
+
+}  // namespace tightfit::detail

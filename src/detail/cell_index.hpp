@@ -1,0 +1,67 @@
+// CellIndex: the search's record of the cells it has expanded, filed with their canonical form
+// (paper section 4.5), answering "is this pose explored already?".
+//
+// Names alone do not identify cells (docs/planner.md, "Comparing cells"): the first pose to reach a
+// name may sit where its linearized cell is pinched, and names multiply in open areas where many
+// point->region matchings describe much the same cell.  So a pose is explored when an expanded cell
+// other than its parent *contains* it -- except on a side of that cell's rotation or translation range
+// (the poses there start the next range) and, for a cell of another name, on a crossable wall.  The
+// careful variant, run before the search says no_path, lets a cell of another name explore only the
+// poses deep inside it.
+//
+// Cells are filed by their base pose's rotation and translation range; a cell reaches one range
+// beyond its own, so a query looks at 27 ranges.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "tightfit/cell.hpp"
+#include "tightfit/geometry.hpp"
+#include "tightfit/polytope.hpp"
+
+namespace tightfit::detail {
+
+/// FNV-1a over a cell name: explores() compares a pose's name with hundreds of filed cells' names,
+/// and comparing the digests first keeps that from being a vector comparison each time.
+std::uint64_t name_digest(const CellName& name);
+
+class CellIndex {
+ public:
+  /// `radius` is R (the cell's third coordinate is R theta), `step` the cell's translation range,
+  /// `locate_tol` how far outside a facet a pose still counts as on it.
+  CellIndex(double radius, double step, double locate_tol);
+
+  /// Files the expanded cell of search node `id`, based at `base`, with its canonical form.  The name
+  /// is moved in (the node has no more use for it).  O(F) for F facets.
+  void file(int id, const Pose& base, CellName name, std::uint64_t digest, const LinearizedCell& cell);
+  /// True when a filed cell other than `parent`'s explores q (see the file comment).  O(k F) for the k
+  /// cells filed in the 27 ranges around q's.
+  bool explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const;
+
+  long size() const { return static_cast<long>(cells_.size()); }
+  /// The memory it holds, by its own count (PlannerOptions::max_memory_mb).
+  std::size_t memory_bytes() const;
+  void clear();  ///< forgets every cell and gives the memory back
+
+ private:
+  struct FiledCell {
+    int id = -1;
+    Pose base;
+    std::uint64_t digest = 0;
+    CellName name;
+    std::vector<HalfSpace> facets;  ///< in steps from `base`
+    std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
+    std::vector<char> crossable;    ///< per facet: a way out (LinearizedCell::facet_is_crossable)
+  };
+  bool inside(const FiledCell& c, const Pose& q, const CellName& name, std::uint64_t digest, bool careful) const;
+  static std::uint64_t range_key(long a, long x, long y);
+
+  double radius_, step_, locate_tol_;
+  std::vector<FiledCell> cells_;
+  std::unordered_map<std::uint64_t, std::vector<int>> by_range_;  ///< indices into cells_
+  std::size_t heap_bytes_ = 0;
+};
+
+}  // namespace tightfit::detail

@@ -1,0 +1,59 @@
+// Candidate motions out of an expanded cell; see move_generation.hpp.
+#include "detail/move_generation.hpp"
+
+#include <cmath>
+
+#include "detail/pose_metric.hpp"
+
+namespace tightfit::detail {
+
+std::vector<Vec3> cell_moves(const LinearizedCell& cell, const CellContext& ctx, const Pose& goal) {
+  std::vector<Vec3> moves;
+  const Polytope& P = cell.polytope();
+  for (std::size_t f = 0; f < P.facets.size(); ++f) {
+    if (!cell.facet_is_crossable(f)) continue;
+    const Vec3 c = P.facet_centroid(f);
+    moves.push_back(c);
+    double best = INFINITY;
+    Vec3 corner = c;
+    for (int v : P.facets[f].vertices) {
+      const Vec3& p = P.vertices[static_cast<std::size_t>(v)];
+      const double d = pose_distance(cell.pose_at(p), goal, ctx.radius);
+      if (d < best) best = d, corner = p;
+    }
+    // A tenth of the way back to the centroid: off the other constraints that meet at the corner.
+    moves.push_back({c[0] + 0.9 * (corner[0] - c[0]), c[1] + 0.9 * (corner[1] - c[1]), c[2] + 0.9 * (corner[2] - c[2])});
+  }
+  if (auto ray = goal_ray(cell, ctx, goal)) moves.push_back(*ray);
+  return moves;
+}
+
+std::optional<Vec3> goal_ray(const LinearizedCell& cell, const CellContext& ctx, const Pose& goal) {
+  const Vec3 x = cell.step_to(goal);
+  double t = 1.0;
+  for (const HalfSpace& h : cell.constraints()) {
+    const double ax = h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2];
+    if (ax > 0.0 && h.b < t * ax) t = h.b / ax;
+  }
+  const Vec3 range{ctx.step, ctx.step, ctx.radius * ctx.alpha_max};
+  for (std::size_t d = 0; d < 3; ++d)
+    if (std::fabs(x[d]) * t > range[d]) t = range[d] / std::fabs(x[d]);
+  if (t <= 0.0) return std::nullopt;
+  return Vec3{t * x[0], t * x[1], t * x[2]};
+}
+
+std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& checker, const Pose& base,
+                               double min_length) {
+  if (!field.available()) return std::nullopt;
+  const Vec2 c = field.robot_point(base);
+  for (int cells = 64; cells >= 8; cells /= 2) {
+    const Vec2 d = field.waypoint(c, cells) - c;
+    if (norm(d) <= min_length) return std::nullopt;  // the nearer waypoints are nearer still
+    const Pose q{base.x + d.x, base.y + d.y, base.theta};
+    double clearance = 0.0;
+    if (checker.translation_free(base, q, base.theta, 0.0, 0.0, clearance)) return q;
+  }
+  return std::nullopt;
+}
+
+}  // namespace tightfit::detail

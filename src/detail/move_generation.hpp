@@ -1,0 +1,43 @@
+// Move generation: the candidate motions out of an expanded cell (paper sections 4.6-4.7).
+//
+// * Facet moves.  Each crossable facet (an artificial wall where the point meets it, a guard's
+//   extension, a side of the rotation or translation range) gives two steps: to its centroid, and to
+//   its corner nearest the goal drawn a tenth of the way back to the centroid.  The paper moves to the
+//   LP optimum, a vertex of the cell that is not unique and leaves the robot in contact with every
+//   constraint there; at a facet's centroid only that facet is tight.  A wide facet at a narrow mouth
+//   has its useful part (the aligned bar at the bend's arm) at a corner.
+// * The goal ray: straight towards the goal as far as the cell allows.
+// * The guide move: a long translation along the heuristic field's 2-D guide, certified for the
+//   whole polygon by its swept area.  A cell spans at most +-R of translation; in an open room this
+//   move replaces tens of cells.
+// Steps are in the cell's coordinates (eps_x, eps_y, R alpha) from its base pose; the search shortens
+// each with LinearizedCell::step_fraction, which certifies it.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "detail/heuristic_field.hpp"
+#include "tightfit/cell.hpp"
+#include "tightfit/validate.hpp"
+
+namespace tightfit::detail {
+
+/// Two steps per crossable facet (centroid, goal-side corner), in facet order, then the goal ray if it
+/// is not empty.  O(F V) for F facets of V vertices each.
+std::vector<Vec3> cell_moves(const LinearizedCell& cell, const CellContext& ctx, const Pose& goal);
+
+/// The longest step from the cell's base straight towards `goal` that stays inside every linear
+/// constraint and the cell's rotation and translation range; nullopt when it is empty.  Not yet
+/// certified (step_fraction does that).  O(constraints).
+std::optional<Vec3> goal_ray(const LinearizedCell& cell, const CellContext& ctx, const Pose& goal);
+
+/// The robot at `base` translated (theta fixed) so that the field's robot point reaches the waypoint
+/// 64, 32, 16 or 8 grid steps down the field: the farthest whose swept area is free for the whole
+/// polygon (PoseChecker::translation_free with no penetration allowed).  nullopt when the field is not
+/// available, when no waypoint is farther than `min_length`, or when none is free.  At most four
+/// swept-area checks.
+std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& checker, const Pose& base,
+                               double min_length);
+
+}  // namespace tightfit::detail

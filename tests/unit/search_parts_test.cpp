@@ -1,0 +1,238 @@
+// The search's parts, each on its own (src/detail/): the cell index (when a pose counts as explored),
+// the budget (which limit stops the search, and why) and move generation (every move is a certified
+// step out of the cell, and the guide move is free for the whole polygon).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "detail/cell_index.hpp"
+#include "detail/heuristic_field.hpp"
+#include "detail/move_generation.hpp"
+#include "detail/search_budget.hpp"
+#include "tightfit/cell.hpp"
+#include "tightfit/cover.hpp"
+#include "tightfit/validate.hpp"
+
+namespace tightfit {
+namespace {
+
+Polygon rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+/// An open box with two obstacles and an L-shaped robot; the goal far to the right.
+Scene test_scene() {
+  Scene s;
+  s.name = "search_parts";
+  s.robot = {{-1.0, -0.5}, {1.0, -0.5}, {1.0, 0.5}, {0.0, 0.5}, {0.0, 0.0}, {-1.0, 0.0}};
+  s.boundary = rect(-6, -6, 30, 6);
+  s.boundary_given = true;
+  s.obstacles.push_back(rect(-6, 1.2, 4, 1.4));
+  s.obstacles.push_back(rect(8, -6, 9, 2));
+  s.start = {0, 0, 0};
+  s.goal = {25, 0, 0.3};
+  return s;
+}
+
+CellContext context(const Scene& s, const FreeSpaceCover& cover) {
+  CellContext ctx;
+  ctx.scene = &s;
+  ctx.cover = &cover;
+  ctx.points = robot_points(s.robot, 0);
+  ctx.pieces = convex_pieces(s.robot);
+  ctx.radius = s.robot_radius();
+  ctx.step = ctx.radius;
+  ctx.tol = 1e-12 * 36;
+  ctx.locate_tol = 1e-9 * s.robot_diameter();
+  return ctx;
+}
+
+// ---- CellIndex --------------------------------------------------------------------------------
+
+TEST(CellIndex, AFiledCellExploresItsInteriorButNotItsRangeSides) {
+  const Scene s = test_scene();
+  const FreeSpaceCover cover(s);
+  const CellContext ctx = context(s, cover);
+  const Pose base{0, 0, 0};
+  const LinearizedCell cell(ctx, base);
+  ASSERT_FALSE(cell.empty());
+  detail::CellIndex index(ctx.radius, ctx.step, ctx.locate_tol);
+  const CellName name = cell.name();
+  const std::uint64_t digest = detail::name_digest(name);
+  index.file(7, base, name, digest, cell);
+  EXPECT_EQ(index.size(), 1);
+
+  // The base itself and a small certified step inside: explored, for a child of another node ...
+  const Pose inside{0.05, -0.02, 0.01};
+  ASSERT_TRUE(cell.contains(inside));
+  EXPECT_TRUE(index.explores(base, name, digest, /*parent=*/-1, false));
+  EXPECT_TRUE(index.explores(inside, cell_name(ctx, inside), detail::name_digest(cell_name(ctx, inside)), -1, false));
+  // ... but never for the cell's own child: a child lies on its parent's boundary.
+  EXPECT_FALSE(index.explores(inside, name, digest, /*parent=*/7, false));
+  // A pose on the side of the cell's rotation range starts the next range: not explored.
+  const Pose turned{0, 0, ctx.alpha_max};
+  EXPECT_FALSE(index.explores(turned, name, digest, -1, false));
+  // Far away: not explored.
+  const Pose far{20, 0, 0};
+  EXPECT_FALSE(index.explores(far, cell_name(ctx, far), detail::name_digest(cell_name(ctx, far)), -1, false));
+
+  // Careful: a cell of another name explores only the poses deep inside it.
+  CellName other = name;
+  other.regions.front() = -7;  // any other name
+  const std::uint64_t other_digest = detail::name_digest(other);
+  EXPECT_TRUE(index.explores(base, other, other_digest, -1, false));
+  EXPECT_TRUE(index.explores(base, other, other_digest, -1, true));  // the base is deep inside
+  const Vec3 fc = cell.polytope().facet_centroid(0);
+  const Pose near_facet = cell.pose_at({0.999 * fc[0], 0.999 * fc[1], 0.999 * fc[2]});
+  EXPECT_FALSE(index.explores(near_facet, other, other_digest, -1, true));
+
+  EXPECT_GT(index.memory_bytes(), 0u);
+  index.clear();
+  EXPECT_EQ(index.size(), 0);
+  EXPECT_FALSE(index.explores(base, name, digest, -1, false));
+}
+
+TEST(CellIndex, NameDigestSeparatesNames) {
+  CellName a;
+  a.regions = {1, 2, 3};
+  CellName b = a;
+  EXPECT_EQ(detail::name_digest(a), detail::name_digest(b));
+  b.regions = {1, 3, 2};
+  EXPECT_NE(detail::name_digest(a), detail::name_digest(b));
+  b = a;
+  b.angle_bucket = 1;
+  EXPECT_NE(detail::name_digest(a), detail::name_digest(b));
+  b = a;
+  b.guards.push_back({4, 0, 1});
+  EXPECT_NE(detail::name_digest(a), detail::name_digest(b));
+}
+
+// ---- SearchBudget -----------------------------------------------------------------------------
+
+TEST(SearchBudget, EachLimitStopsWithItsOwnReason) {
+  PlannerOptions o;
+  o.max_nodes = 10;
+  o.max_memory_mb = 1;
+  {
+    const Termination t;
+    detail::SearchBudget b(o, t);
+    EXPECT_EQ(b.exceeded(1000), detail::SearchBudget::Cause::none);
+    EXPECT_TRUE(b.admit_node(9));
+    EXPECT_FALSE(b.admit_node(10));
+    EXPECT_TRUE(b.node_limit_hit());
+    EXPECT_FALSE(b.admit_node(0));  // remembered
+    EXPECT_EQ(b.exceeded(0), detail::SearchBudget::Cause::nodes);
+    EXPECT_EQ(b.reason(detail::SearchBudget::Cause::nodes, 0, 10), "node limit of 10 cells reached");
+  }
+  {
+    const Termination t;
+    detail::SearchBudget b(o, t);
+    EXPECT_EQ(b.exceeded(2u << 20), detail::SearchBudget::Cause::memory);
+    EXPECT_EQ(b.reason(detail::SearchBudget::Cause::memory, 2u << 20, 5),
+              "memory limit of 1 MiB reached (the search holds about 2 MiB in 5 nodes)");
+  }
+  {
+    const Termination t(std::chrono::steady_clock::now() - std::chrono::seconds(1));
+    detail::SearchBudget b(o, t);
+    EXPECT_EQ(b.exceeded(0), detail::SearchBudget::Cause::time);
+    EXPECT_EQ(b.reason(detail::SearchBudget::Cause::time, 0, 0), "time limit reached");
+  }
+  {
+    Termination t;
+    t.request_stop();
+    detail::SearchBudget b(o, t);
+    EXPECT_FALSE(b.admit_node(10));
+    EXPECT_EQ(b.exceeded(2u << 20), detail::SearchBudget::Cause::stop_requested);  // first in order
+    EXPECT_EQ(b.reason(detail::SearchBudget::Cause::stop_requested, 0, 0), "stopped on request");
+  }
+}
+
+// ---- move generation --------------------------------------------------------------------------
+
+TEST(MoveGeneration, EveryCertifiedMoveIsFreeForThePolygonAndLeavesTheBase) {
+  const Scene s = test_scene();
+  const FreeSpaceCover cover(s);
+  const CellContext ctx = context(s, cover);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(-4, 7), y(-4, 0.4), th(-0.5, 0.5);
+  int cells = 0, moves = 0;
+  for (int i = 0; i < 200 && cells < 40; ++i) {
+    const Pose base{x(rng), y(rng), th(rng)};
+    if (check_pose(s, base).collision) continue;
+    const LinearizedCell cell(ctx, base);
+    if (cell.empty()) continue;
+    ++cells;
+    const std::vector<Vec3> ms = detail::cell_moves(cell, ctx, s.goal);
+    // Two per crossable facet, and the goal ray.
+    std::size_t crossable = 0;
+    for (std::size_t f = 0; f < cell.polytope().facets.size(); ++f) crossable += cell.facet_is_crossable(f);
+    EXPECT_GE(ms.size(), 2 * crossable);
+    EXPECT_LE(ms.size(), 2 * crossable + 1);
+    for (const Vec3& m : ms) {
+      const double lambda = cell.step_fraction(m);
+      if (lambda <= 0.0) continue;
+      ++moves;
+      const Pose q = cell.pose_at({lambda * m[0], lambda * m[1], lambda * m[2]});
+      Scene seg = s;
+      seg.start = base;
+      seg.goal = q;
+      const std::vector<Pose> path{base, q};
+      EXPECT_TRUE(validate_path(seg, path).valid) << "move from (" << base.x << ", " << base.y << ", " << base.theta << ")";
+    }
+  }
+  EXPECT_GE(cells, 20);
+  EXPECT_GE(moves, 100);
+}
+
+TEST(MoveGeneration, TheGoalRayPointsAtTheGoalAndStaysInTheRange) {
+  const Scene s = test_scene();
+  const FreeSpaceCover cover(s);
+  const CellContext ctx = context(s, cover);
+  const LinearizedCell cell(ctx, s.start);
+  const auto ray = detail::goal_ray(cell, ctx, s.goal);
+  ASSERT_TRUE(ray.has_value());
+  const Vec3 to_goal = cell.step_to(s.goal);
+  // Parallel to the step to the goal, and within the cell's range.
+  const double t = (*ray)[0] / to_goal[0];
+  EXPECT_GT(t, 0.0);
+  EXPECT_LE(t, 1.0);
+  EXPECT_NEAR((*ray)[1], t * to_goal[1], 1e-12);
+  EXPECT_NEAR((*ray)[2], t * to_goal[2], 1e-12);
+  EXPECT_LE(std::fabs((*ray)[0]), ctx.step * (1 + 1e-12));
+  EXPECT_LE(std::fabs((*ray)[2]), ctx.radius * ctx.alpha_max * (1 + 1e-12));
+}
+
+TEST(MoveGeneration, TheGuideMoveGoesFarAndIsFreeForThePolygon) {
+  Scene s = test_scene();
+  s.obstacles.erase(s.obstacles.begin());  // an open room with one wall across most of it
+  const FreeSpaceCover cover(s);
+  const detail::HeuristicField field(s, cover, detail::inscribed_disc(s.robot));
+  ASSERT_TRUE(field.available());
+  const PoseChecker checker(s);
+  int moved = 0;
+  Pose q = s.start;
+  // Follow guide moves from the start: each is a pure translation, free for the whole polygon, longer
+  // than the minimum and down the field; near the wall at x = 8 they stop (the cells take over there).
+  for (int i = 0; i < 20; ++i) {
+    const auto next = detail::guide_move(field, checker, q, 1.5 * s.robot_radius());
+    if (!next) break;
+    EXPECT_EQ(next->theta, q.theta);
+    EXPECT_GT(std::hypot(next->x - q.x, next->y - q.y), 1.5 * s.robot_radius());
+    Scene seg = s;
+    seg.start = q;
+    seg.goal = *next;
+    const std::vector<Pose> path{q, *next};
+    EXPECT_TRUE(validate_path(seg, path).valid);
+    EXPECT_LT(field.distance(*next), field.distance(q) - s.robot_radius());
+    q = *next;
+    ++moved;
+  }
+  EXPECT_GE(moved, 2);
+  EXPECT_GT(q.x, 4.0);
+  // With no field there is no guide move.
+  detail::HeuristicFieldOptions stop;
+  stop.should_stop = [] { return true; };
+  const detail::HeuristicField none(s, cover, detail::inscribed_disc(s.robot), stop);
+  EXPECT_FALSE(detail::guide_move(none, checker, s.start, 0.0).has_value());
+}
+
+}  // namespace
+}  // namespace tightfit
