@@ -32,6 +32,7 @@ json path_to_json(const PlanResult& result) {
       {"robot_points", s.robot_points},   {"cover_regions", s.cover_regions},
       {"alpha_max", s.alpha_max},         {"cover_time_s", s.cover_time_s},
       {"validate_time_s", s.validate_time_s}, {"field_time_s", s.field_time_s},
+      {"searched_from_goal", s.searched_from_goal},
   };
   json j = json::object();
   j["status"] = to_string(result.status);

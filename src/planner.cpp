@@ -118,9 +118,10 @@ struct Node {
 /// move generation and the budget -- each in its own unit under src/detail/.
 class Search {
  public:
+  /// Plans from `from` to `to`: the scene's start and goal, or the other way round (see solve()).
   Search(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
-         const Termination& term)
-      : scene_(scene), opt_(opt), term_(term), budget_(opt, term), checker_(scene),
+         const Termination& term, const Pose& from, const Pose& to)
+      : scene_(scene), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term), checker_(scene),
         ctx_(make_context(scene, cover, opt)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
@@ -135,17 +136,17 @@ class Search {
     res.stats.alpha_max = ctx_.alpha_max;
     if (!admit(scene_.start, PlanStatus::invalid_start, "start", res)) return res;
     if (!admit(scene_.goal, PlanStatus::invalid_goal, "goal", res)) return res;
-    if (scene_.start == scene_.goal) {
+    if (from_ == to_) {
       res.status = PlanStatus::solved;
       res.reason = "start equals goal";
-      res.path = {scene_.start, scene_.goal};
+      res.path = {from_, to_};
       return res;
     }
     {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.should_stop = [this] { return term_.expired(); };
-      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), fo);
+      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
     try {
@@ -216,7 +217,7 @@ class Search {
   /// 298 but feeder 639 and peg_slot_0.5 48.  A pose the field does not reach gets the field's largest
   /// value on top: late, never pruned, so no_path still means the cells were exhausted.
   double heuristic(const Pose& q) const {
-    const double euclid = pose_distance(q, scene_.goal, 2.0 * ctx_.radius);
+    const double euclid = pose_distance(q, to_, 2.0 * ctx_.radius);
     if (!field_ || !field_->available()) return euclid;
     const double geo = field_->distance(q);
     if (!std::isfinite(geo)) return euclid + field_->max_distance();
@@ -260,7 +261,7 @@ class Search {
   }
 
   void search(PlanResult& res) {
-    push(scene_.start, 0.0, -1);
+    push(from_, 0.0, -1);
     while (!open_.empty()) {
       const std::size_t memory = memory_bytes();
       if (const auto cause = budget_.exceeded(memory); cause != detail::SearchBudget::Cause::none) {
@@ -306,13 +307,13 @@ class Search {
     ++cells_;
     ++lps_;
     if (cell.empty()) return false;
-    if (cell.contains(scene_.goal)) return true;
+    if (cell.contains(to_)) return true;
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     auto add = [&](const Pose& q) {
       pending.push_back({g + pose_distance(base, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q), q});
     };
-    for (const Vec3& x : detail::cell_moves(cell, ctx_, scene_.goal)) {
+    for (const Vec3& x : detail::cell_moves(cell, ctx_, to_)) {
       const double lambda = cell.step_fraction(x);
       if (lambda <= 0.0) continue;
       const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
@@ -354,7 +355,7 @@ class Search {
   }
 
   std::vector<Pose> trace(int id) const {
-    std::vector<Pose> path{scene_.goal};
+    std::vector<Pose> path{to_};
     for (int i = id; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
       path.push_back(nodes_[static_cast<std::size_t>(i)].pose);
     std::reverse(path.begin(), path.end());
@@ -373,6 +374,7 @@ class Search {
   };
 
   const Scene& scene_;
+  const Pose from_, to_;
   const PlannerOptions& opt_;
   const Termination& term_;
   detail::SearchBudget budget_;
@@ -431,6 +433,20 @@ const FreeSpaceCover* CellPlanner::cover() const { return cover_.get(); }
 PlanResult CellPlanner::solve() { return solve(Termination(options_.time_limit_s)); }
 
 namespace {
+/// Insertion tasks are tight at one end.  A* from the loose end reaches the tight mouth with a wide
+/// front and floods it; from the tight end the first cells are forced along the slot, and once out
+/// the open space is easy.  So the search runs from the goal when the goal is a tight fit (clearance
+/// below 2 % of the robot's diameter) and the start is not; otherwise, as the paper does, from the
+/// start.  Measured (closed cells, forward -> from the goal): curved_rail at 2 / 1 / 0.5 % limit at
+/// 20 s (2,417 / 1,396 / 3,057 cells) -> 132 / 143 / 148; at 10 % and 5 % (goal clearance 5.2 % and
+/// 2.6 %) forward is as good (57 / 109 against 95 / 114).  A goal in a roomy cavity behind a tight
+/// hole (keyhole) is not tight, and there forward is better (568 cells against 7,881+ at 10 %).
+bool search_from_goal(const Scene& scene) {
+  const double tight = 0.02 * scene.robot_diameter();
+  const PoseChecker checker(scene);
+  return checker.check(scene.goal, tight).clearance < tight && !(checker.check(scene.start, tight).clearance < tight);
+}
+
 std::string stop_reason(const Termination& t, const char* phase) {
   return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
 }
@@ -447,8 +463,12 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       return res;
     }
     {
-      Search search(scene_, *cover_, options_, termination);
+      const bool from_goal = search_from_goal(scene_);
+      Search search(scene_, *cover_, options_, termination, from_goal ? scene_.goal : scene_.start,
+                    from_goal ? scene_.start : scene_.goal);
       res = search.run();
+      if (from_goal) std::reverse(res.path.begin(), res.path.end());
+      res.stats.searched_from_goal = from_goal;
     }  // the search's memory goes before the certification
     // Said in the path file too: a reader of "solved" must be able to tell it was not checked.
     if (res.status == PlanStatus::solved && !options_.certify) res.reason += " (not certified: certify is off)";

@@ -69,6 +69,9 @@ struct PlanStats {
   double cover_time_s = 0.0;
   double validate_time_s = 0.0;
   double field_time_s = 0.0;  ///< building the heuristic's 2-D cost-to-go field
+  /// The search ran from the goal to the start (a tight goal, a loose start: the insertion case);
+  /// the path is reported from start to goal all the same.
+  bool searched_from_goal = false;
 };
 
 struct PlanResult {

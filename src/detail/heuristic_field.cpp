@@ -78,8 +78,8 @@ InscribedDisc inscribed_disc(const Polygon& polygon, int samples) {
   return best;
 }
 
-HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover,
-                               const InscribedDisc& disc, const HeuristicFieldOptions& options)
+HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
+                               const Pose& start, const Pose& goal, const HeuristicFieldOptions& options)
     : c_(disc.centre) {
   box_ = bounding_box(scene.boundary);
   const double w = box_.hi.x - box_.lo.x, h = box_.hi.y - box_.lo.y;
@@ -181,9 +181,9 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover,
     if (stop(static_cast<long>(n))) return;
   }
 
-  const Vec2 goal_c = place(scene.goal, c_);
+  const Vec2 goal_c = place(goal, c_);
   goal_c_ = goal_c;
-  const Vec2 start_c = place(scene.start, c_);
+  const Vec2 start_c = place(start, c_);
   auto run = [&](double erosion) -> bool {
     // Open cells: not blocked, centre at least `erosion` from every blocked centre.
     const double e2 = erosion > 0.0 ? (erosion / s_) * (erosion / s_) : 0.0;

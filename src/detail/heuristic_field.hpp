@@ -53,13 +53,13 @@ struct HeuristicFieldOptions {
 
 class HeuristicField {
  public:
-  /// Builds the field from the goal for the robot point `disc.centre` (robot frame) with erosion
-  /// `disc.radius`.  Precondition: the goal pose is free.  `available()` is false when the grid
+  /// Builds the field from `goal` for the robot point `disc.centre` (robot frame) with erosion
+  /// `disc.radius`; `start` is the pose it must reach.  Precondition: the goal pose is free.  `available()` is false when the grid
   /// leaves the start cut off from the goal (only possible for passages narrower than a grid cell,
   /// which then falls back to the free space without erosion, and failing that to no field), or when
   /// should_stop stopped it.
-  HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
-                 const HeuristicFieldOptions& options = {});
+  HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc, const Pose& start,
+                 const Pose& goal, const HeuristicFieldOptions& options = {});
 
   bool available() const { return available_; }
   bool eroded() const { return eroded_; }  ///< the field is in free space eroded by the disc

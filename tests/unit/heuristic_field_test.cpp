@@ -45,7 +45,7 @@ TEST(InscribedDisc, SquareAndThinRectangle) {
 TEST(HeuristicField, OpenBoxIsTheOctileDistance) {
   const Scene s = box_scene(20, 10, {}, rect(-0.5, -0.5, 0.5, 0.5), {2, 2, 0}, {18, 8, 0});
   const FreeSpaceCover cover(s);
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot));
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal);
   ASSERT_TRUE(f.available());
   EXPECT_TRUE(f.eroded());
   EXPECT_EQ(f.distance(s.goal), 0.0);
@@ -62,7 +62,7 @@ TEST(HeuristicField, AWallMakesTheRobotGoRound) {
   // A wall from the bottom to y = 8 at x = 10; the goal is straight across it.
   const Scene s = box_scene(20, 10, {rect(9.5, 0, 10.5, 8)}, rect(-0.5, -0.5, 0.5, 0.5), {5, 2, 0}, {15, 2, 0});
   const FreeSpaceCover cover(s);
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot));
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal);
   ASSERT_TRUE(f.available());
   // Round the wall's end: up about 6.5 (to y = 8.5 for a disc of radius ~0.5), across, down.
   const double around = 2.0 * std::hypot(5.0, 6.5);
@@ -82,7 +82,7 @@ TEST(HeuristicField, ErosionClosesAGapTheDiscCannotPass) {
   // back to free space without erosion, which does pass.
   const Scene s = gap_scene(0.6, 0.0);
   const FreeSpaceCover cover(s);
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot));
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal);
   ASSERT_TRUE(f.available());
   EXPECT_FALSE(f.eroded());
 }
@@ -100,7 +100,7 @@ TEST(HeuristicField, ErosionNeverClosesAGapTheDiscCanPass) {
     disc.radius = std::min(disc.radius, 0.5);  // the disc must fit the gap
     detail::HeuristicFieldOptions o;
     o.max_cells = 2000 + 400 * i;  // many grid sizes
-    const detail::HeuristicField f(s, cover, disc, o);
+    const detail::HeuristicField f(s, cover, disc, s.start, s.goal, o);
     ASSERT_TRUE(f.available()) << "gap " << gap;
     EXPECT_TRUE(f.eroded() || disc.radius < 1.5 * f.cell_size()) << "gap " << gap << " cell " << f.cell_size();
     EXPECT_LT(f.distance(s.start), 1.3 * 10.0) << "gap " << gap;
@@ -113,7 +113,7 @@ TEST(HeuristicField, ThinWallsAreNotCrossed) {
   const FreeSpaceCover cover(s);
   detail::HeuristicFieldOptions o;
   o.max_cells = 4000;  // cells about 0.22 wide
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), o);
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal, o);
   ASSERT_TRUE(f.available());
   EXPECT_GT(f.distance(s.start), 2.0 * 7.0);
 }
@@ -122,7 +122,7 @@ TEST(HeuristicField, SealedStartHasNoField) {
   const Scene s = box_scene(20, 10, {rect(2, 2, 8, 3), rect(2, 7, 8, 8), rect(2, 3, 3, 7), rect(7, 3, 8, 7)},
                             rect(-0.5, -0.5, 0.5, 0.5), {5, 5, 0}, {15, 5, 0});
   const FreeSpaceCover cover(s);
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot));
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal);
   EXPECT_FALSE(f.available());
   EXPECT_TRUE(std::isinf(f.distance(s.start)));
   EXPECT_EQ(f.max_distance(), 0.0);
@@ -133,7 +133,7 @@ TEST(HeuristicField, AStopRequestLeavesNoField) {
   const FreeSpaceCover cover(s);
   detail::HeuristicFieldOptions o;
   o.should_stop = [] { return true; };
-  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), o);
+  const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal, o);
   EXPECT_FALSE(f.available());
 }
 

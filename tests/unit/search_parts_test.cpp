@@ -204,7 +204,7 @@ TEST(MoveGeneration, TheGuideMoveGoesFarAndIsFreeForThePolygon) {
   Scene s = test_scene();
   s.obstacles.erase(s.obstacles.begin());  // an open room with one wall across most of it
   const FreeSpaceCover cover(s);
-  const detail::HeuristicField field(s, cover, detail::inscribed_disc(s.robot));
+  const detail::HeuristicField field(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal);
   ASSERT_TRUE(field.available());
   const PoseChecker checker(s);
   int moved = 0;
@@ -230,7 +230,7 @@ TEST(MoveGeneration, TheGuideMoveGoesFarAndIsFreeForThePolygon) {
   // With no field there is no guide move.
   detail::HeuristicFieldOptions stop;
   stop.should_stop = [] { return true; };
-  const detail::HeuristicField none(s, cover, detail::inscribed_disc(s.robot), stop);
+  const detail::HeuristicField none(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal, stop);
   EXPECT_FALSE(detail::guide_move(none, checker, s.start, 0.0).has_value());
 }
 
