@@ -386,6 +386,239 @@ def keyhole(name, clearance, ring_edges=128, wall=1.0, key=None, start_theta=0.0
     return name, robot, obstacles, boundary, route, corpus
 
 
+# --------------------------------------------------------------------------------- maze
+
+
+def drop_collinear(ring):
+    """Removes vertices exactly on the line through their neighbours (shapely's unions leave
+    them where rectangles meet); tightfit would drop them and the counts must agree."""
+    pts = list(ring)
+    changed = True
+    while changed and len(pts) > 3:
+        changed = False
+        for i in range(len(pts)):
+            a, b, c = pts[i - 1], pts[i], pts[(i + 1) % len(pts)]
+            if (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) == 0.0:
+                del pts[i]
+                changed = True
+                break
+    return pts
+
+
+def l_robot(arm_x=1.0, arm_y=1.0, thickness=0.35):
+    return [(0.0, 0.0), (arm_x, 0.0), (arm_x, thickness), (thickness, thickness), (thickness, arm_y),
+            (0.0, arm_y)]
+
+
+def grid_maze(cols, rows, rng):
+    """A perfect maze: the set of open walls ((i, j), (i', j')) of a spanning tree of the grid,
+    from a randomized depth-first search."""
+    seen, opened = {(0, 0)}, set()
+    stack = [(0, 0)]
+    while stack:
+        i, j = stack[-1]
+        nb = [(i + di, j + dj) for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))
+              if 0 <= i + di < cols and 0 <= j + dj < rows and (i + di, j + dj) not in seen]
+        if not nb:
+            stack.pop()
+            continue
+        n = nb[rng.randrange(len(nb))]
+        seen.add(n)
+        opened.add(frozenset(((i, j), n)))
+        stack.append(n)
+    return opened
+
+
+def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, thickness=0.35,
+         wall=0.3, start_theta=0.6, goal_theta=math.pi / 2):
+    """Builds a maze scene (see the module docstring); returns write_scene's arguments."""
+    rng = random.Random(seed)
+    robot, shift = centred(l_robot(arm_x, arm_y, thickness))
+    D = diameter(robot)
+    g = 0.5 * clearance * D
+    W = max(arm_x, arm_y) + clearance * D              # corridor width
+    p = W + wall                                        # cell pitch
+    bb = (0.5 * arm_x - shift[0], 0.5 * arm_y - shift[1])   # the robot's box centre, robot frame
+    opened = grid_maze(cols, rows, rng)
+    rooms = [[(0, 0), (1, 0), (0, 1), (1, 1)],
+             [(cols - 2, rows - 2), (cols - 1, rows - 2), (cols - 2, rows - 1), (cols - 1, rows - 1)]]
+    for room in rooms:
+        for u in room:
+            for v in room:
+                if abs(u[0] - v[0]) + abs(u[1] - v[1]) == 1:
+                    opened.add(frozenset((u, v)))
+    X, Y = cols * p - wall, rows * p - wall
+    walls = []
+    for i in range(cols):
+        for j in range(rows):
+            if i + 1 < cols and frozenset(((i, j), (i + 1, j))) not in opened:
+                walls.append(box(i * p + W, max(0.0, j * p - wall), (i + 1) * p, min(Y, j * p + W + wall)))
+            if j + 1 < rows and frozenset(((i, j), (i, j + 1))) not in opened:
+                walls.append(box(max(0.0, i * p - wall), j * p + W, min(X, i * p + W + wall), (j + 1) * p))
+    obstacles = [drop_collinear(r) for r in rings_of(unary_union(walls))]
+    boundary = ccw([(0.0, 0.0), (X, 0.0), (X, Y), (0.0, Y)])
+    # the witness: breadth-first search from the start room's cells to the goal room's
+    prev = {u: None for u in rooms[0]}
+    queue = list(rooms[0])
+    while queue:
+        u = queue.pop(0)
+        for d in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            v = (u[0] + d[0], u[1] + d[1])
+            if v not in prev and frozenset((u, v)) in opened:
+                prev[v] = u
+                queue.append(v)
+    end = next(u for u in queue_order(prev, rooms[1]))
+    cells = []
+    while end is not None:
+        cells.append(end)
+        end = prev[end]
+    cells.reverse()
+    centre = lambda u: (u[0] * p + 0.5 * W, u[1] * p + 0.5 * W)
+    room_c = [(p - 0.5 * wall, p - 0.5 * wall), (X - p + 0.5 * wall, Y - p + 0.5 * wall)]
+    pts = [room_c[0]] + [centre(u) for u in cells] + [room_c[1]]
+    keep = [pts[0]]                                     # drop the middles of straight runs
+    for a, b, c in zip(pts[:-2], pts[1:-1], pts[2:]):
+        if (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) != 0.0:
+            keep.append(b)
+    keep.append(pts[-1])
+    route = [pose_for(bb, keep[0], start_theta)] + turn_about(bb, keep[0], start_theta, 0.0, g / 50)
+    route += [pose_for(bb, c, 0.0) for c in keep[1:]]
+    route += turn_about(bb, keep[-1], 0.0, goal_theta, g / 50)
+    # a tight pose: a cell of the route between two closed walls, crossed along the corridor
+    tights = []
+    for a, u, b in zip(cells[:-2], cells[1:-1], cells[2:]):
+        if a[1] == u[1] == b[1]:
+            up, dn = (u[0], u[1] + 1), (u[0], u[1] - 1)
+            if all(0 <= v[1] < rows and frozenset((u, v)) not in opened for v in (up, dn)):
+                tights.append(tight(pose_for(bb, centre(u), 0.0), (0.0, 1.0)))
+        if a[0] == u[0] == b[0]:
+            lf, rt = (u[0] - 1, u[1]), (u[0] + 1, u[1])
+            if all(0 <= v[0] < cols and frozenset((u, v)) not in opened for v in (lf, rt)):
+                tights.append(tight(pose_for(bb, centre(u), 0.0), (1.0, 0.0)))
+    corpus = {
+        "family": "maze", "clearance": clearance, "gap": r9(g),
+        "params": {"seed": seed, "cols": cols, "rows": rows, "arm_x": arm_x, "arm_y": arm_y,
+                   "thickness": thickness, "wall": wall, "start_theta": start_theta,
+                   "goal_theta": goal_theta},
+        "passage": "corridors %.6f wide for an L %.6f x %.6f; path of %d cells" % (W, arm_x, arm_y, len(cells)),
+        "tight_poses": tights[:3],
+    }
+    return name, robot, obstacles, boundary, route, corpus
+
+
+def queue_order(prev, targets):
+    """The targets reached by the search (all of them are: the maze is connected)."""
+    return [u for u in targets if u in prev]
+
+
+# ---------------------------------------------------------------------------- open room
+
+
+def polar_ring(c, r, n):
+    """A regular n-gon circumscribing the circle of radius r about c."""
+    rv = r / math.cos(math.pi / n)
+    return [(c[0] + rv * math.cos(2 * math.pi * j / n), c[1] + rv * math.sin(2 * math.pi * j / n))
+            for j in range(n)]
+
+
+def star_polygon(rng, n, r_lo, r_hi):
+    """A random star-shaped polygon about the origin (angles jittered, radii in [r_lo, r_hi])."""
+    angles = sorted(2 * math.pi * (j + rng.uniform(-0.3, 0.3)) / n for j in range(n))
+    return [polar(rng.uniform(r_lo, r_hi), a) for a in angles]
+
+
+def room_robot():
+    """A boomerang (chevron) with a notch: non-convex, 10 vertices, diameter about 1."""
+    return [(-0.5, -0.05), (-0.1, -0.3), (0.1, -0.3), (0.45, -0.1), (0.5, 0.05), (0.3, 0.05),
+            (0.08, -0.1), (-0.05, -0.1), (-0.3, 0.1), (-0.5, 0.1)]
+
+
+def open_room(name, seed=1, size=60.0, obstacles_per_100=3.0, margin=0.25, robot=None,
+              waypoints=2, blockers=4):
+    """Builds an open-room scene (see the module docstring); returns write_scene's arguments.
+    size and margin are in robot diameters."""
+    rng = random.Random(seed)
+    robot, _ = centred(robot or room_robot())
+    D = diameter(robot)
+    S, m = size * D, margin * D
+    R = max(math.hypot(x, y) for x, y in robot)
+    boundary = ccw([(0.0, 0.0), (S, 0.0), (S, S), (0.0, S)])
+    e = R + m + 0.5 * D
+    start_xy, goal_xy = (e + 2 * D, e), (S - e - 2 * D, S - e)
+    # waypoints well off the diagonal, alternately on either side of it
+    pts = [start_xy]
+    for k in range(waypoints):
+        t = (k + 1) / (waypoints + 1) + rng.uniform(-0.08, 0.08)
+        off = (1 if k % 2 == 0 else -1) * rng.uniform(0.15, 0.3) * S
+        x = t * (goal_xy[0] - start_xy[0]) + start_xy[0] + off / math.sqrt(2)
+        y = t * (goal_xy[1] - start_xy[1]) + start_xy[1] - off / math.sqrt(2)
+        pts.append((min(max(x, e), S - e), min(max(y, e), S - e)))
+    pts.append(goal_xy)
+    thetas = [rng.uniform(-math.pi, math.pi) for _ in range(len(pts) + 1)]
+    route = [(pts[0][0], pts[0][1], thetas[0])]
+    for k, q in enumerate(pts):
+        if k > 0:
+            route.append((q[0], q[1], thetas[k]))       # translate, holding the leg's orientation
+        route.append((q[0], q[1], thetas[k + 1]))       # turn in place (about the frame origin)
+    # the region the obstacles must keep `m` from: the robot's hull along each translation and
+    # its disc around each turn
+    zone = []
+    for q0, q1 in zip(route[:-1], route[1:]):
+        if q0[:2] == q1[:2]:
+            zone.append(Polygon(polar_ring(q0[:2], R, 64)))
+        else:
+            zone.append(Polygon(placed(robot, q0) + placed(robot, q1)).convex_hull)
+    zone = unary_union(zone).buffer(m, 16)
+    obstacles, shapes = [], []
+    # blockers on the straight line start -> goal first, then scattered polygons
+    target = int(round(obstacles_per_100 * (S / D) ** 2 / 100))
+    tries = 0
+    while len(obstacles) < target and tries < 200 * target:
+        tries += 1
+        if len(obstacles) < blockers and tries < 100 * blockers:
+            t = rng.uniform(0.2, 0.8)
+            c = (start_xy[0] + t * (goal_xy[0] - start_xy[0]), start_xy[1] + t * (goal_xy[1] - start_xy[1]))
+        else:
+            c = (rng.uniform(0, S), rng.uniform(0, S))
+        shape = [(c[0] + x, c[1] + y) for x, y in
+                 star_polygon(rng, rng.randint(4, 9), rng.uniform(0.3, 1.0) * D, rng.uniform(1.0, 2.5) * D)]
+        P = Polygon(shape)
+        if not P.is_valid or not box(0, 0, S, S).buffer(-0.05 * D).contains(P):
+            continue
+        if P.intersects(zone) or any(P.distance(o) < 0.05 * D for o in shapes):
+            continue
+        shapes.append(P)
+        obstacles.append(ccw(shape))
+    line = Polygon(placed(robot, route[0]) + placed(robot, (goal_xy[0], goal_xy[1], route[0][2]))).convex_hull
+    corpus = {
+        "family": "open_room", "clearance": 2 * margin, "gap": r9(m),
+        "params": {"seed": seed, "size_diameters": size, "margin_diameters": margin,
+                   "obstacles_per_100": obstacles_per_100, "waypoints": waypoints},
+        "straight_line_blocked": any(line.intersects(o) for o in shapes),
+        "passage": "%.1f x %.1f room (%.0f robot diameters), %d obstacles; the witness keeps %.4f "
+                   "from every obstacle" % (S, S, size, len(obstacles), m),
+        "tight_poses": [],
+    }
+    return name, robot, obstacles, boundary, route, corpus
+
+
+# ------------------------------------------------------------------------------- spin
+
+
+def spun(args, spin):
+    """The scene turned by `spin` radians about the origin (poses, the boundary and the tight
+    poses' directions included): the same problem with no axis-aligned edge."""
+    if spin == 0.0:
+        return args
+    name, robot, obstacles, boundary, route, corpus = args
+    turn = lambda pts: [rot(spin, p) for p in pts]
+    tq = lambda q: rot(spin, q[:2]) + (q[2] + spin,)
+    corpus = dict(corpus)
+    corpus["params"] = dict(corpus["params"], spin=spin)
+    corpus["tight_poses"] = [tight(tq(t["pose"]), rot(spin, t["across"])) for t in corpus["tight_poses"]]
+    return name, robot, [turn(o) for o in obstacles], turn(boundary), [tq(q) for q in route], corpus
+
+
 # ------------------------------------------------------------------------- shipped / CLI
 
 
@@ -396,6 +629,10 @@ def build_shipped(kinds):
             out.append(curved_rail("curved_rail_" + c, float(c) / 100))
         if "keyhole" in kinds:
             out.append(keyhole("keyhole_" + c, float(c) / 100))
+    if "maze" in kinds:
+        out.append(maze("maze"))
+    if "open_room" in kinds:
+        out.append(open_room("open_room"))
     return out
 
 
