@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Scenes that look like users' scenes, each built around a certified witness route.
 
-    /usr/bin/python3 scripts/make_user_scenes.py --shipped            # examples/scenes/ (fixed)
+    /usr/bin/python3 scripts/make_user_scenes.py --shipped [--out DIR]  # examples/scenes/ (fixed)
     /usr/bin/python3 scripts/make_user_scenes.py --out DIR --seed N --count K [--kinds ...]
                                                  [--check] [--tightfit build/tightfit]
 
@@ -176,9 +176,10 @@ def min_distance_along(robot, route, obstacles, boundary, step):
 def write_scene(out_dir, name, robot, obstacles, boundary, route, corpus):
     """Writes DIR/<name>.json and DIR/routes/<name>.route.json (coordinates rounded to 1e-9, as
     the other example scenes) and returns the scene dict as written."""
-    robot = [(float(x), float(y)) for x, y in robot]
-    obstacles = [[(float(x), float(y)) for x, y in o] for o in obstacles]
-    boundary = [(float(x), float(y)) for x, y in boundary]
+    # rounded first (as written), then checked: what tightfit reads is what is counted
+    rounded = lambda poly: drop_collinear([(r9(x), r9(y)) for x, y in poly])
+    robot, boundary = rounded(robot), rounded(boundary)
+    obstacles = [rounded(o) for o in obstacles]
     for i, o in enumerate(obstacles):
         assert_simple(o, "%s obstacle %d" % (name, i))
     assert_simple(robot, name + " robot")
@@ -447,14 +448,20 @@ def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, t
             for v in room:
                 if abs(u[0] - v[0]) + abs(u[1] - v[1]) == 1:
                     opened.add(frozenset((u, v)))
-    X, Y = cols * p - wall, rows * p - wall
+    # cell i spans [lo(i), hi(i)]; every coordinate comes from these two, so walls that meet
+    # share their coordinates bit for bit
+    lo = lambda i: i * p
+    hi = lambda i: i * p + W
+    X, Y = hi(cols - 1), hi(rows - 1)
     walls = []
     for i in range(cols):
         for j in range(rows):
             if i + 1 < cols and frozenset(((i, j), (i + 1, j))) not in opened:
-                walls.append(box(i * p + W, max(0.0, j * p - wall), (i + 1) * p, min(Y, j * p + W + wall)))
+                walls.append(box(hi(i), hi(j - 1) if j > 0 else 0.0, lo(i + 1),
+                                 lo(j + 1) if j + 1 < rows else Y))
             if j + 1 < rows and frozenset(((i, j), (i, j + 1))) not in opened:
-                walls.append(box(max(0.0, i * p - wall), j * p + W, min(X, i * p + W + wall), (j + 1) * p))
+                walls.append(box(hi(i - 1) if i > 0 else 0.0, hi(j), lo(i + 1) if i + 1 < cols else X,
+                                 lo(j + 1)))
     obstacles = [drop_collinear(r) for r in rings_of(unary_union(walls))]
     boundary = ccw([(0.0, 0.0), (X, 0.0), (X, Y), (0.0, Y)])
     # the witness: breadth-first search from the start room's cells to the goal room's
@@ -474,7 +481,7 @@ def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, t
         end = prev[end]
     cells.reverse()
     centre = lambda u: (u[0] * p + 0.5 * W, u[1] * p + 0.5 * W)
-    room_c = [(p - 0.5 * wall, p - 0.5 * wall), (X - p + 0.5 * wall, Y - p + 0.5 * wall)]
+    room_c = [(0.5 * hi(1), 0.5 * hi(1)), (0.5 * (lo(cols - 2) + X), 0.5 * (lo(rows - 2) + Y))]
     pts = [room_c[0]] + [centre(u) for u in cells] + [room_c[1]]
     keep = [pts[0]]                                     # drop the middles of straight runs
     for a, b, c in zip(pts[:-2], pts[1:-1], pts[2:]):
@@ -484,17 +491,18 @@ def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, t
     route = [pose_for(bb, keep[0], start_theta)] + turn_about(bb, keep[0], start_theta, 0.0, g / 50)
     route += [pose_for(bb, c, 0.0) for c in keep[1:]]
     route += turn_about(bb, keep[-1], 0.0, goal_theta, g / 50)
-    # a tight pose: a cell of the route between two closed walls, crossed along the corridor
-    tights = []
-    for a, u, b in zip(cells[:-2], cells[1:-1], cells[2:]):
-        if a[1] == u[1] == b[1]:
-            up, dn = (u[0], u[1] + 1), (u[0], u[1] - 1)
-            if all(0 <= v[1] < rows and frozenset((u, v)) not in opened for v in (up, dn)):
-                tights.append(tight(pose_for(bb, centre(u), 0.0), (0.0, 1.0)))
-        if a[0] == u[0] == b[0]:
-            lf, rt = (u[0] - 1, u[1]), (u[0] + 1, u[1])
-            if all(0 <= v[0] < cols and frozenset((u, v)) not in opened for v in (lf, rt)):
-                tights.append(tight(pose_for(bb, centre(u), 0.0), (1.0, 0.0)))
+    # tight poses: cells between two closed walls across the robot's longer arm's direction (the
+    # corridor is exactly that arm + 2 g wide there), those on the route first
+    def walled(u, d):
+        sides = [(u[0] + d[0], u[1] + d[1]), (u[0] - d[0], u[1] - d[1])]
+        return all(0 <= v[0] < cols and 0 <= v[1] < rows and frozenset((u, v)) not in opened
+                   for v in sides)
+
+    across = [d for d, arm in (((0, 1), arm_y), ((1, 0), arm_x)) if arm == max(arm_x, arm_y)]
+    on_route = set(cells)
+    candidates = sorted(((u not in on_route, u, d) for u in prev for d in across if walled(u, d)))
+    tights = [tight(pose_for(bb, centre(u), 0.0), d) for _, u, d in candidates[:3]]
+    assert tights, "no corridor cell between two walls"
     corpus = {
         "family": "maze", "clearance": clearance, "gap": r9(g),
         "params": {"seed": seed, "cols": cols, "rows": rows, "arm_x": arm_x, "arm_y": arm_y,
@@ -659,20 +667,23 @@ def certify(out_dir, name, tightfit=None):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--shipped", action="store_true", help="write the corpus into examples/scenes")
-    ap.add_argument("--out", help="folder for new variants")
+    ap.add_argument("--shipped", action="store_true",
+                    help="write the shipped corpus (into examples/scenes unless --out is given)")
+    ap.add_argument("--out", help="folder to write to (new variants unless --shipped)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--count", type=int, default=1, help="variants of each kind")
     ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=KINDS)
+    ap.add_argument("--clearances", nargs="+", default=SHIPPED_CLEARANCES, metavar="PERCENT",
+                    help="clearances of the curved kinds' variants (default: 10 5 2 1 0.5)")
     ap.add_argument("--check", action="store_true", help="certify every route with the checker")
     ap.add_argument("--tightfit", help="also run TIGHTFIT validate on every route (with --check)")
     a = ap.parse_args(argv)
-    if a.shipped == bool(a.out):
-        ap.error("give exactly one of --shipped and --out")
     if a.shipped:
-        out_dir, built = SCENES, build_shipped(a.kinds)
+        out_dir, built = a.out or SCENES, build_shipped(a.kinds)
+    elif not a.out:
+        ap.error("give --shipped or --out DIR")
     else:
-        out_dir, built = a.out, build_variants(a.seed, a.count, a.kinds)
+        out_dir, built = a.out, build_variants(a.seed, a.count, a.kinds, a.clearances)
     failed = 0
     for args in built:
         d = check_route(args, args[5]["gap"])
@@ -690,8 +701,68 @@ def main(argv=None):
     return 1 if failed else 0
 
 
-def build_variants(seed, count, kinds):
-    raise NotImplementedError
+def variant_params(kind, rng):
+    """Random parameters of one variant of `kind` (everything but the clearance)."""
+    if kind == "curved_rail":
+        k = rng.randint(11, 20)                        # cart vertices 4k + 4 - 2e >= 40
+        step = math.radians(rng.uniform(2.0, 4.5))     # the common angular grid
+        n = rng.randint(max(40, int(math.ceil(math.radians(100) / step))),
+                        int(math.radians(230) / step))  # rail arc: >= 80 edges, 100-230 degrees
+        return dict(rail_radius=rng.uniform(4.0, 9.0), rail_width=rng.uniform(0.3, 0.8),
+                    leg=rng.uniform(0.25, 0.5), cart_angle=math.degrees(k * step), cart_segments=k,
+                    base_steps=rng.randint(1, 3), rail_segments=n,
+                    approach_turn=rng.uniform(-1.5, 1.5), approach=rng.uniform(0.8, 1.5))
+    if kind == "keyhole":
+        nbits = rng.randint(2, 5)
+        shaft_end = rng.uniform(1.2, 2.0)
+        span = shaft_end - 0.1
+        bits = []
+        for j in range(nbits):
+            x0 = 0.1 + span * j / nbits
+            bits.append((x0, rng.uniform(0.5, 0.9) * span / nbits, rng.uniform(0.06, 0.2)))
+        key = dict(bow_radius=rng.uniform(0.28, 0.45), bow_vertices=10,
+                   shaft_half=rng.uniform(0.08, 0.14), bow_centre=-rng.uniform(0.8, 1.3),
+                   shaft_end=shaft_end, tip=rng.uniform(0.08, 0.25), bits=tuple(bits))
+        want = rng.randint(25, 36)                     # key vertices
+        while len(key_polygon(**key)) < want:
+            key["bow_vertices"] += 2
+        return dict(ring_edges=rng.randint(100, 160), wall=rng.uniform(0.6, 1.5), key=key,
+                    start_theta=rng.uniform(-math.pi, math.pi), goal_theta=rng.uniform(-math.pi, math.pi))
+    if kind == "maze":
+        return dict(seed=rng.randrange(1 << 30), cols=rng.randint(6, 16), rows=rng.randint(6, 16),
+                    clearance=rng.uniform(0.08, 0.3), arm_x=rng.uniform(0.8, 1.2),
+                    arm_y=rng.uniform(0.8, 1.2), thickness=rng.uniform(0.25, 0.45),
+                    wall=rng.uniform(0.15, 0.5), start_theta=rng.uniform(-math.pi, math.pi),
+                    goal_theta=rng.uniform(-math.pi, math.pi))
+    while True:                                        # a non-convex star
+        robot = star_polygon(rng, rng.randint(6, 12), 0.2, 0.6)
+        if Polygon(robot).convex_hull.area > Polygon(robot).area * (1 + 1e-6):
+            break
+    return dict(seed=rng.randrange(1 << 30), size=rng.uniform(50.0, 80.0),
+                obstacles_per_100=rng.uniform(1.5, 4.0), margin=rng.uniform(0.1, 0.4), robot=robot,
+                waypoints=rng.randint(1, 4), blockers=rng.randint(2, 6))
+
+
+BUILDERS = {"curved_rail": curved_rail, "keyhole": keyhole, "maze": maze, "open_room": open_room}
+
+
+def build_variants(seed, count, kinds, clearances):
+    """count variants of every kind from `seed`; the curved kinds are built at every clearance
+    in `clearances` (percent) from the same geometry, so time(0.5 %) / time(10 %) can be
+    measured per geometry.  Every variant is also turned by a random angle."""
+    rng = random.Random(seed)
+    out = []
+    for i in range(count):
+        for kind in kinds:
+            params = variant_params(kind, rng)
+            spin = rng.uniform(-math.pi, math.pi)
+            stem = "%s_s%d_%d" % (kind, seed, i)
+            if kind in ("curved_rail", "keyhole"):
+                for c in clearances:
+                    out.append(spun(BUILDERS[kind](stem + "_" + c, float(c) / 100, **params), spin))
+            else:
+                out.append(spun(BUILDERS[kind](stem, **params), spin))
+    return out
 
 
 if __name__ == "__main__":
