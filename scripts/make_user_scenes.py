@@ -299,9 +299,11 @@ def curved_rail(name, clearance, rail_radius=6.0, rail_width=0.5, leg=0.35, cart
 # ------------------------------------------------------------------------------ keyhole
 
 
-def key_polygon(bow_radius=0.36, bow_vertices=16, shaft_half=0.11, bow_centre=-1.05,
-                shaft_end=1.55, tip=0.16, bits=((0.2, 0.28, 0.15), (0.62, 0.26, 0.1),
-                                                (1.0, 0.3, 0.17))):
+KEY = dict(bow_radius=0.36, bow_vertices=16, shaft_half=0.11, bow_centre=-1.05, shaft_end=1.55,
+           tip=0.16, bits=((0.2, 0.28, 0.15), (0.62, 0.26, 0.1), (1.0, 0.3, 0.17)))
+
+
+def key_polygon(bow_radius, bow_vertices, shaft_half, bow_centre, shaft_end, tip, bits):
     """A key with its axis along +x: a bow (a polygon on a circle, with a vertex at its top and
     bottom so that its width is exactly 2 bow_radius), a shaft with slanted bits hanging below
     it (each bit: (x start, length, depth)), and a pointed tip."""
@@ -323,10 +325,13 @@ def key_polygon(bow_radius=0.36, bow_vertices=16, shaft_half=0.11, bow_centre=-1
 def keyhole(name, clearance, ring_edges=128, wall=1.0, key=None, start_theta=0.0,
             goal_theta=0.0, room_margin=0.35):
     """Builds a keyhole scene (see the module docstring); returns write_scene's arguments."""
-    shape = key_polygon(**(key or {}))
+    key_params = dict(KEY, **(key or {}))
+    shape = key_polygon(**key_params)
     robot, shift = centred(shape)
     ys = [p[1] for p in robot]
     width = max(ys) - min(ys)
+    # the tight poses put the bow in the middle of a slot: it must be what sets the key's width
+    assert abs(width - 2 * key_params["bow_radius"]) < 1e-9, "the bow is not the widest part"
     D = diameter(robot)
     g = 0.5 * clearance * D
     w = width + clearance * D                          # both slots
@@ -365,7 +370,7 @@ def keyhole(name, clearance, ring_edges=128, wall=1.0, key=None, start_theta=0.0
         elif p1 != p0:
             route.append(pose_for(pivot, p1, th1))
     # tight poses: the bow in the middle of each slot
-    bow_x = min(p[0] for p in robot) + (key or {}).get("bow_radius", 0.36)
+    bow_x = min(p[0] for p in robot) + key_params["bow_radius"]
     mid_top = (0.0, 0.5 * (ysb + H) + (bow_x - pivot[0]))       # pivot when bow centre mid-slot
     mid_side = (0.5 * (ysb + H) - (bow_x - pivot[0]), 0.0)
     corpus = {
@@ -464,17 +469,17 @@ def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, t
                                  lo(j + 1)))
     obstacles = [drop_collinear(r) for r in rings_of(unary_union(walls))]
     boundary = ccw([(0.0, 0.0), (X, 0.0), (X, Y), (0.0, Y)])
-    # the witness: breadth-first search from the start room's cells to the goal room's
+    # the witness: breadth-first search from the start room's cells; the goal room's cell found
+    # first ends the shortest path between the rooms
     prev = {u: None for u in rooms[0]}
-    queue = list(rooms[0])
-    while queue:
-        u = queue.pop(0)
+    order = list(rooms[0])
+    for u in order:                                     # grows while it is walked
         for d in ((1, 0), (-1, 0), (0, 1), (0, -1)):
             v = (u[0] + d[0], u[1] + d[1])
             if v not in prev and frozenset((u, v)) in opened:
                 prev[v] = u
-                queue.append(v)
-    end = next(u for u in queue_order(prev, rooms[1]))
+                order.append(v)
+    end = next(u for u in order if u in rooms[1])
     cells = []
     while end is not None:
         cells.append(end)
@@ -512,11 +517,6 @@ def maze(name, seed=1, cols=12, rows=12, clearance=0.15, arm_x=1.0, arm_y=1.0, t
         "tight_poses": tights[:3],
     }
     return name, robot, obstacles, boundary, route, corpus
-
-
-def queue_order(prev, targets):
-    """The targets reached by the search (all of them are: the maze is connected)."""
-    return [u for u in targets if u in prev]
 
 
 # ---------------------------------------------------------------------------- open room
@@ -716,17 +716,18 @@ def variant_params(kind, rng):
         nbits = rng.randint(2, 5)
         shaft_end = rng.uniform(1.2, 2.0)
         span = shaft_end - 0.1
+        bow, half = rng.uniform(0.28, 0.45), rng.uniform(0.08, 0.14)
         bits = []
-        for j in range(nbits):
+        for j in range(nbits):                         # the bow stays the key's widest part
             x0 = 0.1 + span * j / nbits
-            bits.append((x0, rng.uniform(0.5, 0.9) * span / nbits, rng.uniform(0.06, 0.2)))
-        key = dict(bow_radius=rng.uniform(0.28, 0.45), bow_vertices=10,
-                   shaft_half=rng.uniform(0.08, 0.14), bow_centre=-rng.uniform(0.8, 1.3),
+            bits.append((x0, rng.uniform(0.5, 0.9) * span / nbits,
+                         rng.uniform(0.06, min(0.2, bow - half - 0.03))))
+        key = dict(bow_radius=bow, bow_vertices=10, shaft_half=half, bow_centre=-rng.uniform(0.8, 1.3),
                    shaft_end=shaft_end, tip=rng.uniform(0.08, 0.25), bits=tuple(bits))
         want = rng.randint(25, 36)                     # key vertices
-        while len(key_polygon(**key)) < want:
+        while len(key_polygon(**dict(KEY, **key))) < want:
             key["bow_vertices"] += 2
-        return dict(ring_edges=rng.randint(100, 160), wall=rng.uniform(0.6, 1.5), key=key,
+        return dict(ring_edges=rng.randint(120, 170), wall=rng.uniform(0.6, 1.5), key=key,
                     start_theta=rng.uniform(-math.pi, math.pi), goal_theta=rng.uniform(-math.pi, math.pi))
     if kind == "maze":
         return dict(seed=rng.randrange(1 << 30), cols=rng.randint(6, 16), rows=rng.randint(6, 16),
