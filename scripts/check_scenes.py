@@ -76,6 +76,11 @@ def corpus_problems(scene):
         side = min(math.hypot(b[i][0] - b[i - 1][0], b[i][1] - b[i - 1][1]) for i in range(len(b)))
         if side < ROOM_MIN_DIAMETERS * D:
             probs.append("room side %.3g < %d robot diameters" % (side, ROOM_MIN_DIAMETERS))
+        st, go = scene["start"], scene["goal"]
+        if math.hypot(go[0] - st[0], go[1] - st[1]) < 0.5 * side:
+            probs.append("start and goal less than half the room apart")
+        if c.get("straight_line_blocked") is not True:
+            probs.append("the straight line from start to goal is not blocked")
     if abs(c["gap"] - 0.5 * c["clearance"] * D) > 1e-6 * D:
         probs.append("gap %.9g != clearance * D / 2" % c["gap"])
     walls = unary_union([Polygon(o) for o in scene["obstacles"]] + [Polygon(scene["boundary"]).exterior])

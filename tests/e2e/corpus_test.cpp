@@ -51,10 +51,14 @@ void expect_family_sizes(const Scene& scene, const nlohmann::json& c, const std:
     EXPECT_GE(scene.robot.size(), 25u) << tag;
     EXPECT_GE(c.at("arc_edges").get<int>(), 80) << tag;
   } else if (family == "open_room") {
-    // every side of the (rectangular, possibly turned) room spans at least 50 robot diameters
+    // every side of the (rectangular, possibly turned) room spans at least 50 robot diameters, and
+    // start and goal are at least half a side apart, with obstacles on the straight line between
     const Polygon& b = scene.boundary;
-    for (std::size_t i = 0; i < b.size(); ++i)
-      EXPECT_GE(norm(b[(i + 1) % b.size()] - b[i]), 50.0 * scene.robot_diameter()) << tag;
+    double side = INFINITY;
+    for (std::size_t i = 0; i < b.size(); ++i) side = std::min(side, norm(b[(i + 1) % b.size()] - b[i]));
+    EXPECT_GE(side, 50.0 * scene.robot_diameter()) << tag;
+    EXPECT_GE(norm(Vec2{scene.goal.x - scene.start.x, scene.goal.y - scene.start.y}), 0.5 * side) << tag;
+    EXPECT_TRUE(c.at("straight_line_blocked").get<bool>()) << tag;
   } else {
     EXPECT_EQ(family, "maze") << tag;
   }
