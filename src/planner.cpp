@@ -101,6 +101,21 @@ double seconds_since(Clock::time_point t0) {
 
 using detail::pose_distance;
 
+CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt) {
+  CellContext ctx;
+  ctx.scene = &scene;
+  ctx.cover = &cover;
+  ctx.points = robot_points(scene.robot, opt.robot_points);
+  ctx.pieces = convex_pieces(scene.robot);
+  ctx.radius = scene.robot_radius();
+  ctx.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
+  ctx.step = opt.step > 0.0 ? opt.step : ctx.radius;
+  const Box b = bounding_box(scene.boundary);
+  ctx.tol = 1e-12 * std::max({1.0, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
+  ctx.locate_tol = 1e-9 * scene.robot_diameter();
+  return ctx;
+}
+
 struct Node {
   Pose pose;
   CellName name;  ///< moved into the cell index when the node is expanded
@@ -175,21 +190,6 @@ class Search {
   }
 
  private:
-  static CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt) {
-    CellContext ctx;
-    ctx.scene = &scene;
-    ctx.cover = &cover;
-    ctx.points = robot_points(scene.robot, opt.robot_points);
-    ctx.pieces = convex_pieces(scene.robot);
-    ctx.radius = scene.robot_radius();
-    ctx.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
-    ctx.step = opt.step > 0.0 ? opt.step : ctx.radius;
-    const Box b = bounding_box(scene.boundary);
-    ctx.tol = 1e-12 * std::max({1.0, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
-    ctx.locate_tol = 1e-9 * scene.robot_diameter();
-    return ctx;
-  }
-
   /// A start or goal pose must be free and every robot point must lie in a region.
   bool admit(const Pose& q, PlanStatus fail, const char* which, PlanResult& res) {
     const PoseCheck pc = check_pose(scene_, q);
@@ -433,18 +433,45 @@ const FreeSpaceCover* CellPlanner::cover() const { return cover_.get(); }
 PlanResult CellPlanner::solve() { return solve(Termination(options_.time_limit_s)); }
 
 namespace {
-/// Insertion tasks are tight at one end.  A* from the loose end reaches the tight mouth with a wide
-/// front and floods it; from the tight end the first cells are forced along the slot, and once out
-/// the open space is easy.  So the search runs from the goal when the goal is a tight fit (clearance
-/// below 2 % of the robot's diameter) and the start is not; otherwise, as the paper does, from the
-/// start.  Measured (closed cells, forward -> from the goal): curved_rail at 2 / 1 / 0.5 % limit at
-/// 20 s (2,417 / 1,396 / 3,057 cells) -> 132 / 143 / 148; at 10 % and 5 % (goal clearance 5.2 % and
-/// 2.6 %) forward is as good (57 / 109 against 95 / 114).  A goal in a roomy cavity behind a tight
-/// hole (keyhole) is not tight, and there forward is better (568 cells against 7,881+ at 10 %).
-bool search_from_goal(const Scene& scene) {
-  const double tight = 0.02 * scene.robot_diameter();
-  const PoseChecker checker(scene);
-  return checker.check(scene.goal, tight).clearance < tight && !(checker.check(scene.start, tight).clearance < tight);
+/// Volume of a bounded convex polytope (the sum of the pyramids from its vertex centroid over its
+/// facets, each facet fanned from its first vertex).  O(V + sum of facet sizes).
+double polytope_volume(const Polytope& P) {
+  if (P.empty()) return 0.0;
+  Vec3 c{0.0, 0.0, 0.0};
+  for (const Vec3& v : P.vertices)
+    for (int k = 0; k < 3; ++k) c[k] += v[k] / static_cast<double>(P.vertices.size());
+  auto sub = [&c](const Vec3& v) { return Vec3{v[0] - c[0], v[1] - c[1], v[2] - c[2]}; };
+  double volume = 0.0;
+  for (const Polytope::Facet& f : P.facets) {
+    const Vec3 a = sub(P.vertices[static_cast<std::size_t>(f.vertices[0])]);
+    for (std::size_t i = 1; i + 1 < f.vertices.size(); ++i) {
+      const Vec3 b = sub(P.vertices[static_cast<std::size_t>(f.vertices[i])]);
+      const Vec3 d = sub(P.vertices[static_cast<std::size_t>(f.vertices[i + 1])]);
+      volume += std::fabs(a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                          a[2] * (b[0] * d[1] - b[1] * d[0])) / 6.0;
+    }
+  }
+  return volume;
+}
+
+/// Insertion tasks are tight at one end: a cart that wraps a rail can hardly move but along it.  A*
+/// from the loose end reaches the tight mouth with a wide front and floods it; from the tight end the
+/// first cells are forced along the slot, and once out the open space is easy.  The measure of
+/// tightness is the volume of the linearized cell at each end (how far the robot can move there):
+/// the search runs from the goal when the goal's cell is less than a thousandth of the start's.
+/// Measured (volume ratio goal / start): the curved rails, shipped and generated, 1e-6 to 8e-5;
+/// every other scene of the corpus, OMPL.app's seven and the generated keyholes 0.028 or more.
+/// Closed cells, forward -> from the goal: curved_rail 2 / 1 / 0.5 % limit at 20 s (2,417 / 1,396
+/// / 3,057) -> 132 / 143 / 148; generated curved rails at 10 % limit at 10 s -> solved; shipped
+/// curved_rail_10 57 -> 95.  Clearance, the first measure tried, does not separate them: the
+/// keyhole's goal in its chamber has 11 % of D, the curved rail's at 10 % has 5 %, and the keyhole
+/// from its goal takes 7,881+ cells against 568.
+bool search_from_goal(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& options) {
+  const CellContext ctx = make_context(scene, cover, options);
+  if (check_pose(scene, scene.start).collision || check_pose(scene, scene.goal).collision) return false;
+  const double at_start = polytope_volume(LinearizedCell(ctx, scene.start).polytope());
+  const double at_goal = polytope_volume(LinearizedCell(ctx, scene.goal).polytope());
+  return at_goal > 0.0 && at_goal < 1e-3 * at_start;
 }
 
 std::string stop_reason(const Termination& t, const char* phase) {
@@ -463,7 +490,7 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       return res;
     }
     {
-      const bool from_goal = search_from_goal(scene_);
+      const bool from_goal = search_from_goal(scene_, *cover_, options_);
       Search search(scene_, *cover_, options_, termination, from_goal ? scene_.goal : scene_.start,
                     from_goal ? scene_.start : scene_.goal);
       res = search.run();
