@@ -27,8 +27,21 @@ target_link_libraries(tightfit_lib PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(tightfit_lib PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit_lib PROPERTIES OUTPUT_NAME tightfit)
 
+# The OMPL.app importer (`tightfit import omplapp`): a library of its own, so that tightfit_lib does not
+# depend on assimp (the mesh reader OMPL.app uses) or Clipper (Debian's libpolyclipping, the exact
+# polygon union of the footprints).
+find_package(assimp REQUIRED)
+find_library(TIGHTFIT_POLYCLIPPING_LIBRARY polyclipping REQUIRED)
+find_path(TIGHTFIT_POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp REQUIRED)
+file(GLOB TIGHTFIT_IMPORT_SOURCES CONFIGURE_DEPENDS src/import/*.cpp)
+add_library(tightfit_import STATIC ${TIGHTFIT_IMPORT_SOURCES})
+target_include_directories(tightfit_import PUBLIC include PRIVATE src)
+target_include_directories(tightfit_import SYSTEM PRIVATE ${TIGHTFIT_POLYCLIPPING_INCLUDE_DIR})
+target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp ${TIGHTFIT_POLYCLIPPING_LIBRARY})
+target_compile_options(tightfit_import PRIVATE ${TIGHTFIT_WARNINGS})
+
 add_executable(tightfit app/main.cpp)
-target_link_libraries(tightfit PRIVATE tightfit_lib CLI11::CLI11)
+target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -4,10 +4,11 @@
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
 //                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
 //   tightfit validate SCENE.json PATH.json [--tol T]
+//   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
 // scene or path file; nothing is written and an existing output file is left untouched),
-// 3 internal error.  Errors are one line on stderr: "tightfit: error: ..." or
+// 3 internal error (`import`: 0 written, 2 bad input, 3 internal error).  Errors are one line on stderr: "tightfit: error: ..." or
 // "tightfit: internal error: ...".  SIGINT/SIGTERM stop the search; the path file (status "limit"
 // or whatever the planner reports) is still written.  --time-limit counts from the start of `plan`,
 // so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
@@ -15,6 +16,7 @@
 // report a certification failure (for the tests of that path only).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -35,6 +37,7 @@
 #endif
 
 #include "tightfit/cover.hpp"
+#include "tightfit/import_omplapp.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/render.hpp"
@@ -165,6 +168,48 @@ std::string reproducer_text(const Scene& scene, const PlannerOptions& o, const s
   std::string out = "{";  // one key a line, each value compact: diffable, and short for big scenes
   for (const auto& item : j.items()) out += (out.size() > 1 ? ",\n  " : "\n  ") + json(item.key()).dump() + ": " + item.value().dump();
   return out + "\n}\n";
+}
+
+/// A scene file: the contract's keys in the contract's order, then any others; one key a line and one
+/// obstacle a line (an imported world has thousands of vertices: this keeps it readable and diffable);
+/// numbers in their shortest round-trip form.
+std::string format_scene_file(const json& j) {
+  std::vector<std::string> keys = {"name", "robot", "obstacles", "boundary", "start", "goal", "tightfit"};
+  for (const auto& item : j.items())
+    if (std::find(keys.begin(), keys.end(), item.key()) == keys.end()) keys.push_back(item.key());
+  std::string out = "{";
+  for (const std::string& k : keys) {
+    if (!j.contains(k)) continue;
+    const json& v = j.at(k);
+    out += (out.size() > 1 ? ",\n  " : "\n  ") + json(k).dump() + ": ";
+    if (k == "obstacles" && v.is_array() && !v.empty()) {
+      out += "[";
+      for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ",\n    " : "\n    ") + v[i].dump();
+      out += "\n  ]";
+    } else {
+      out += v.dump();
+    }
+  }
+  return out + "\n}\n";
+}
+
+struct ImportArgs {
+  std::string cfg, output;
+};
+
+int run_import_omplapp(const ImportArgs& a) {
+  const auto started = std::chrono::steady_clock::now();
+  check_output_location(a.output, "-o");
+  const OmplappProblem problem = import_omplapp_problem(a.cfg);
+  write_file_atomically(a.output, format_scene_file(problem.to_json()));
+  std::size_t vertices = 0;
+  for (const Polygon& o : problem.scene.obstacles) vertices += o.size();
+  std::fprintf(stderr, "tightfit: imported %s: robot %zu vertices (%zu triangles), %zu obstacles (%zu vertices, "
+               "%zu triangles), time %.3f s\n",
+               problem.scene.name.c_str(), problem.scene.robot.size(), problem.robot_triangles,
+               problem.scene.obstacles.size(), vertices, problem.world_triangles,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  return exit_solved;
 }
 
 struct ValidateArgs {
@@ -309,6 +354,14 @@ int run(int argc, char** argv) {
   validate->add_option("path", va.path_file, "Path file (JSON)")->required();
   validate->add_option("--tol", va.tol, "Allowed penetration (0: 1e-9 * robot diameter)");
 
+  ImportArgs ia;
+  CLI::App* import = app.add_subcommand("import", "Convert another tool's problem into a tightfit scene file");
+  import->require_subcommand(1);
+  CLI::App* omplapp = import->add_subcommand(
+      "omplapp", "An OMPL.app planar problem: its .cfg and the meshes it names (read with assimp), mapped as OMPL.app maps them");
+  omplapp->add_option("cfg", ia.cfg, "OMPL.app problem config (.cfg)")->required();
+  omplapp->add_option("-o,--output", ia.output, "Scene file to write (JSON)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -317,6 +370,7 @@ int run(int argc, char** argv) {
     return exit_bad_input;
   }
   if (plan->parsed()) return run_plan(pa, std::vector<std::string>(argv, argv + argc));
+  if (omplapp->parsed()) return run_import_omplapp(ia);
   return run_validate(va);
 }
 
