@@ -14,7 +14,7 @@ set(TIGHTFIT_TEST_GLOB "unit/*.cpp;property/*.cpp;e2e/*.cpp;cli/*.cpp" CACHE STR
 file(GLOB TIGHTFIT_TEST_SOURCES CONFIGURE_DEPENDS ${TIGHTFIT_TEST_GLOB})
 add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
 target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR})
-target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_scene_generators GTest::gtest_main
+target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_import tightfit_scene_generators GTest::gtest_main
                       Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY})
 target_compile_options(tightfit_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_tests PRIVATE

@@ -27,7 +27,6 @@ struct Grid {
   IntPoint to_int(Vec2 p) const { return {to_int(p.x), to_int(p.y)}; }
   Vec2 to_double(const IntPoint& p) const { return {to_double(p.X), to_double(p.Y)}; }
   double to_int_length(double v) const { return std::ldexp(v, exponent); }
-  double to_length(double v) const { return std::ldexp(v, -exponent); }
 };
 
 /// The grid on which max_abs * 2^e <= 2^bits.
@@ -213,16 +212,6 @@ void unite(const Paths& paths, ClipperLib::PolyTree& tree) {
   clipper.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
 }
 
-/// Appends the simple loops of `ring` to `out`; false when one of them is clockwise (a hole).
-bool append_simple(const Path& ring, const Grid& g, std::vector<Polygon>& out) {
-  bool ok = true;
-  for (const Path& loop : simple_loops(ring)) {
-    if (doubled_area(loop) < 0) ok = false;
-    else out.push_back(to_polygon(loop, g));
-  }
-  return ok;
-}
-
 /// The slab [x0, x1] x [y0, y1] of the region (given on grid g) as simple polygons.
 void cut_slab(const Paths& region, cInt x0, cInt x1, cInt y0, cInt y1, const Grid& g, std::vector<Polygon>& out) {
   ClipperLib::Clipper clipper;
@@ -235,8 +224,11 @@ void cut_slab(const Paths& region, cInt x0, cInt x1, cInt y0, cInt y1, const Gri
   clipper.Execute(ClipperLib::ctIntersection, tree, ClipperLib::pftEvenOdd, ClipperLib::pftNonZero);
   for (const ClipperLib::PolyNode* piece : tree.Childs) {
     // Every hole crosses a cut line, so no slab can enclose one (footprint.hpp).
-    if (piece->ChildCount() != 0 || !append_simple(oriented(piece->Contour, true), g, out))
-      throw std::logic_error("cut_into_simple_polygons: a slab kept a hole");
+    if (piece->ChildCount() != 0) throw std::logic_error("cut_into_simple_polygons: a slab kept a hole");
+    for (const Path& loop : simple_loops(oriented(piece->Contour, true))) {
+      if (doubled_area(loop) < 0) throw std::logic_error("cut_into_simple_polygons: a slab kept a hole");
+      out.push_back(to_polygon(loop, g));
+    }
   }
 }
 
@@ -302,22 +294,25 @@ std::vector<Polygon> cut_into_simple_polygons(std::span<const Region> regions) {
     // unit of that grid wide is at least two units wide here, so its middle is a grid line strictly
     // inside it.
     const Grid g = grid_for(max_abs_coordinate(r.outer), 30);
-    const Path outer = to_path(r.outer, g);
-    if (r.holes.empty()) {
-      if (!append_simple(outer, g, out)) throw std::logic_error("cut_into_simple_polygons: a ring encloses a hole");
+    Paths region{to_path(r.outer, g)};
+    for (const Polygon& h : r.holes) region.push_back(to_path(h, g));
+    // The holes: Clipper's hole rings, and the clockwise loops of an outer ring that touches itself
+    // round a hole (a keyhole) instead of reporting it as a hole ring.
+    Paths holes(region.begin() + 1, region.end());
+    Paths lobes;
+    for (Path& loop : simple_loops(region.front())) (doubled_area(loop) < 0 ? holes : lobes).push_back(std::move(loop));
+    if (holes.empty()) {
+      for (const Path& lobe : lobes) out.push_back(to_polygon(lobe, g));
       continue;
     }
-    Paths region{outer};
-    cInt xlo = outer.front().X, xhi = xlo, ylo = outer.front().Y, yhi = ylo;
-    for (const IntPoint& p : outer) {
+    cInt xlo = region.front().front().X, xhi = xlo, ylo = region.front().front().Y, yhi = ylo;
+    for (const IntPoint& p : region.front()) {
       xlo = std::min(xlo, p.X), xhi = std::max(xhi, p.X);
       ylo = std::min(ylo, p.Y), yhi = std::max(yhi, p.Y);
     }
     std::vector<cInt> cuts;
-    for (const Polygon& h : r.holes) {
-      region.push_back(to_path(h, g));
-      const auto [lo, hi] = std::minmax_element(region.back().begin(), region.back().end(),
-                                                [](const IntPoint& a, const IntPoint& b) { return a.X < b.X; });
+    for (const Path& h : holes) {
+      const auto [lo, hi] = std::minmax_element(h.begin(), h.end(), [](const IntPoint& a, const IntPoint& b) { return a.X < b.X; });
       cuts.push_back(lo->X + (hi->X - lo->X) / 2);
     }
     std::sort(cuts.begin(), cuts.end());
@@ -351,7 +346,8 @@ SinglePolygon single_polygon(std::span<const Triangle> triangles, double max_gap
   for (int k = 16; k >= 0 && max_gap > 0.0; --k) {
     const double gap = std::ldexp(max_gap, -k);
     ClipperLib::PolyTree closed;
-    closing(tree, base, 0.5 * g.to_int_length(gap), closed);
+    // A whole number of grid units: axis-parallel edges then grow and shrink back exactly.
+    closing(tree, base, std::round(0.5 * g.to_int_length(gap)), closed);
     Split c = split_tree(closed, g);
     if (c.polygons.size() == 1 && c.holes == 0) {
       out.polygon = std::move(c.polygons.front());

@@ -45,8 +45,9 @@ std::vector<Region> union_of_triangles(std::span<const Triangle> triangles);
 
 /// Simple polygons (counter-clockwise, no holes, no collinear vertices, not touching themselves)
 /// whose union is the union of the regions.  A region with holes is first cut by vertical lines, one
-/// through the middle of each hole's x-range, into slabs that have none; then every ring is split at
-/// the vertices where it touches itself.  Cut points are rounded to a grid twice as fine as
+/// through the middle of each hole's x-range, into slabs that have none (a hole is a hole ring, or a
+/// clockwise loop of an outer ring that touches itself round it); then every ring is split at the
+/// vertices where it touches itself.  Cut points are rounded to a grid twice as fine as
 /// union_of_triangles' (2^-31 of the largest coordinate), so the pieces may leave out or add slivers
 /// of that width along the cut lines.  The polygons may touch one another.
 /// O(h n log n) for h holes and n vertices, plus the touching test's O(n log n + n a) for a edges
@@ -65,8 +66,8 @@ struct SinglePolygon {
   double closed_gap = 0.0;
 };
 
-/// The footprint of the triangles as one simple polygon, closing gaps narrower than max_gap between
-/// its pieces when there are several (see SinglePolygon).  O(17 k log k) at worst.
+/// The footprint of the triangles as one simple polygon, closing gaps of at most max_gap between its
+/// pieces when there are several (see SinglePolygon).  O(17 k log k) at worst.
 SinglePolygon single_polygon(std::span<const Triangle> triangles, double max_gap);
 
 }  // namespace tightfit::import_detail

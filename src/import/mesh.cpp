@@ -2,6 +2,7 @@
 #include "import/mesh.hpp"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -76,6 +77,9 @@ MeshScene read_mesh_scene(const std::filesystem::path& path) {
   out.file = path.string();
   check_file(out.file);
   Assimp::Importer importer;
+  // Without meshes assimp would make a skeleton mesh of the node tree, for display; here that would
+  // be made-up geometry.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
   const aiScene* scene = importer.ReadFile(out.file.c_str(), kOmplappFlags);
   if (scene == nullptr) {
     std::string why = importer.GetErrorString();
