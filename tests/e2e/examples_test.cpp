@@ -77,6 +77,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Example,
                                            "bend_3", "bend_2", "bend_1", "bend_0.5"),
                          param_name);
 
+// The scenes that look like users' (scripts/make_user_scenes.py): curved walls, many-vertex robots, a
+// maze and an open room.
+INSTANTIATE_TEST_SUITE_P(UserScenes, Example,
+                         ::testing::Values("curved_rail_10", "curved_rail_5", "curved_rail_2", "curved_rail_1",
+                                           "curved_rail_0.5", "keyhole_10", "keyhole_5", "keyhole_2",
+                                           "keyhole_1", "keyhole_0.5", "maze", "open_room"),
+                         param_name);
+
 // The prototype found that scenes turned by 1 degree give sliver regions thinner than a 2 %
 // gap.  tightfit keeps the slivers (docs/planner.md, "Known limitations") and must still solve: every
 // example (fish excepted: turned, it takes 25 s) turned by 1 degree about the origin, start and goal
