@@ -192,7 +192,7 @@ class Search {
  private:
   /// A start or goal pose must be free and every robot point must lie in a region.
   bool admit(const Pose& q, PlanStatus fail, const char* which, PlanResult& res) {
-    const PoseCheck pc = check_pose(scene_, q);
+    const PoseCheck pc = checker_.check(q);
     std::string why = pc.what;
     if (!pc.collision) {
       const CellName name = cell_name(ctx_, q);
@@ -468,7 +468,8 @@ double polytope_volume(const Polytope& P) {
 /// from its goal takes 7,881+ cells against 568.
 bool search_from_goal(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& options) {
   const CellContext ctx = make_context(scene, cover, options);
-  if (check_pose(scene, scene.start).collision || check_pose(scene, scene.goal).collision) return false;
+  const PoseChecker checker(scene);
+  if (checker.check(scene.start).collision || checker.check(scene.goal).collision) return false;
   const double at_start = polytope_volume(LinearizedCell(ctx, scene.start).polytope());
   const double at_goal = polytope_volume(LinearizedCell(ctx, scene.goal).polytope());
   return at_goal > 0.0 && at_goal < 1e-3 * at_start;
