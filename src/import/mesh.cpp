@@ -80,7 +80,13 @@ MeshScene read_mesh_scene(const std::filesystem::path& path) {
   // Without meshes assimp would make a skeleton mesh of the node tree, for display; here that would
   // be made-up geometry.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
-  const aiScene* scene = importer.ReadFile(out.file.c_str(), kOmplappFlags);
+  // Read, then post-process: what ReadFile(file, flags) does in one call (assimp's Importer runs the
+  // same steps in the same order), with the check for meshes in between -- OptimizeGraph on a scene
+  // without meshes fails and leaks (assimp 5.2).
+  const aiScene* scene = importer.ReadFile(out.file.c_str(), 0);
+  if (scene != nullptr && (!scene->HasMeshes() || scene->mRootNode == nullptr))
+    throw SceneError(out.file + ": no mesh in the file");
+  if (scene != nullptr) scene = importer.ApplyPostProcessing(kOmplappFlags);
   if (scene == nullptr) {
     std::string why = importer.GetErrorString();
     for (char& c : why)

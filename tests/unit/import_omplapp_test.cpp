@@ -322,10 +322,9 @@ TEST(ImportOmplappMesh, MalformedFilesAreRefusedWithOneLineNamingTheMesh) {
 TEST(ImportOmplappMesh, ADocumentWithoutGeometryHasNoMesh) {
   Folder f;
   // (assimp would make a skeleton mesh of the nodes for display, not geometry to plan with: that is
-  // turned off, and what is left is nothing.)
+  // turned off.)
   EXPECT_EQ(robot_error(f, collada_document(UpAxis::z_up, {})),
-            f.path("problem.cfg") + ":3: [problem] robot: " + f.path("robot.dae") +
-                ": assimp cannot import it: After optimizing the scene graph, no data remains");
+            f.path("problem.cfg") + ":3: [problem] robot: " + f.path("robot.dae") + ": no mesh in the file");
 }
 
 TEST(ImportOmplappMesh, AMeshWithoutAreaInThePlaneIsRefused) {
