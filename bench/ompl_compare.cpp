@@ -86,13 +86,13 @@ constexpr double kDefaultResolution = 0.01;  // OMPL's default
 const char* const kReference = "RRTConnect";
 const char* const kOthers[] = {"KPIECE1", "PRM", "EST", "LBKPIECE1"};
 
-// Clearances (fractions of D) of the scenes that predate the corpus' "corpus" key, from
-// examples/scenes/README.md.
+// Clearances (fractions of D) of the scenes without a "corpus" key, from examples/scenes/README.md
+// (infeasible's slot is 2 % narrower than the peg: no tie).
 const std::map<std::string, double> kReadmeClearance = {
     {"wrench", 0.05},     {"feeder", 0.03},      {"rail", 0.03},       {"rail_6", 0.06},    {"rail_2", 0.02},
     {"fish", 0.05},       {"peg_slot_10", 0.10}, {"peg_slot_5", 0.05}, {"peg_slot_3", 0.03}, {"peg_slot_2", 0.02},
     {"peg_slot_1", 0.01}, {"peg_slot_0.5", 0.005}, {"bend_10", 0.10},  {"bend_5", 0.05},     {"bend_3", 0.03},
-    {"bend_2", 0.02},     {"bend_1", 0.01},      {"bend_0.5", 0.005},
+    {"bend_2", 0.02},     {"bend_1", 0.01},      {"bend_0.5", 0.005},   {"infeasible", -0.02},
 };
 
 struct Problem {

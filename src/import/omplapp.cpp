@@ -43,7 +43,7 @@ MeshScene read_mesh(const ProblemCfg& cfg, const std::filesystem::path& cfg_path
   }
 }
 
-/// Both coordinates of `prefix`.x / .y exist or neither; refuses an SE(3) problem.
+/// The pose `prefix`.x, .y, .theta; refuses an SE(3) problem (`prefix`.z or a rotation axis).
 Pose read_pose(const ProblemCfg& cfg, const std::string& prefix) {
   for (const char* k : {".z", ".axis.x", ".axis.y", ".axis.z"})
     if (cfg.has(prefix + k))
@@ -89,6 +89,75 @@ json polygon_json(const Polygon& p) {
   return a;
 }
 
+/// The robot's triangles in its own frame: OMPL.app's getRobotCenter() with the height dropped,
+/// subtracted in single precision from every corner (FCLMethodWrapper::getFCLModelFromScene); and the
+/// height range of the triangles.
+std::vector<Triangle> robot_triangles(const MeshScene& robot, Vec3f c, float& z_lo, float& z_hi) {
+  std::vector<Triangle> out;
+  z_lo = INFINITY, z_hi = -INFINITY;
+  const auto shifted = [&](const Vec3f& v) { return Vec2{v.x - c.x, v.y - c.y}; };  // float arithmetic
+  for (const import_detail::MeshPart& part : robot.parts) {
+    z_lo = std::min(z_lo, part.z_lo);
+    z_hi = std::max(z_hi, part.z_hi);
+    const auto& k = part.corners;
+    for (std::size_t i = 0; i + 2 < k.size(); i += 3) out.push_back({shifted(k[i]), shifted(k[i + 1]), shifted(k[i + 2])});
+  }
+  return out;
+}
+
+/// The robot as one simple polygon; pieces closer than 1 % of its size are joined (OMPL.app's
+/// Barriers robot is three bars 0.07 and 0.17 apart), and the joined robot contains OMPL.app's.
+Polygon robot_polygon(const ProblemCfg& cfg, const MeshScene& robot, const std::vector<Triangle>& tris,
+                      OmplappProblem& out) {
+  Box box;
+  for (const Triangle& t : tris)
+    for (const Vec2& p : {t.a, t.b, t.c}) box.add(p);
+  const double max_gap = tris.empty() ? 0.0 : kMaxRobotGap * norm(box.hi - box.lo);
+  import_detail::SinglePolygon fp = import_detail::single_polygon(tris, max_gap);
+  if (fp.pieces == 0) throw SceneError(cfg.where("robot") + robot.file + ": no triangle has area in the x-y plane");
+  if (fp.polygon.empty())
+    throw SceneError(cfg.where("robot") + robot.file + ": its footprint is " + std::to_string(fp.pieces) +
+                     " piece(s) with " + std::to_string(fp.holes) +
+                     " hole(s), not joined by closing gaps up to 1% of its size; tightfit's robot is one simple polygon");
+  out.robot_pieces = fp.pieces;
+  out.robot_gap_closed = fp.closed_gap;
+  return std::move(fp.polygon);
+}
+
+/// The world's footprint as simple polygons, from the meshes the robot can meet in height (OMPL.app
+/// collides in 3-D).
+std::vector<Polygon> world_obstacles(const ProblemCfg& cfg, const MeshScene& world, float z_lo, float z_hi,
+                                     OmplappProblem& out) {
+  out.world_triangles = world.triangles();
+  std::vector<Triangle> tris;
+  const auto plane = [](const Vec3f& v) { return Vec2{v.x, v.y}; };
+  for (const import_detail::MeshPart& part : world.parts) {
+    if (part.z_hi < z_lo || part.z_lo > z_hi) {
+      ++out.world_parts_skipped;
+      continue;
+    }
+    const auto& k = part.corners;
+    for (std::size_t i = 0; i + 2 < k.size(); i += 3) tris.push_back({plane(k[i]), plane(k[i + 1]), plane(k[i + 2])});
+  }
+  const std::vector<Region> regions = import_detail::union_of_triangles(tris);
+  if (regions.empty())
+    throw SceneError(cfg.where("world") + world.file +
+                     (tris.empty() && out.world_parts_skipped > 0
+                          ? ": no mesh reaches the robot's height range [" + detail::format_number(z_lo) + ", " +
+                                detail::format_number(z_hi) + "]"
+                          : std::string(": no triangle has area in the x-y plane")));
+  return import_detail::cut_into_simple_polygons(regions);
+}
+
+/// The volume enlarged on every side by the robot radius (see import_omplapp.hpp).
+Polygon boundary_of(const Box& volume, const Polygon& robot) {
+  double radius = 0.0;
+  for (const Vec2& v : robot) radius = std::max(radius, norm(v));
+  const Vec2 lo{volume.lo.x - radius, volume.lo.y - radius};
+  const Vec2 hi{volume.hi.x + radius, volume.hi.y + radius};
+  return {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+}
+
 }  // namespace
 
 json OmplappProblem::to_json() const {
@@ -113,75 +182,25 @@ OmplappProblem import_omplapp_problem(const std::filesystem::path& cfg_path) {
   const MeshScene robot = read_mesh(cfg, cfg_path, "robot");
   const MeshScene world = read_mesh(cfg, cfg_path, "world");
 
-  // The robot in its own frame: OMPL.app's getRobotCenter() with the height dropped, subtracted in
-  // single precision from every triangle corner (FCLMethodWrapper::getFCLModelFromScene).
   const Vec3f c = import_detail::mean_vertex(robot);
   out.robot_center = {c.x, c.y};
   out.robot_vertices = robot.vertices.size();
   out.robot_triangles = robot.triangles();
-  std::vector<Triangle> robot_tris;
-  float z_lo = INFINITY, z_hi = -INFINITY;
-  for (const import_detail::MeshPart& part : robot.parts) {
-    z_lo = std::min(z_lo, part.z_lo);
-    z_hi = std::max(z_hi, part.z_hi);
-    const auto& k = part.corners;
-    auto shifted = [&](const Vec3f& v) { return Vec2{static_cast<float>(v.x - c.x), static_cast<float>(v.y - c.y)}; };
-    for (std::size_t i = 0; i + 2 < k.size(); i += 3) robot_tris.push_back({shifted(k[i]), shifted(k[i + 1]), shifted(k[i + 2])});
-  }
-  // Pieces closer than 1 % of the robot's size are joined (OMPL.app's Barriers robot is three bars
-  // 0.07 and 0.17 apart; tightfit's robot is one polygon).  The joined robot contains OMPL.app's.
-  Box robot_box;
-  for (const Triangle& t : robot_tris)
-    for (const Vec2& p : {t.a, t.b, t.c}) robot_box.add(p);
-  const double max_gap = robot_tris.empty() ? 0.0 : kMaxRobotGap * norm(robot_box.hi - robot_box.lo);
-  import_detail::SinglePolygon robot_fp = import_detail::single_polygon(robot_tris, max_gap);
-  if (robot_fp.pieces == 0)
-    throw SceneError(cfg.where("robot") + robot.file + ": no triangle has area in the x-y plane");
-  if (robot_fp.polygon.empty())
-    throw SceneError(cfg.where("robot") + robot.file + ": its footprint is " + std::to_string(robot_fp.pieces) +
-                     " piece(s) with " + std::to_string(robot_fp.holes) +
-                     " hole(s), not joined by closing gaps up to 1% of its size; tightfit's robot is one simple polygon");
-  out.robot_pieces = robot_fp.pieces;
-  out.robot_gap_closed = robot_fp.closed_gap;
-
-  // The world: the meshes the robot can meet in height (OMPL.app collides in 3-D).
-  out.world_triangles = world.triangles();
-  std::vector<Triangle> world_tris;
-  for (const import_detail::MeshPart& part : world.parts) {
-    if (part.z_hi < z_lo || part.z_lo > z_hi) {
-      ++out.world_parts_skipped;
-      continue;
-    }
-    const auto& k = part.corners;
-    auto plane = [](const Vec3f& v) { return Vec2{v.x, v.y}; };
-    for (std::size_t i = 0; i + 2 < k.size(); i += 3) world_tris.push_back({plane(k[i]), plane(k[i + 1]), plane(k[i + 2])});
-  }
-  const std::vector<Region> world_regions = import_detail::union_of_triangles(world_tris);
-  if (world_regions.empty())
-    throw SceneError(cfg.where("world") + world.file +
-                     (world_tris.empty() && out.world_parts_skipped > 0
-                          ? ": no mesh reaches the robot's height range [" + detail::format_number(z_lo) + ", " +
-                                detail::format_number(z_hi) + "]"
-                          : std::string(": no triangle has area in the x-y plane")));
+  float z_lo = 0, z_hi = 0;
+  const Polygon robot_ring = robot_polygon(cfg, robot, robot_triangles(robot, c, z_lo, z_hi), out);
+  const std::vector<Polygon> obstacles = world_obstacles(cfg, world, z_lo, z_hi, out);
 
   if (!out.volume_given)  // OMPL.app's inferEnvironmentBounds: every world vertex, factor 1, add 0
     for (const Vec3f& v : world.vertices) out.volume.add({v.x, v.y});
   require_in_volume(cfg, "start", start, out.volume);
   require_in_volume(cfg, "goal", goal, out.volume);
 
-  const Polygon& robot_ring = robot_fp.polygon;
-  double radius = 0.0;
-  for (const Vec2& v : robot_ring) radius = std::max(radius, norm(v));
-  const Vec2 lo{out.volume.lo.x - radius, out.volume.lo.y - radius};
-  const Vec2 hi{out.volume.hi.x + radius, out.volume.hi.y + radius};
-
   json j = json::object();
   j["name"] = cfg.value_or("name", cfg_path.stem().string());
   j["robot"] = polygon_json(robot_ring);
-  json obstacles = json::array();
-  for (const Polygon& p : import_detail::cut_into_simple_polygons(world_regions)) obstacles.push_back(polygon_json(p));
-  j["obstacles"] = std::move(obstacles);
-  j["boundary"] = polygon_json({lo, {hi.x, lo.y}, hi, {lo.x, hi.y}});
+  j["obstacles"] = json::array();
+  for (const Polygon& p : obstacles) j["obstacles"].push_back(polygon_json(p));
+  j["boundary"] = polygon_json(boundary_of(out.volume, robot_ring));
   j["start"] = {start.x, start.y, start.theta};
   j["goal"] = {goal.x, goal.y, goal.theta};
   try {
