@@ -135,13 +135,14 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
   std::vector<int> found;
   std::vector<std::size_t> stack;
   std::vector<char> seen(n, 0);
+  std::vector<std::size_t> component;
   for (std::size_t k0 = 0; k0 < n; ++k0) {
     if (blocked[k0] || seen[k0]) continue;
     cover.regions_containing(centre(k0), 0.0, found);
     const bool free = !found.empty();
     stack.assign(1, k0);
     seen[k0] = 1;
-    std::vector<std::size_t> component;
+    component.clear();
     while (!stack.empty()) {
       const std::size_t k = stack.back();
       stack.pop_back();
@@ -162,9 +163,11 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
     if (stop(static_cast<long>(component.size()))) return;
   }
 
-  // 3. Squared distance (in cells) from each centre to the nearest blocked centre.
-  std::vector<double> edt(n);
-  {
+  // 3. Squared distance (in cells) from each centre to the nearest blocked centre, where erosion is
+  // possible at all.
+  const double erosion = disc.radius - 1.5 * s_;
+  std::vector<double> edt(n, INFINITY);
+  if (erosion > 0.0) {
     std::vector<double> f, d, z;
     std::vector<int> v;
     for (int j = 0; j < ny_; ++j) {
@@ -236,7 +239,6 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
     }
     return std::isfinite(distance_at(start_c));
   };
-  const double erosion = disc.radius - 1.5 * s_;
   if (erosion > 0.0 && run(erosion)) {
     eroded_ = true;
     available_ = true;
