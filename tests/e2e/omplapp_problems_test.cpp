@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tightfit/import_omplapp.hpp"
+#include "tightfit/planner.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -59,6 +60,28 @@ TEST(OmplappProblems, StartGoalAndShippedSolutionStatesAreFree) {
     }
   }
   std::printf("imported %zu OMPL.app problems from %s; checked %zu shipped solution paths\n", cfgs.size(), dir, paths);
+}
+
+// Each of the seven is planned, solved, and its path certified for the whole polygon.
+TEST(OmplappProblems, EachIsSolvedAndCertified) {
+  const char* dir = std::getenv("TIGHTFIT_OMPLAPP_DIR");
+  if (dir == nullptr || *dir == '\0')
+    GTEST_SKIP() << "TIGHTFIT_OMPLAPP_DIR is not set: set it to a folder of OMPL.app planar problems "
+                    "(e.g. /work/shared/omplapp/2D) to plan them";
+  const std::vector<fs::path> cfgs = problem_configs(dir);
+  ASSERT_FALSE(cfgs.empty()) << "no .cfg in " << dir;
+  for (const fs::path& cfg : cfgs) {
+    SCOPED_TRACE(cfg.string());
+    const OmplappProblem p = import_omplapp_problem(cfg);
+    CellPlanner planner(p.scene, options_from_scene(p.scene));
+    const PlanResult r = planner.solve(Termination(300.0));
+    ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
+    EXPECT_EQ(r.path.front(), p.scene.start);
+    EXPECT_EQ(r.path.back(), p.scene.goal);
+    const Validation v = validate_path(p.scene, r.path);
+    EXPECT_TRUE(v.valid) << v.to_json().dump();
+    std::printf("%s: %ld closed cells, %.3f s\n", cfg.stem().c_str(), r.stats.closed_nodes, r.stats.time_s);
+  }
 }
 
 }  // namespace
