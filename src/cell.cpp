@@ -2,6 +2,9 @@
 #include "tightfit/cell.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -38,6 +41,14 @@ std::vector<Vec2> robot_points(const Polygon& robot, int count) {
   }
   return pts;
 }
+
+namespace detail {
+struct CellCandidate {
+  ConstraintSource src;
+  Vec2 n_eps;            ///< the rows' coefficient of eps
+  double a_alpha = 0.0;  ///< their coefficient of alpha, before the rotation margin
+};
+}  // namespace detail
 
 namespace {
 
@@ -101,6 +112,52 @@ double reach_of(const CellContext& ctx, const std::vector<int>& regions) {
   return std::min(diam + rot, std::sqrt(2.0) * ctx.step) + rot;
 }
 
+/// The robot's convex pieces as flat arrays, with a bounding circle per piece: the guard search
+/// below tests every nearby obstacle vertex against every piece, and the circle rejects a piece out
+/// of reach with one distance.
+struct PieceTable {
+  std::vector<Polygon> pieces;       ///< what the table was built from
+  std::vector<Vec2> anchor, normal;  ///< per piece edge: its start and outward unit normal
+  std::vector<std::size_t> begin;    ///< piece j owns edges [begin[j], begin[j + 1])
+  std::vector<Vec2> center;          ///< a point inside the piece (its vertex average)
+  std::vector<double> radius;        ///< no point of the piece is farther from center (rounded up)
+
+  /// Rebuilt only when the pieces differ from the last call's (one comparison of their vertices):
+  /// a CellContext is filled in by its user, so a cache kept there could go stale.
+  void update(const std::vector<Polygon>& from) {
+    if (from == pieces) return;
+    pieces = from;
+    anchor.clear(), normal.clear(), begin.assign(1, 0), center.clear(), radius.clear();
+    for (const Polygon& piece : pieces) {
+      Vec2 c{};
+      for (std::size_t e = 0; e < piece.size(); ++e) {
+        anchor.push_back(piece[e]);
+        normal.push_back(edge_normal(piece, e));
+        c = c + piece[e];
+      }
+      c = (1.0 / static_cast<double>(piece.size())) * c;
+      double r = 0.0;
+      for (const Vec2& v : piece) r = std::max(r, norm(v - c));
+      begin.push_back(anchor.size());
+      center.push_back(c);
+      radius.push_back(r * (1.0 + 1e-12) + 1e-300);
+    }
+  }
+};
+
+/// Whether an obstacle vertex ro (robot frame) outside a piece is within `reach` of it: the answer of
+/// distance_to_convex(piece, ro) <= reach, which takes the distance to every edge.  Two upper bounds
+/// on that distance settle most calls: the distance to a point inside the piece (kept a relative
+/// 1e-9 short of reach, so that it settles it however the full minimum rounds), then the distance to
+/// the edge ro is farthest outside of.  Only the rest pay for every edge.
+bool within_reach(const Polygon& piece, std::size_t best, Vec2 ro, Vec2 inside, double reach) {
+  const Vec2 dc = ro - inside;
+  const double near = reach * (1.0 - 1e-9);
+  if (dot(dc, dc) <= near * near) return true;
+  if (point_segment_distance(ro, piece[best], piece[(best + 1) % piece.size()]) <= reach) return true;
+  return distance_to_convex(piece, ro) <= reach;
+}
+
 /// The cell's name at `base`: every point in its deepest region, every obstacle vertex within reach
 /// of a piece guarded by the piece's edge line it is farthest outside of.
 CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
@@ -121,12 +178,17 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
   near.lo = near.lo - Vec2{reach, reach};
   near.hi = near.hi + Vec2{reach, reach};
   const auto& ovs = ctx.cover->obstacle_vertices();
-  std::vector<std::vector<Vec2>> normals(ctx.pieces.size());
-  for (std::size_t j = 0; j < ctx.pieces.size(); ++j)
-    for (std::size_t e = 0; e < ctx.pieces[j].size(); ++e) normals[j].push_back(edge_normal(ctx.pieces[j], e));
+  thread_local PieceTable table;
+  table.update(ctx.pieces);
+  thread_local std::vector<double> circle;  // per piece: a vertex farther than this squared distance
+  circle.resize(ctx.pieces.size());         // from its center is farther than reach from the piece
+  for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {
+    const double lim = (table.radius[j] + reach) * (1.0 + 1e-12);
+    circle[j] = lim * lim;
+  }
   const double c = std::cos(base.theta), s = std::sin(base.theta);
   // Only the vertices in the box, from the cover's grid: a scan of all of them cost O(m) per cell.
-  std::vector<int> nearby;
+  thread_local std::vector<int> nearby;
   ctx.cover->obstacle_vertices_in(near, nearby);
   for (const int vi : nearby) {
     const auto oi = static_cast<std::size_t>(vi);
@@ -134,21 +196,178 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
     const Vec2 d = o - p0;
     const Vec2 ro{c * d.x + s * d.y, -s * d.x + c * d.y};  // o in the robot frame
     for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {
-      const Polygon& piece = ctx.pieces[j];
+      const Vec2 center = table.center[j];
+      const Vec2 dc = ro - center;
+      if (dot(dc, dc) > circle[j]) continue;
       int best = -1;
       double best_sd = -INFINITY;
-      for (std::size_t e = 0; e < piece.size(); ++e) {
-        const double sd = dot(normals[j][e], ro - piece[e]);
-        if (sd > best_sd) best_sd = sd, best = static_cast<int>(e);
+      for (std::size_t e = table.begin[j]; e < table.begin[j + 1]; ++e) {
+        const double sd = dot(table.normal[e], ro - table.anchor[e]);
+        if (sd > best_sd) best_sd = sd, best = static_cast<int>(e - table.begin[j]);
       }
       // A vertex inside a piece (within tol: touching) cannot be guarded; the base is free, so it
       // is a vertex on the piece's boundary, in contact, and it keeps the guard it lies on.
       if (best_sd < -ctx.tol) continue;
-      if (best_sd > reach || distance_to_convex(piece, ro) > reach) continue;
+      if (best_sd > reach) continue;
+      if (best_sd > 0.0 && !within_reach(ctx.pieces[j], static_cast<std::size_t>(best), ro, center, reach)) continue;
       name.guards.push_back({static_cast<int>(oi), static_cast<int>(j), best});
     }
   }
   return name;
+}
+
+
+/// The rotation error's secants per unit lever (see the file comment): two, at the nodes
+/// alpha_max / 2 and alpha_max.  Measured against one to four on the example scenes: closed cells
+/// peg_slot_0.5 98 -> 48, bend_0.5 122 -> 57, wrench 300 -> 277, fish 18,607 -> 13,593; three or four
+/// secants saved few more cells and cost rows.
+struct Secant {
+  double slope, intercept;
+};
+using Secants = std::array<Secant, 2>;
+
+Secants secants_for(double alpha_max) {
+  // e(alpha) = alpha^2/2 + |alpha|^3/6 is convex, so the piecewise-linear interpolant of e at the
+  // nodes 0 < a_1 < ... < a_m = alpha_max lies above it and is the max of its secants: one row per
+  // secant and sign keeps the linear cell inside the exact one, with a margin that is small for small
+  // rotations (a single secant, k|u||alpha|, ate a 0.5 % gap's rotation).
+  auto e = [](double a) { return a * a / 2.0 + a * a * a / 6.0; };
+  Secants out{};
+  double lo = 0.0;
+  const int m = static_cast<int>(out.size());
+  for (int j = m - 1; j >= 0; --j) {
+    const double hi = alpha_max / static_cast<double>(1 << j);
+    const double slope = (e(hi) - e(lo)) / (hi - lo);
+    out[static_cast<std::size_t>(m - 1 - j)] = {slope, e(lo) - slope * lo};
+    lo = hi;
+  }
+  return out;
+}
+
+/// The rows of one constraint: one per secant and sign, +-s|u|alpha + c|u| (a single row when the
+/// lever is 0).  A slack a rounding error below zero is clamped: the base pose is in the cell by
+/// construction.  Returns the number of rows; their tags are left to the caller.
+int rows_of(const detail::CellCandidate& c, const Secants& sec, double R, std::array<HalfSpace, 4>& out) {
+  const ConstraintSource& src = c.src;
+  const double b = std::max(src.slack0, 0.0);
+  if (src.lever <= 0.0) {
+    out[0] = {{c.n_eps.x, c.n_eps.y, c.a_alpha / R}, b, -1};
+    return 1;
+  }
+  std::size_t k = 0;
+  for (const Secant& s : sec) {
+    const double margin = s.slope * src.lever;
+    const double bb = b - s.intercept * src.lever;
+    out[k++] = {{c.n_eps.x, c.n_eps.y, (c.a_alpha + margin) / R}, bb, -1};
+    out[k++] = {{c.n_eps.x, c.n_eps.y, (c.a_alpha - margin) / R}, bb, -1};
+  }
+  return static_cast<int>(k);
+}
+
+/// Every constraint the name implies, in canonical order: each robot point against each edge of its
+/// region (equation 3 about p0), then each guard.
+void list_candidates(const CellContext& ctx, const Pose& base, const CellName& name,
+                     std::vector<detail::CellCandidate>& out) {
+  out.clear();
+  const Vec2 p0{base.x, base.y};
+  const Placement at(base);
+  const auto& regions = ctx.cover->regions();
+  for (std::size_t i = 0; i < ctx.points.size(); ++i) {
+    const int rid = name.regions[i];
+    const Region& region = regions[static_cast<std::size_t>(rid)];
+    const Vec2 v0 = at(ctx.points[i]);
+    const Vec2 u = v0 - p0;
+    const double lever = norm(u);
+    for (std::size_t e = 0; e < region.edges.size(); ++e) {
+      const HalfPlane& h = region.edges[e];
+      detail::CellCandidate c;
+      c.src.kind = ConstraintSource::Kind::point_in_region;
+      c.src.point = static_cast<int>(i);
+      c.src.region = rid;
+      c.src.region_edge = static_cast<int>(e);
+      c.src.artificial = region.edge_is_artificial(e);
+      c.src.slack0 = -h.eval(v0);
+      c.src.lever = lever;
+      c.n_eps = h.normal;
+      c.a_alpha = dot(h.normal, perp(u));
+      out.push_back(c);
+    }
+  }
+  // Moving edge / fixed vertex: with N, W the guard's normal and anchor placed at the base,
+  // Rot(alpha)N.(d - eps) >= N.W linearizes to N.eps - alpha perp(N).d <= N.(d - W), d = o - p0.
+  const auto& ovs = ctx.cover->obstacle_vertices();
+  for (const Guard& g : name.guards) {
+    const Polygon& piece = ctx.pieces[static_cast<std::size_t>(g.piece)];
+    const Vec2 n = edge_normal(piece, static_cast<std::size_t>(g.edge));
+    const Vec2 w = piece[static_cast<std::size_t>(g.edge)];
+    const Vec2 d = ovs[static_cast<std::size_t>(g.vertex)] - p0;
+    detail::CellCandidate c;
+    c.src.kind = ConstraintSource::Kind::guard;
+    c.src.guard = g;
+    c.src.slack0 = dot(n, at.unrotate(d) - w);
+    c.src.lever = norm(d);
+    const Vec2 N = at.rotate(n);
+    c.n_eps = N;
+    c.a_alpha = -dot(perp(N), d);
+    out.push_back(c);
+  }
+}
+
+struct Box3 {
+  Vec3 lo{}, hi{};
+};
+
+/// The cell's rotation and translation range in step coordinates.
+Box3 cell_box(const CellContext& ctx) {
+  const double B = ctx.step, A = ctx.radius * ctx.alpha_max;
+  return {{-B, -B, -A}, {B, B, A}};
+}
+
+Box3 grow(const Box3& b, double by) {
+  return {{b.lo[0] - by, b.lo[1] - by, b.lo[2] - by}, {b.hi[0] + by, b.hi[1] + by, b.hi[2] + by}};
+}
+
+/// How far a pruned cell's envelope reaches beyond its vertices, and the least slack a left-out
+/// constraint keeps inside it: far above rounding (and ctx.tol), far below any gap worth planning.
+double envelope_margin(const CellContext& ctx) {
+  return std::max(1e-9 * (ctx.step + ctx.radius * ctx.alpha_max), 1e3 * ctx.tol);
+}
+
+/// How many of a cell's candidate constraints build_pruned puts in order before the rest.
+constexpr std::size_t kSortedCandidates = 48;
+
+/// A box of steps with the largest translation |eps| and rotation |alpha| in it.
+struct Envelope {
+  Envelope(const Box3& b, double R)
+      : box(b),
+        eps(std::hypot(std::max(-b.lo[0], b.hi[0]), std::max(-b.lo[1], b.hi[1]))),
+        alpha(std::max(-b.lo[2], b.hi[2]) / R) {}
+  Box3 box;
+  double eps, alpha;
+};
+
+/// True when the constraint holds for every step in env with room to spare, so that leaving it out
+/// changes neither the cell nor any certification inside env:
+///  * each row keeps a slack of at least `need` over the whole box (so it is no facet); and
+///  * its exact function f then stays >= 0 along every step inside env, with the certification's own
+///    curvature bound (M / 8, see LinearizedCell::holds) to spare.  For a point the rows bound f from
+///    below (their margins cover the rotation error); a guard also has the cross term |alpha| |eps|
+///    (1 + |alpha|/2 + alpha^2/6) that the rows leave out (cell.hpp).
+bool never_binds(const ConstraintSource& s, const std::array<HalfSpace, 4>& rows, int n, const Envelope& env,
+                 double alpha_max, double delta) {
+  const double A = env.alpha, E = env.eps;
+  const double need =
+      s.kind == ConstraintSource::Kind::point_in_region
+          ? A * A * s.lever / 8.0 + delta
+          : A * E * (1.0 + alpha_max / 2.0 + alpha_max * alpha_max / 6.0) +
+                (A * A * (s.lever + E) + 2.0 * A * E) / 8.0 + delta;
+  for (int k = 0; k < n; ++k) {
+    const HalfSpace& h = rows[static_cast<std::size_t>(k)];
+    double slack = h.b;
+    for (std::size_t j = 0; j < 3; ++j) slack -= std::max(h.a[j] * env.box.lo[j], h.a[j] * env.box.hi[j]);
+    if (!(slack >= need)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -224,96 +443,126 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base)
 LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellName name)
     : ctx_(&ctx), base_(base), name_(std::move(name)) {
   if (std::find(name_.regions.begin(), name_.regions.end(), -1) != name_.regions.end()) return;
-  const double R = ctx.radius;
-  // The rotation error e(alpha) = |u| (alpha^2/2 + |alpha|^3/6) is convex, so the piecewise-linear
-  // interpolant of e at the nodes 0 < a_1 < ... < a_m = alpha_max lies above it and is the max of its
-  // secants: one row per secant and sign keeps the linear cell inside the exact one, with a margin
-  // that is small for small rotations (a single secant, k|u||alpha|, ate a 0.5 % gap's rotation).
-  struct Secant { double slope, intercept; };  // per unit lever
-  std::vector<Secant> secants;
-  {
-    // Two secants (nodes alpha_max/2 and alpha_max), measured against one to four on the example
-    // scenes: closed cells peg_slot_0.5 98 -> 48, bend_0.5 122 -> 57, wrench 300 -> 277, fish
-    // 18,607 -> 13,593; three or four secants saved few more cells and cost rows.
-    const int m = 2;
-    auto e = [](double a) { return a * a / 2.0 + a * a * a / 6.0; };
-    double lo = 0.0;
-    for (int j = m - 1; j >= 0; --j) {
-      const double hi = ctx.alpha_max / static_cast<double>(1 << j);
-      const double slope = (e(hi) - e(lo)) / (hi - lo);
-      secants.push_back({slope, e(lo) - slope * lo});
-      lo = hi;
-    }
-  }
-  const Vec2 p0{base.x, base.y};
-  const Placement at(base);
-  const auto& regions = ctx.cover->regions();
+  thread_local std::vector<detail::CellCandidate> candidates;
+  list_candidates(ctx, base_, name_, candidates);
+  if (!ctx.prune || !build_pruned(candidates)) build_all(candidates);
+}
 
+void LinearizedCell::build_all(const std::vector<detail::CellCandidate>& candidates) {
+  const CellContext& ctx = *ctx_;
+  const Secants sec = secants_for(ctx.alpha_max);
+  pruned_ = false;
   // Sized once: grown by doubling, these vectors (about 100 kB for 100 robot points) moved the heap's
   // top up and down on every cell, and the page faults of that churn cost as much as the cell itself
   // (wrench in a fresh process: 0.20 s against 0.10 s once the heap had grown).
-  std::size_t sources = name_.guards.size();
-  for (int rid : name_.regions) sources += regions[static_cast<std::size_t>(rid)].edges.size();
-  sources_.reserve(sources);
-  constraints_.reserve(2 * secants.size() * sources);
-
-  auto add_rows = [&](const ConstraintSource& src, Vec2 n_eps, double a_alpha) {
-    // A slack a rounding error below zero is clamped: the base pose is in the cell by construction.
-    const double b = std::max(src.slack0, 0.0);
+  sources_.clear();
+  constraints_.clear();
+  sources_.reserve(candidates.size());
+  constraints_.reserve(2 * sec.size() * candidates.size());
+  std::array<HalfSpace, 4> rows;
+  for (const detail::CellCandidate& c : candidates) {
     const int tag = static_cast<int>(sources_.size());
-    sources_.push_back(src);
-    if (src.lever <= 0.0) {
-      constraints_.push_back({{n_eps.x, n_eps.y, a_alpha / R}, b, tag});
-      return;
+    sources_.push_back(c.src);
+    const int n = rows_of(c, sec, ctx.radius, rows);
+    for (int k = 0; k < n; ++k) {
+      rows[static_cast<std::size_t>(k)].tag = tag;
+      constraints_.push_back(rows[static_cast<std::size_t>(k)]);
     }
-    for (const Secant& s : secants) {
-      const double margin = s.slope * src.lever;
-      const double bb = b - s.intercept * src.lever;
-      constraints_.push_back({{n_eps.x, n_eps.y, (a_alpha + margin) / R}, bb, tag});
-      constraints_.push_back({{n_eps.x, n_eps.y, (a_alpha - margin) / R}, bb, tag});
-    }
+  }
+  const Box3 box = cell_box(ctx);
+  polytope_ = intersect_halfspaces(constraints_, box.lo, box.hi, ctx.tol);
+}
+
+bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& candidates) {
+  // Rows are labelled 4 i + k for candidate i and packed below an index of 32 bits.
+  if (candidates.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / 4)) return false;
+  const CellContext& ctx = *ctx_;
+  const Secants sec = secants_for(ctx.alpha_max);
+  const double R = ctx.radius;
+  const double delta = envelope_margin(ctx);
+  const Box3 box = cell_box(ctx);
+  // Nearest first (smallest slack at the base): they are the likely facets, and the box of what is
+  // left after them is small enough to drop most of the rest unbuilt (on the curved rail's route,
+  // 822 of 5,367 rows are kept).  Only the nearest few are put in order, as packed keys (the slack
+  // as a float above the index): sorting all the candidates cost 6 % of the cell's instructions,
+  // and ordering the nearest 16, 48 or 128 gave the same total within 1 % (callgrind).
+  thread_local std::vector<std::uint64_t> order;
+  order.clear();
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const float slack = static_cast<float>(std::max(candidates[i].src.slack0, 0.0));
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &slack, sizeof bits);  // monotone in the value for floats >= 0
+    order.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint64_t>(i));
+  }
+  const std::size_t sorted = std::min<std::size_t>(order.size(), kSortedCandidates);
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(sorted), order.end());
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(sorted));
+
+  thread_local std::vector<char> keep;
+  keep.assign(candidates.size(), 0);
+  thread_local std::vector<HalfSpace> batch;
+  thread_local std::vector<int> ids;
+  batch.clear();
+  ids.clear();
+  HalfSpaceClipper clipper(box.lo, box.hi, ctx.tol);
+  Envelope env(grow(box, delta), R);
+  std::size_t in_batch = 0, batch_size = 16;
+  auto flush = [&] {
+    if (batch.empty()) return true;
+    if (!clipper.clip(batch, ids)) return false;
+    Box3 b;
+    clipper.bounds(b.lo, b.hi);
+    env = Envelope(grow(b, delta), R);
+    batch.clear();
+    ids.clear();
+    in_batch = 0;
+    batch_size *= 2;
+    return true;
   };
+  std::array<HalfSpace, 4> rows;
+  for (const std::uint64_t key : order) {
+    const std::size_t i = static_cast<std::size_t>(key & 0xffffffffu);
+    const detail::CellCandidate& c = candidates[i];
+    const int n = rows_of(c, sec, R, rows);
+    if (never_binds(c.src, rows, n, env, ctx.alpha_max, delta)) continue;
+    keep[i] = 1;
+    for (int k = 0; k < n; ++k) {
+      batch.push_back(rows[static_cast<std::size_t>(k)]);
+      ids.push_back(static_cast<int>(4 * i) + k);
+    }
+    if (++in_batch == batch_size && !flush()) return false;
+  }
+  if (!flush()) return false;
+  Polytope P = clipper.result();
+  if (P.empty()) return false;
 
-  // Moving vertex / fixed edge: equation 3 about p0, each robot point inside its region.
-  for (std::size_t i = 0; i < ctx.points.size(); ++i) {
-    const int rid = name_.regions[i];
-    const Region& region = regions[static_cast<std::size_t>(rid)];
-    const Vec2 v0 = at(ctx.points[i]);
-    const Vec2 u = v0 - p0;
-    for (std::size_t e = 0; e < region.edges.size(); ++e) {
-      const HalfPlane& h = region.edges[e];
-      ConstraintSource src;
-      src.kind = ConstraintSource::Kind::point_in_region;
-      src.point = static_cast<int>(i);
-      src.region = rid;
-      src.region_edge = static_cast<int>(e);
-      src.artificial = region.edge_is_artificial(e);
-      src.slack0 = -h.eval(v0);
-      src.lever = norm(u);
-      add_rows(src, h.normal, dot(h.normal, perp(u)));
+  // The kept constraints in canonical order (as build_all lists them), facets renumbered to match.
+  thread_local std::vector<int> row_ids;
+  row_ids.clear();
+  sources_.clear();
+  constraints_.clear();
+  const auto kept = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 1));
+  sources_.reserve(kept);
+  constraints_.reserve(4 * kept);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (!keep[i]) continue;
+    const int tag = static_cast<int>(sources_.size());
+    sources_.push_back(candidates[i].src);
+    const int n = rows_of(candidates[i], sec, R, rows);
+    for (int k = 0; k < n; ++k) {
+      rows[static_cast<std::size_t>(k)].tag = tag;
+      constraints_.push_back(rows[static_cast<std::size_t>(k)]);
+      row_ids.push_back(static_cast<int>(4 * i) + k);
     }
   }
-
-  // Moving edge / fixed vertex: with N, W the guard's normal and anchor placed at the base,
-  // Rot(alpha)N.(d - eps) >= N.W linearizes to N.eps - alpha perp(N).d <= N.(d - W), d = o - p0.
-  const auto& ovs = ctx.cover->obstacle_vertices();
-  for (const Guard& g : name_.guards) {
-    const Polygon& piece = ctx.pieces[static_cast<std::size_t>(g.piece)];
-    const Vec2 n = edge_normal(piece, static_cast<std::size_t>(g.edge));
-    const Vec2 w = piece[static_cast<std::size_t>(g.edge)];
-    const Vec2 d = ovs[static_cast<std::size_t>(g.vertex)] - p0;
-    ConstraintSource src;
-    src.kind = ConstraintSource::Kind::guard;
-    src.guard = g;
-    src.slack0 = dot(n, at.unrotate(d) - w);
-    src.lever = norm(d);
-    const Vec2 N = at.rotate(n);
-    add_rows(src, N, -dot(perp(N), d));
-  }
-
-  const double B = ctx.step;
-  polytope_ = intersect_halfspaces(constraints_, {-B, -B, -R * ctx.alpha_max},
-                                   {B, B, R * ctx.alpha_max}, ctx.tol);
+  for (Polytope::Facet& f : P.facets)
+    if (f.constraint >= 0)
+      f.constraint = static_cast<int>(std::lower_bound(row_ids.begin(), row_ids.end(), f.constraint) - row_ids.begin());
+  polytope_ = std::move(P);
+  pruned_ = true;
+  envelope_lo_ = env.box.lo;
+  envelope_hi_ = env.box.hi;
+  return true;
 }
 
 bool LinearizedCell::facet_is_crossable(std::size_t f) const {
@@ -364,6 +613,25 @@ double LinearizedCell::exact_value(const ConstraintSource& s, const Placement& a
   return dot(N, o - at(piece[e]));
 }
 
+bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, double alpha, double eps,
+                           bool quick) const {
+  // Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
+  // against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
+  const double M = s.kind == ConstraintSource::Kind::point_in_region
+                       ? alpha * alpha * s.lever
+                       : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
+  // f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
+  // relative to the turning robot.  With the chord bound below losing at most M / 8, a constraint
+  // with that much slack holds along the whole step -- the verdict the exact test would give.
+  if (quick && s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0) return true;
+  const double f0 = std::max(s.slack0, 0.0);
+  const double f1 = exact_value(s, at);
+  // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
+  const double t = M > 0.0 ? std::clamp((f0 - f1 + M / 2.0) / M, 0.0, 1.0) : (f1 < f0 ? 1.0 : 0.0);
+  const double low = (1.0 - t) * f0 + t * f1 - t * (1.0 - t) * M / 2.0;
+  return low >= -ctx_->tol;
+}
+
 bool LinearizedCell::certified(const Vec3& x) const {
   const double alpha = std::fabs(x[2]) / ctx_->radius;
   if (alpha > ctx_->alpha_max * (1.0 + 1e-12)) return false;
@@ -372,21 +640,34 @@ bool LinearizedCell::certified(const Vec3& x) const {
   // Inside the linear cell: that bounds the reach, so the obstacle vertices left out are out of reach.
   for (const HalfSpace& h : constraints_)
     if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
+  // The constraints a pruned cell left out provably hold inside its envelope only.
+  if (pruned_)
+    for (std::size_t k = 0; k < 3; ++k)
+      if (x[k] < envelope_lo_[k] || x[k] > envelope_hi_[k]) return certified_unpruned(x);
   const double eps = std::hypot(x[0], x[1]);
   const Placement at(pose_at(x));  // one sine and cosine for all the constraints
-  for (const ConstraintSource& s : sources_) {
-    // Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
-    // against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
-    const double M = s.kind == ConstraintSource::Kind::point_in_region
-                         ? alpha * alpha * s.lever
-                         : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
-    const double f0 = std::max(s.slack0, 0.0);
-    const double f1 = exact_value(s, at);
-    // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
-    const double t = M > 0.0 ? std::clamp((f0 - f1 + M / 2.0) / M, 0.0, 1.0) : (f1 < f0 ? 1.0 : 0.0);
-    const double low = (1.0 - t) * f0 + t * f1 - t * (1.0 - t) * M / 2.0;
-    if (low < -ctx_->tol) return false;
+  for (const ConstraintSource& s : sources_)
+    if (!holds(s, at, alpha, eps, pruned_)) return false;
+  return true;
+}
+
+bool LinearizedCell::certified_unpruned(const Vec3& x) const {
+  thread_local std::vector<detail::CellCandidate> candidates;
+  list_candidates(*ctx_, base_, name_, candidates);
+  const Secants sec = secants_for(ctx_->alpha_max);
+  std::array<HalfSpace, 4> rows;
+  for (const detail::CellCandidate& c : candidates) {
+    const int n = rows_of(c, sec, ctx_->radius, rows);
+    for (int k = 0; k < n; ++k) {
+      const HalfSpace& h = rows[static_cast<std::size_t>(k)];
+      if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
+    }
   }
+  const double alpha = std::fabs(x[2]) / ctx_->radius;
+  const double eps = std::hypot(x[0], x[1]);
+  const Placement at(pose_at(x));
+  for (const detail::CellCandidate& c : candidates)
+    if (!holds(c.src, at, alpha, eps, false)) return false;
   return true;
 }
 

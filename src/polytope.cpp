@@ -58,10 +58,6 @@ void plane_basis(const Vec3& n, Vec3& e1, Vec3& e2) {
   e2 = cross3(n, e1);
 }
 
-// ---------------------------------------------------------------------------------------------------
-// Clipping
-// ---------------------------------------------------------------------------------------------------
-
 /// Which of two constraints supporting the same facet is reported: an input half-space rather than a
 /// box side (the input carries the obstacle the facet stands for), otherwise the smaller index -- so
 /// the canonical form does not depend on the processing order.
@@ -69,6 +65,14 @@ bool preferred(int candidate, int current) {
   if (current < 0) return candidate >= 0 || candidate > current;
   return candidate >= 0 && candidate < current;
 }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------
+// Clipping
+// ---------------------------------------------------------------------------------------------------
+
+namespace detail {
 
 class Clipper {
  public:
@@ -100,6 +104,14 @@ class Clipper {
   }
 
   bool empty() const { return empty_; }
+  void make_empty() { empty_ = true; }
+  double tol() const { return tol_; }
+  /// The axis-aligned box of the vertices.
+  void bounds(Vec3& lo, Vec3& hi) const {
+    for (int k = 0; k < 3; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+    for (const Vec3& v : pos_)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+  }
   /// The vertex centroid: a point inside the current polytope.
   const Vec3& center() const { return center_; }
 
@@ -110,6 +122,10 @@ class Clipper {
     // hundreds of constraints and a dozen facets.
     const double center_dist = dot3(p.n, center_) - p.d;
     if (center_dist + radius_ < -tol_) return true;
+    // The vertices' box is the tighter bound for a flat polytope (a cell in a thin passage).
+    const double box_max = dot3(p.n, box_mid_) - p.d + std::fabs(p.n[0]) * box_half_[0] +
+                           std::fabs(p.n[1]) * box_half_[1] + std::fabs(p.n[2]) * box_half_[2];
+    if (box_max < -tol_) return true;
 
     const int nv = static_cast<int>(pos_.size());
     dist_.resize(nv);
@@ -200,6 +216,7 @@ class Clipper {
   std::vector<int> loops_;
   Vec3 center_{};
   double radius_ = 0.0;
+  Vec3 box_mid_{}, box_half_{};  // the vertices' box, slightly inflated
   // Scratch, kept to avoid reallocating per plane.
   std::vector<double> dist_;
   std::vector<signed char> side_;
@@ -424,6 +441,12 @@ void Clipper::update_bounds() {
   center_ = c;
   // Slightly inflated so rounding in the sphere test can never reject a cutting plane.
   radius_ = std::sqrt(r2) * (1.0 + 1e-12) + 1e-300;
+  Vec3 lo, hi;
+  bounds(lo, hi);
+  for (int k = 0; k < 3; ++k) {
+    box_mid_[k] = 0.5 * (lo[k] + hi[k]);
+    box_half_[k] = 0.5 * (hi[k] - lo[k]) * (1.0 + 1e-12) + 1e-12 * std::fabs(box_mid_[k]) + 1e-300;
+  }
 }
 
 Polytope Clipper::result() const {
@@ -484,6 +507,10 @@ Polytope Clipper::result() const {
   }
   return out;
 }
+
+}  // namespace detail
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------------
 // Seidel's LP
@@ -626,7 +653,7 @@ Vec3 Polytope::facet_centroid(std::size_t f) const {
 }
 
 Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, const Vec3& hi, double tol) {
-  Clipper clipper(lo, hi, tol);
+  detail::Clipper clipper(lo, hi, tol);
   if (clipper.empty()) return {};
   // Clip with the half-spaces nearest an interior point first: they are the likely facets, and once
   // the polytope is small the rest are mostly rejected without cutting.  Two rounds: the nearest to
@@ -665,6 +692,30 @@ Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, con
     if (pending[i] && !clipper.clip(planes[i], static_cast<int>(i))) return {};
   return clipper.result();
 }
+
+HalfSpaceClipper::HalfSpaceClipper(const Vec3& lo, const Vec3& hi, double tol)
+    : clipper_(std::make_unique<detail::Clipper>(lo, hi, tol)) {}
+
+HalfSpaceClipper::~HalfSpaceClipper() = default;
+
+bool HalfSpaceClipper::clip(std::span<const HalfSpace> hs, std::span<const int> ids) {
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    if (clipper_->empty()) return false;
+    Plane p;
+    if (!normalize(hs[i], p)) {
+      if (hs[i].b < -clipper_->tol()) clipper_->make_empty();  // 0 <= b fails everywhere
+      continue;
+    }
+    if (!clipper_->clip(p, ids[i])) return false;
+  }
+  return !clipper_->empty();
+}
+
+bool HalfSpaceClipper::empty() const { return clipper_->empty(); }
+
+void HalfSpaceClipper::bounds(Vec3& lo, Vec3& hi) const { clipper_->bounds(lo, hi); }
+
+Polytope HalfSpaceClipper::result() const { return clipper_->result(); }
 
 LpSolution solve_lp(std::span<const HalfSpace> hs, const Vec3& c, const Vec3& lo, const Vec3& hi) {
   LpSolution sol;

@@ -31,6 +31,16 @@
 // linear, so every step is certified afterwards from exact values: each constraint function f(t) along
 // the straight step is known exactly at both ends and |f''| is bounded, so f >= 0 on the whole step
 // follows from f(t) >= (1-t) f(0) + t f(1) - t (1-t) max|f''| / 2; a step that fails is shortened.
+//
+// Pruning (CellContext::prune): a many-vertex robot beside a curved wall has hundreds of guards per
+// cell, nearly all far from binding.  The cell clips its constraints nearest first in growing
+// batches; after each batch the box around what is left (the *envelope*) bounds |eps| and |alpha| for
+// every step of the cell, and a constraint whose rows keep a margin over the whole envelope and whose
+// exact function provably stays positive on every step inside it (the rows bound f from below up to
+// the cross term |alpha| |eps|, and the certification's own chord bound loses at most max|f''| / 8)
+// is left out: it is no facet, and it passes every certification inside the envelope.  A step that
+// leaves the envelope is certified against every constraint.  The polytope's facets and every
+// certified step are those of the full constraint set.
 #pragma once
 
 #include <array>
@@ -65,6 +75,10 @@ struct CellContext {
   double step = 1.0;            ///< the cell's translation range is +-step in x and in y
   double tol = 1e-12;           ///< absolute geometric tolerance (scene diameter * 1e-12)
   double locate_tol = 1e-9;     ///< how far outside a region a point still counts as in it
+  /// Leave out of each cell the constraints that provably never bind in it (LinearizedCell).  false
+  /// builds every row and checks every constraint on every step: the same cells and verdicts, slower;
+  /// kept for comparisons (the unit tests hold the two against each other).
+  bool prune = true;
 };
 
 /// An obstacle vertex kept outside a robot piece by one of the piece's edge lines.
@@ -98,8 +112,14 @@ struct ConstraintSource {
   double lever = 0.0;    ///< |u| (robot point from the robot origin) or |d| (obstacle vertex from it)
 };
 
-/// The name of the cell that LinearizedCell(ctx, q) would build, without building it.
+/// The name of the cell that LinearizedCell(ctx, q) would build, without building it.  O(n + v p)
+/// for n robot points and v obstacle vertices near p convex pieces; a piece's bounding circle
+/// settles most vertex-piece pairs of a many-vertex robot without looking at its edges.
 CellName cell_name(const CellContext& ctx, const Pose& q);
+
+namespace detail {
+struct CellCandidate;  // src/cell.cpp: a constraint before the cell keeps or drops it
+}
 
 class LinearizedCell {
  public:
@@ -108,6 +128,13 @@ class LinearizedCell {
   /// is collision-free.  An empty cell (name().regions has a -1) when a point is in no region.
   /// O(n + v) constraints for n points and v nearby obstacle vertices; the canonical form by
   /// polytope clipping, O((n + v) F) for F facets.
+  ///
+  /// With ctx.prune, the constraints are clipped nearest first in growing batches, and a constraint
+  /// whose rows all keep a margin over the box around what is left -- the cell's *envelope* -- and
+  /// whose exact function provably stays positive on every step inside it is left out (never_binds
+  /// in cell.cpp gives the bound).  The polytope and every certification are those of the full
+  /// constraint set; a step leaving the envelope is certified against the full set.  Near a curved
+  /// wall most of the hundreds of guards of a many-vertex robot are such constraints.
   LinearizedCell(const CellContext& ctx, const Pose& base);
   /// The same, with the name already known.  Precondition: name == cell_name(ctx, base).
   LinearizedCell(const CellContext& ctx, const Pose& base, CellName name);
@@ -116,6 +143,9 @@ class LinearizedCell {
   const CellName& name() const { return name_; }
   const Polytope& polytope() const { return polytope_; }
   bool empty() const { return polytope_.empty(); }
+  /// The rows the cell keeps, tagged by source.  With ctx.prune, rows that hold with a margin on the
+  /// whole envelope (which contains the polytope) are left out: they are not facets, and no step
+  /// inside the cell meets them.
   const std::vector<HalfSpace>& constraints() const { return constraints_; }
   const ConstraintSource& source(int constraint) const {
     return sources_[static_cast<std::size_t>(constraints_[static_cast<std::size_t>(constraint)].tag)];
@@ -134,7 +164,14 @@ class LinearizedCell {
   bool contains(const Pose& q) const { return step_fraction(step_to(q)) == 1.0; }
 
  private:
+  void build_all(const std::vector<detail::CellCandidate>& candidates);
+  /// False (nothing kept) when the clipping ends empty: build_all then decides as before.
+  bool build_pruned(const std::vector<detail::CellCandidate>& candidates);
   bool certified(const Vec3& x) const;
+  /// Every constraint the name implies, rows and exact values, as an unpruned cell checks them.
+  bool certified_unpruned(const Vec3& x) const;
+  /// One constraint's certification along the step to `at`; `quick` first tries the motion bound.
+  bool holds(const ConstraintSource& s, const Placement& at, double alpha, double eps, bool quick) const;
   double exact_value(const ConstraintSource& s, const Placement& at) const;
   const CellContext* ctx_;
   Pose base_;
@@ -142,6 +179,8 @@ class LinearizedCell {
   std::vector<HalfSpace> constraints_;
   std::vector<ConstraintSource> sources_;
   Polytope polytope_;
+  bool pruned_ = false;           ///< some constraints were left out (build_pruned)
+  Vec3 envelope_lo_{}, envelope_hi_{};  ///< where the left-out constraints provably hold
 };
 
 }  // namespace tightfit

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -45,6 +46,39 @@ struct Polytope {
 /// constraint (input indices ascending, then box sides -1, -2, ..., -6).
 Polytope intersect_halfspaces(std::span<const HalfSpace> hs, const Vec3& lo, const Vec3& hi,
                               double tol = 1e-12);
+
+namespace detail {
+class Clipper;  // src/polytope.cpp
+}
+
+/// intersect_halfspaces one batch at a time, with a look at the polytope between batches: a caller
+/// that can prove a half-space redundant from the bounds of what is left (LinearizedCell drops rows
+/// that cannot bind within them) need not build it at all.  The facets are those intersect_halfspaces
+/// finds for the union of the batches (the clipping order differs, so vertex coordinates may differ
+/// by rounding); each carries the id its half-space was given, ids decide between duplicate supports
+/// as input indices do there (the smaller wins), and facets are ordered by id, then box sides.
+class HalfSpaceClipper {
+ public:
+  /// Starts from the box [lo, hi]; tol as for intersect_halfspaces.
+  HalfSpaceClipper(const Vec3& lo, const Vec3& hi, double tol = 1e-12);
+  ~HalfSpaceClipper();
+  HalfSpaceClipper(const HalfSpaceClipper&) = delete;
+  HalfSpaceClipper& operator=(const HalfSpaceClipper&) = delete;
+
+  /// Cuts with hs[i] labelled ids[i] (ids >= 0, distinct over all batches), in the order given.
+  /// Precondition: ids.size() == hs.size().  False once the polytope is empty (then it stays empty).
+  /// O(|hs| F) for F the current face count, as intersect_halfspaces.
+  bool clip(std::span<const HalfSpace> hs, std::span<const int> ids);
+  bool empty() const;
+  /// The axis-aligned box of the current polytope's vertices (it contains the polytope).  O(V).
+  /// Precondition: !empty().
+  void bounds(Vec3& lo, Vec3& hi) const;
+  /// The canonical form so far; an empty polytope if empty().  O(V + F log F).
+  Polytope result() const;
+
+ private:
+  std::unique_ptr<detail::Clipper> clipper_;
+};
 
 struct LpSolution {
   enum class Status { optimal, infeasible };

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "cell_reference.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/validate.hpp"
@@ -158,6 +159,192 @@ TEST_F(CellFixture, CrossableFacetsAreArtificialWallsOrRotationBounds) {
     }
   }
   EXPECT_GT(crossable, 0);
+}
+
+/// A U-shaped robot of many vertices (rounded outer corners, a rounded slot) beside a curved rail of
+/// many edges: the case the pruned cell and the culled guard search are for, with hundreds of guards
+/// per cell.
+Scene curved_scene() {
+  Scene s;
+  s.name = "cell_test_curved";
+  Polygon u;
+  const double L = 2.0, H = 1.6, slot = 0.8, t = 0.5;  // length, height, slot width, base thickness
+  const auto arc = [&](Vec2 c, double r, double a0, double a1, int n) {
+    for (int i = 0; i < n; ++i) {
+      const double a = a0 + (a1 - a0) * i / (n - 1);
+      u.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+    }
+  };
+  // Counter-clockwise: along the bottom towards +x, up the slot's mouth, into the slot and back out.
+  arc({-L / 2 + 0.3, -H / 2 + 0.3}, 0.3, M_PI, 1.5 * M_PI, 8);
+  u.push_back({L / 2, -H / 2});
+  u.push_back({L / 2, -slot / 2});
+  arc({-L / 2 + t + 0.2, -slot / 2 + 0.2}, 0.2, 1.5 * M_PI, M_PI, 7);
+  arc({-L / 2 + t + 0.2, slot / 2 - 0.2}, 0.2, M_PI, 0.5 * M_PI, 7);
+  u.push_back({L / 2, slot / 2});
+  u.push_back({L / 2, H / 2});
+  arc({-L / 2 + 0.3, H / 2 - 0.3}, 0.3, 0.5 * M_PI, M_PI, 8);
+  s.robot = u;
+  s.boundary = rect(-8, -8, 8, 8);
+  s.boundary_given = true;
+  // The rail: an annular sector of radius 4 +- 0.25, 40 edges on each side.
+  Polygon rail;
+  const int n = 41;
+  for (int i = 0; i < n; ++i) {
+    const double a = -0.6 + 1.2 * i / (n - 1);
+    rail.push_back({4.25 * std::cos(a), 4.25 * std::sin(a)});
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double a = -0.6 + 1.2 * i / (n - 1);
+    rail.push_back({3.75 * std::cos(a), 3.75 * std::sin(a)});
+  }
+  s.obstacles.push_back(rail);
+  s.start = {0, -6, 0};
+  s.goal = {0, 6, 0};
+  return parse_scene(scene_to_json(s));
+}
+
+CellContext context_for(const Scene& scene, const FreeSpaceCover& cover, int points) {
+  CellContext ctx;
+  ctx.scene = &scene;
+  ctx.cover = &cover;
+  ctx.points = robot_points(scene.robot, points);
+  ctx.pieces = convex_pieces(scene.robot);
+  ctx.radius = scene.robot_radius();
+  ctx.alpha_max = 0.2;
+  ctx.step = ctx.radius;
+  ctx.tol = 1e-12 * 16;
+  ctx.locate_tol = 1e-9 * scene.robot_diameter();
+  return ctx;
+}
+
+/// Free poses as the search meets them: `count` random free poses near the rail, each followed by the
+/// poses one step away through its cell's first facets (on walls, in contact with obstacle vertices).
+std::vector<Pose> search_like_poses(const Scene& scene, const CellContext& ctx, std::uint64_t seed, int count) {
+  std::mt19937_64 gen(seed);
+  auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+  std::vector<Pose> out;
+  for (int trial = 0, bases = 0; trial < 40 * count && bases < count; ++trial) {
+    const double a = uniform(-0.9, 0.9), r = uniform(2.0, 6.0);
+    const Pose q{r * std::cos(a), r * std::sin(a), uniform(-3.2, 3.2)};
+    if (check_pose(scene, q).collision) continue;
+    ++bases;
+    out.push_back(q);
+    const LinearizedCell cell(ctx, q);
+    if (cell.empty()) continue;
+    for (std::size_t f = 0; f < cell.polytope().facets.size() && f < 6; ++f) {
+      const Vec3 x = cell.polytope().facet_centroid(f);
+      const double lambda = cell.step_fraction(x);
+      if (lambda > 0) out.push_back(cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]}));
+    }
+  }
+  return out;
+}
+
+bool same_source(const ConstraintSource& a, const ConstraintSource& b) {
+  return a.kind == b.kind && a.point == b.point && a.region == b.region && a.region_edge == b.region_edge &&
+         a.guard == b.guard;
+}
+
+TEST(CellName, CulledGuardSearchMatchesTheFullSearch) {
+  // cell_name culls pieces by bounding circles and settles distances by upper bounds; the plain
+  // search (every vertex against every piece edge, full distances) must give the same names.
+  for (const Scene& scene : {test_scene(), curved_scene()}) {
+    const FreeSpaceCover cover(scene);
+    for (int points : {0, 40}) {
+      const CellContext ctx = context_for(scene, cover, points);
+      const auto poses = search_like_poses(scene, ctx, 5 + static_cast<std::uint64_t>(points), 120);
+      ASSERT_GT(poses.size(), 200u);
+      std::size_t guards = 0;
+      for (const Pose& q : poses) {
+        const CellName fast = cell_name(ctx, q), slow = cell_test::reference_cell_name(ctx, q);
+        EXPECT_EQ(fast, slow) << scene.name << " at " << q.x << " " << q.y << " " << q.theta;
+        guards += slow.guards.size();
+      }
+      // The guard search is exercised: hundreds of guards per pose beside the rail.
+      const std::size_t per_pose = scene.name == "cell_test_curved" ? 100 : 2;
+      EXPECT_GT(guards, per_pose * poses.size()) << scene.name << ": " << guards << " guards";
+    }
+  }
+}
+
+TEST(LinearizedCell, PrunedCellIsTheFullCell) {
+  // A pruned cell (ctx.prune) leaves out constraints it proves never bind.  Against the full cell
+  // (every row built, every constraint checked on every step): the same facets from the same
+  // sources, only rows of the full set kept, the same crossable facets, and the same certified
+  // fraction of every step -- inside the cell, on its facets, beyond them and out of the envelope.
+  std::size_t kept_rows = 0, full_rows = 0, steps = 0, partial = 0;
+  for (const Scene& scene : {test_scene(), curved_scene()}) {
+    const FreeSpaceCover cover(scene);
+    CellContext pruned = context_for(scene, cover, 0);
+    CellContext full = pruned;
+    full.prune = false;
+    std::mt19937_64 gen(99);
+    auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+    for (const Pose& q : search_like_poses(scene, full, 17, 60)) {
+      const CellName name = cell_name(full, q);
+      const LinearizedCell a(pruned, q, name), b(full, q, name);
+      ASSERT_EQ(a.empty(), b.empty());
+      if (b.empty()) continue;
+      const Polytope &P = a.polytope(), &Q = b.polytope();
+      ASSERT_EQ(P.facets.size(), Q.facets.size()) << scene.name << " at " << q.x << " " << q.y << " " << q.theta;
+      for (std::size_t f = 0; f < P.facets.size(); ++f) {
+        const int ca = P.facets[f].constraint, cb = Q.facets[f].constraint;
+        ASSERT_EQ(ca < 0, cb < 0);
+        if (ca < 0) {
+          EXPECT_EQ(ca, cb);
+        } else {
+          EXPECT_TRUE(same_source(a.source(ca), b.source(cb)));
+          const HalfSpace &ha = a.constraints()[static_cast<std::size_t>(ca)],
+                          &hb = b.constraints()[static_cast<std::size_t>(cb)];
+          EXPECT_EQ(ha.a, hb.a);
+          EXPECT_EQ(ha.b, hb.b);
+        }
+        EXPECT_EQ(a.facet_is_crossable(f), b.facet_is_crossable(f));
+        const Vec3 ga = P.facet_centroid(f), gb = Q.facet_centroid(f);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(ga[static_cast<std::size_t>(k)], gb[static_cast<std::size_t>(k)], 1e-9);
+      }
+      // Every kept row is a row of the full cell, from the same source.
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < a.constraints().size(); ++i) {
+        const HalfSpace& h = a.constraints()[i];
+        while (j < b.constraints().size() &&
+               !(b.constraints()[j].a == h.a && b.constraints()[j].b == h.b &&
+                 same_source(b.source(static_cast<int>(j)), a.source(static_cast<int>(i)))))
+          ++j;
+        ASSERT_LT(j, b.constraints().size()) << "row " << i << " is not a row of the full cell";
+      }
+      kept_rows += a.constraints().size();
+      full_rows += b.constraints().size();
+      // Steps: to facet centroids, to random points of the cell, and 1.3x / 3x beyond them.
+      std::vector<Vec3> xs;
+      for (std::size_t f = 0; f < Q.facets.size(); ++f) xs.push_back(Q.facet_centroid(f));
+      for (int k = 0; k < 10; ++k) {
+        Vec3 x{0, 0, 0};
+        double wsum = 0;
+        for (const Vec3& v : Q.vertices) {
+          const double w = uniform(0, 1);
+          wsum += w;
+          for (std::size_t d = 0; d < 3; ++d) x[d] += w * v[d];
+        }
+        for (double& c : x) c /= wsum;
+        xs.push_back(x);
+      }
+      const std::size_t inside = xs.size();
+      for (std::size_t k = 0; k < inside; ++k)
+        for (double m : {1.3, 3.0}) xs.push_back({m * xs[k][0], m * xs[k][1], m * xs[k][2]});
+      for (const Vec3& x : xs) {
+        const double fa = a.step_fraction(x), fb = b.step_fraction(x);
+        EXPECT_EQ(fa, fb) << scene.name << " step " << x[0] << " " << x[1] << " " << x[2];
+        ++steps;
+        partial += fb > 0 && fb < 1;
+      }
+      EXPECT_EQ(a.contains(q), b.contains(q));
+    }
+  }
+  EXPECT_GT(steps, 2000u);
+  EXPECT_GT(partial, 100u);  // steps shortened by the certification, not only whole or none
+  EXPECT_LT(kept_rows * 2, full_rows) << "pruning left out fewer rows than expected";
 }
 
 }  // namespace

@@ -332,5 +332,83 @@ TEST(IntersectHalfspaces, FacetSetMatchesQhull) {
   EXPECT_GT(box_facets, 30);  // box sides do occur as facets (59 with this seed)
 }
 
+TEST(HalfSpaceClipper, BatchesGiveTheFacetsOfTheWhole) {
+  // The same random cells as above, clipped in three batches of shuffled half-spaces under ids that
+  // are not the input indices (order preserved, as LinearizedCell assigns them): the facets are
+  // intersect_halfspaces's, by constraint and normal, their vertices the same points up to rounding,
+  // and the bounds between batches contain every later vertex.
+  std::mt19937_64 gen(77);
+  auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+  int facets = 0;
+  for (int t = 0; t < 300; ++t) {
+    const double scale = t % 3 == 0 ? 1.0 : (t % 3 == 1 ? 0.01 : 100.0);
+    const Vec3 p{uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)};
+    Vec3 lo, hi;
+    for (int k = 0; k < 3; ++k) lo[k] = p[k] - scale * uniform(0.2, 2.0), hi[k] = p[k] + scale * uniform(0.2, 2.0);
+    const int n = 4 + static_cast<int>(gen() % 300);
+    std::vector<HalfSpace> hs;
+    for (int i = 0; i < n; ++i) {
+      Vec3 a;
+      double len;
+      do {
+        a = {uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)};
+        len = std::sqrt(dot(a, a));
+      } while (len < 0.1 || len > 1.0);
+      hs.push_back({a, dot(a, p) + len * scale * uniform(0.02, 1.5), i});
+    }
+    if (t % 4 == 0) hs.push_back(hs[gen() % hs.size()]);  // a duplicate: the smaller id must win
+    const double tol = 1e-12 * scale;
+    const Polytope whole = intersect_halfspaces(hs, lo, hi, tol);
+    ASSERT_FALSE(whole.empty());
+
+    std::vector<int> order(hs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::shuffle(order.begin(), order.end(), gen);
+    HalfSpaceClipper clipper(lo, hi, tol);
+    Vec3 blo = lo, bhi = hi;
+    const std::size_t cut1 = order.size() / 5, cut2 = order.size() / 2;
+    for (const auto& [from, to] : {std::pair{std::size_t{0}, cut1}, {cut1, cut2}, {cut2, order.size()}}) {
+      std::vector<HalfSpace> batch;
+      std::vector<int> ids;
+      for (std::size_t k = from; k < to; ++k) {
+        batch.push_back(hs[static_cast<std::size_t>(order[k])]);
+        ids.push_back(3 * order[k] + 1);
+      }
+      ASSERT_TRUE(clipper.clip(batch, ids));
+      Vec3 nlo, nhi;
+      clipper.bounds(nlo, nhi);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_GE(nlo[k], blo[k] - 1e-9 * scale);
+        EXPECT_LE(nhi[k], bhi[k] + 1e-9 * scale);
+      }
+      blo = nlo, bhi = nhi;
+    }
+    const Polytope parts = clipper.result();
+    ASSERT_EQ(parts.facets.size(), whole.facets.size()) << "cell " << t;
+    for (std::size_t f = 0; f < whole.facets.size(); ++f) {
+      const int c = whole.facets[f].constraint;
+      EXPECT_EQ(parts.facets[f].constraint, c < 0 ? c : 3 * c + 1) << "cell " << t << " facet " << f;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(parts.facets[f].normal[k], whole.facets[f].normal[k], 1e-12);
+      const Vec3 a = whole.facet_centroid(f), b = parts.facet_centroid(f);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 1e-9 * scale);
+    }
+    EXPECT_NEAR(volume_of(parts), volume_of(whole), 1e-9 * std::fabs(volume_of(whole)) + 1e-15 * scale * scale * scale);
+    facets += static_cast<int>(whole.facets.size());
+  }
+  EXPECT_GT(facets, 300 * 10);
+}
+
+TEST(HalfSpaceClipper, EmptyStaysEmpty) {
+  HalfSpaceClipper clipper({0, 0, 0}, {1, 1, 1});
+  const std::vector<HalfSpace> away{{{1, 0, 0}, -0.5, 0}};  // x <= -0.5 misses the box
+  const std::vector<int> ids{0};
+  EXPECT_FALSE(clipper.clip(away, ids));
+  EXPECT_TRUE(clipper.empty());
+  EXPECT_TRUE(clipper.result().empty());
+  const std::vector<HalfSpace> zero{{{0, 0, 0}, 1.0, 1}};  // 0 <= 1: no plane, no cut
+  const std::vector<int> one{1};
+  EXPECT_FALSE(clipper.clip(zero, one));
+}
+
 }  // namespace
 }  // namespace tightfit
