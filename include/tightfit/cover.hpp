@@ -52,10 +52,13 @@ struct CoverOptions {
   /// Merge adjacent regions of one family while their union stays convex.  false keeps the plain
   /// trapezoidal maps (for comparisons; the bench prints both counts).
   bool merge_convex = true;
-  /// Merging never makes a region of more vertices than this (0: no bound).  The planner adds two LP
-  /// rows per robot point and region edge, and point location tests every edge; a curved boundary of
-  /// thousands of vertices would otherwise become one region.
-  int max_region_vertices = 32;
+  /// Merging never makes a region of more vertices than this (0: no bound).  A cell lists every edge
+  /// of every point's region as a candidate constraint (it keeps only those that can bind), and point
+  /// location tests every edge; a curved boundary of thousands of vertices would otherwise become one
+  /// region.  64 rather than 32 lets the inside of an arc of ~100 edges merge into fewer, wider
+  /// regions: keyhole_10 / 2 / 0.5 (corpus) closed cells 568 / 921 / 1,446 -> 535 / 905 / 1,404 and
+  /// 13-29 % less CPU time per cell; no example scene has a region of more than 32 vertices.
+  int max_region_vertices = 64;
   /// Polled during construction (every few hundred steps of the sweep, the merge and the self-check;
   /// a poll costs one call): when it returns true the constructor gives up and throws CoverCancelled.
   /// The planner passes its Termination here, so that a time limit or a stop request also bounds
