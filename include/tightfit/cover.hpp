@@ -55,9 +55,9 @@ struct CoverOptions {
   /// Merging never makes a region of more vertices than this (0: no bound).  A cell lists every edge
   /// of every point's region as a candidate constraint (it keeps only those that can bind), and point
   /// location tests every edge; a curved boundary of thousands of vertices would otherwise become one
-  /// region.  64 rather than 32 lets the inside of an arc of ~100 edges merge into fewer, wider
-  /// regions: keyhole_10 / 2 / 0.5 (corpus) closed cells 568 / 921 / 1,446 -> 535 / 905 / 1,404 and
-  /// 13-29 % less CPU time per cell; no example scene has a region of more than 32 vertices.
+  /// region.  64 instead of 32 merged the inside of the keyholes' arcs into fewer, wider regions
+  /// (keyhole_10 / 0.5 closed cells 568 / 1,438 -> 535 / 1,396) but lost a generated keyhole at 0.5 %
+  /// (scripts/make_user_scenes.py --seed 7: 1,130 closed cells -> limit at 10 s), so it stays 32.
   int max_region_vertices = 32;
   /// Polled during construction (every few hundred steps of the sweep, the merge and the self-check;
   /// a poll costs one call): when it returns true the constructor gives up and throws CoverCancelled.
