@@ -13,7 +13,13 @@
 //    straight towards the goal as far as the cell allows;
 //  * a cell is expanded one move at a time, best f first, and re-queued by its next move (the paper
 //    does not say; this keeps the opened count near the closed count);
-//  * weighted A* (w = 4), f-ties towards the deeper node (larger g), rotation weighted by R.
+//  * weighted A* (w = 4), f-ties towards the deeper node (larger g), rotation weighted by R;
+//  * h adds the detour the walls force, from a 2-D cost-to-go field of the robot's inscribed disc
+//    (detail/heuristic_field.hpp), and each expansion also tries one long certified translation along
+//    that field (detail/move_generation.hpp);
+//  * the search runs from the goal when the goal is the tight end (search_from_goal below).
+// The search's parts -- the field, the cell index, move generation and the budget -- are units of
+// their own in src/detail/, each with its unit test.
 #include "tightfit/planner.hpp"
 
 #include <algorithm>
