@@ -483,7 +483,7 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   const Box3 box = cell_box(ctx);
   // Nearest first (smallest slack at the base): they are the likely facets, and the box of what is
   // left after them is small enough to drop most of the rest unbuilt (on the curved rail's route,
-  // 822 of 5,367 rows are kept).  Only the nearest few are put in order, as packed keys (the slack
+  // 823 of 6,488 rows are kept).  Only the nearest few are put in order, as packed keys (the slack
   // as a float above the index): sorting all the candidates cost 6 % of the cell's instructions,
   // and ordering the nearest 16, 48 or 128 gave the same total within 1 % (callgrind).
   thread_local std::vector<std::uint64_t> order;
