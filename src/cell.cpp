@@ -632,11 +632,14 @@ bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, doubl
   return low >= -ctx_->tol;
 }
 
+bool LinearizedCell::in_range(const Vec3& x) const {
+  if (std::fabs(x[2]) / ctx_->radius > ctx_->alpha_max * (1.0 + 1e-12)) return false;
+  return std::fabs(x[0]) <= ctx_->step * (1.0 + 1e-12) && std::fabs(x[1]) <= ctx_->step * (1.0 + 1e-12);
+}
+
 bool LinearizedCell::certified(const Vec3& x) const {
+  if (!in_range(x)) return false;
   const double alpha = std::fabs(x[2]) / ctx_->radius;
-  if (alpha > ctx_->alpha_max * (1.0 + 1e-12)) return false;
-  if (std::fabs(x[0]) > ctx_->step * (1.0 + 1e-12) || std::fabs(x[1]) > ctx_->step * (1.0 + 1e-12))
-    return false;
   // Inside the linear cell: that bounds the reach, so the obstacle vertices left out are out of reach.
   for (const HalfSpace& h : constraints_)
     if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
@@ -652,6 +655,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
 }
 
 bool LinearizedCell::certified_unpruned(const Vec3& x) const {
+  if (!in_range(x)) return false;
   thread_local std::vector<detail::CellCandidate> candidates;
   list_candidates(*ctx_, base_, name_, candidates);
   const Secants sec = secants_for(ctx_->alpha_max);

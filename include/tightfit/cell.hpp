@@ -119,6 +119,7 @@ CellName cell_name(const CellContext& ctx, const Pose& q);
 
 namespace detail {
 struct CellCandidate;  // src/cell.cpp: a constraint before the cell keeps or drops it
+struct CellInternals;  // tests/unit/cell_test.cpp: checks the pruned cell's fallback on its own
 }
 
 class LinearizedCell {
@@ -164,11 +165,14 @@ class LinearizedCell {
   bool contains(const Pose& q) const { return step_fraction(step_to(q)) == 1.0; }
 
  private:
+  friend struct detail::CellInternals;
   void build_all(const std::vector<detail::CellCandidate>& candidates);
   /// False (nothing kept) when the clipping ends empty: build_all then decides as before.
   bool build_pruned(const std::vector<detail::CellCandidate>& candidates);
+  bool in_range(const Vec3& x) const;  ///< within the cell's rotation and translation range
   bool certified(const Vec3& x) const;
-  /// Every constraint the name implies, rows and exact values, as an unpruned cell checks them.
+  /// The range, then every constraint the name implies, rows and exact values, as an unpruned cell
+  /// checks them.
   bool certified_unpruned(const Vec3& x) const;
   /// One constraint's certification along the step to `at`; `quick` first tries the motion bound.
   bool holds(const ConstraintSource& s, const Placement& at, double alpha, double eps, bool quick) const;

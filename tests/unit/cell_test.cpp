@@ -11,6 +11,14 @@
 
 using namespace tightfit;
 
+/// The pruned cell's fallback (a step leaving the envelope is certified against every constraint)
+/// is never reached by the steps a search makes -- the envelope contains the cell -- so the test
+/// below calls it directly.
+struct tightfit::detail::CellInternals {
+  static bool certified(const LinearizedCell& c, const Vec3& x) { return c.certified(x); }
+  static bool certified_unpruned(const LinearizedCell& c, const Vec3& x) { return c.certified_unpruned(x); }
+};
+
 namespace {
 
 Polygon rect(double x0, double y0, double x1, double y1) {
@@ -345,6 +353,42 @@ TEST(LinearizedCell, PrunedCellIsTheFullCell) {
   EXPECT_GT(steps, 2000u);
   EXPECT_GT(partial, 100u);  // steps shortened by the certification, not only whole or none
   EXPECT_LT(kept_rows * 2, full_rows) << "pruning left out fewer rows than expected";
+}
+
+TEST(LinearizedCell, FallbackCertifiesLikeTheFullCell) {
+  // certified_unpruned, which a pruned cell uses for a step outside its envelope, against the full
+  // cell's certification, on steps inside, across and beyond the cell, and across the whole range.
+  const Scene scene = curved_scene();
+  const FreeSpaceCover cover(scene);
+  CellContext pruned = context_for(scene, cover, 0);
+  CellContext full = pruned;
+  full.prune = false;
+  std::mt19937_64 gen(3);
+  auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+  int yes = 0, no = 0;
+  for (const Pose& q : search_like_poses(scene, full, 23, 25)) {
+    const CellName name = cell_name(full, q);
+    const LinearizedCell a(pruned, q, name), b(full, q, name);
+    if (b.empty()) continue;
+    const Polytope& Q = b.polytope();
+    const double B = full.step, A = full.radius * full.alpha_max;
+    for (int k = 0; k < 40; ++k) {
+      Vec3 x;
+      if (k < 20) {
+        const Vec3 c = Q.facet_centroid(static_cast<std::size_t>(k) % Q.facets.size());
+        const double m = uniform(0.0, 1.5);
+        x = {m * c[0], m * c[1], m * c[2]};
+      } else {
+        x = {uniform(-B, B), uniform(-B, B), uniform(-A, A)};
+      }
+      const bool want = detail::CellInternals::certified(b, x);
+      EXPECT_EQ(detail::CellInternals::certified_unpruned(a, x), want);
+      EXPECT_EQ(detail::CellInternals::certified(a, x), want);
+      (want ? yes : no) += 1;
+    }
+  }
+  EXPECT_GT(yes, 100);
+  EXPECT_GT(no, 100);
 }
 
 }  // namespace
