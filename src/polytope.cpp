@@ -122,10 +122,6 @@ class Clipper {
     // hundreds of constraints and a dozen facets.
     const double center_dist = dot3(p.n, center_) - p.d;
     if (center_dist + radius_ < -tol_) return true;
-    // The vertices' box is the tighter bound for a flat polytope (a cell in a thin passage).
-    const double box_max = dot3(p.n, box_mid_) - p.d + std::fabs(p.n[0]) * box_half_[0] +
-                           std::fabs(p.n[1]) * box_half_[1] + std::fabs(p.n[2]) * box_half_[2];
-    if (box_max < -tol_) return true;
 
     const int nv = static_cast<int>(pos_.size());
     dist_.resize(nv);
@@ -216,7 +212,6 @@ class Clipper {
   std::vector<int> loops_;
   Vec3 center_{};
   double radius_ = 0.0;
-  Vec3 box_mid_{}, box_half_{};  // the vertices' box, slightly inflated
   // Scratch, kept to avoid reallocating per plane.
   std::vector<double> dist_;
   std::vector<signed char> side_;
@@ -441,12 +436,6 @@ void Clipper::update_bounds() {
   center_ = c;
   // Slightly inflated so rounding in the sphere test can never reject a cutting plane.
   radius_ = std::sqrt(r2) * (1.0 + 1e-12) + 1e-300;
-  Vec3 lo, hi;
-  bounds(lo, hi);
-  for (int k = 0; k < 3; ++k) {
-    box_mid_[k] = 0.5 * (lo[k] + hi[k]);
-    box_half_[k] = 0.5 * (hi[k] - lo[k]) * (1.0 + 1e-12) + 1e-12 * std::fabs(box_mid_[k]) + 1e-300;
-  }
 }
 
 Polytope Clipper::result() const {
