@@ -43,6 +43,7 @@ std::vector<Vec2> robot_points(const Polygon& robot, int count) {
 }
 
 namespace detail {
+/// A constraint before the cell keeps or drops it: its source and the linear part of its rows.
 struct CellCandidate {
   ConstraintSource src;
   Vec2 n_eps;            ///< the rows' coefficient of eps
