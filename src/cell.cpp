@@ -43,6 +43,7 @@ std::vector<Vec2> robot_points(const Polygon& robot, int count) {
 }
 
 namespace detail {
+/// A constraint before the cell keeps or drops it: its source and the linear part of its rows.
 struct CellCandidate {
   ConstraintSource src;
   Vec2 n_eps;            ///< the rows' coefficient of eps
@@ -483,7 +484,7 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   const Box3 box = cell_box(ctx);
   // Nearest first (smallest slack at the base): they are the likely facets, and the box of what is
   // left after them is small enough to drop most of the rest unbuilt (on the curved rail's route,
-  // 822 of 5,367 rows are kept).  Only the nearest few are put in order, as packed keys (the slack
+  // 823 of 6,488 rows are kept).  Only the nearest few are put in order, as packed keys (the slack
   // as a float above the index): sorting all the candidates cost 6 % of the cell's instructions,
   // and ordering the nearest 16, 48 or 128 gave the same total within 1 % (callgrind).
   thread_local std::vector<std::uint64_t> order;
@@ -632,11 +633,14 @@ bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, doubl
   return low >= -ctx_->tol;
 }
 
+bool LinearizedCell::in_range(const Vec3& x) const {
+  if (std::fabs(x[2]) / ctx_->radius > ctx_->alpha_max * (1.0 + 1e-12)) return false;
+  return std::fabs(x[0]) <= ctx_->step * (1.0 + 1e-12) && std::fabs(x[1]) <= ctx_->step * (1.0 + 1e-12);
+}
+
 bool LinearizedCell::certified(const Vec3& x) const {
+  if (!in_range(x)) return false;
   const double alpha = std::fabs(x[2]) / ctx_->radius;
-  if (alpha > ctx_->alpha_max * (1.0 + 1e-12)) return false;
-  if (std::fabs(x[0]) > ctx_->step * (1.0 + 1e-12) || std::fabs(x[1]) > ctx_->step * (1.0 + 1e-12))
-    return false;
   // Inside the linear cell: that bounds the reach, so the obstacle vertices left out are out of reach.
   for (const HalfSpace& h : constraints_)
     if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
@@ -652,6 +656,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
 }
 
 bool LinearizedCell::certified_unpruned(const Vec3& x) const {
+  if (!in_range(x)) return false;
   thread_local std::vector<detail::CellCandidate> candidates;
   list_candidates(*ctx_, base_, name_, candidates);
   const Secants sec = secants_for(ctx_->alpha_max);
