@@ -162,10 +162,7 @@ bool within_reach(const Polygon& piece, std::size_t best, Vec2 ro, Vec2 inside, 
 /// The cell's name at `base`: every point in its deepest region, every obstacle vertex within reach
 /// of a piece guarded by the piece's edge line it is farthest outside of.
 CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
-  CellName name;
-  name.angle_bucket = std::lround(base.theta / ctx.alpha_max);
-  name.x_bucket = static_cast<long>(std::floor(base.x / ctx.step));
-  name.y_bucket = static_cast<long>(std::floor(base.y / ctx.step));
+  CellName name = cell_range(ctx, base);
   name.regions.reserve(ctx.points.size());
   const Placement at(base);
   for (const Vec2& r : ctx.points) {
@@ -431,6 +428,14 @@ std::vector<Polygon> convex_pieces(const Polygon& polygon) {
     out.push_back(std::move(poly));
   }
   return out;
+}
+
+CellName cell_range(const CellContext& ctx, const Pose& q) {
+  CellName name;
+  name.angle_bucket = std::lround(q.theta / ctx.alpha_max);
+  name.x_bucket = static_cast<long>(std::floor(q.x / ctx.step));
+  name.y_bucket = static_cast<long>(std::floor(q.y / ctx.step));
+  return name;
 }
 
 CellName cell_name(const CellContext& ctx, const Pose& q) {

@@ -233,6 +233,9 @@ class Search {
   /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
   bool push(const Pose& q, double g, int parent) {
     if (!budget_.admit_node(opened_before_ + static_cast<long>(nodes_.size()))) return false;
+    // Explored by a cell under the stricter other-name rule: explored whatever q's name, so q need not
+    // be named (identical results; measured: fish 3.09 -> 1.91 s, keyhole_10 0.33 -> 0.10 s).
+    if (index_.explores_by_any_name(q, cell_range(ctx_, q), parent, careful_)) return false;
     CellName name = cell_name(ctx_, q);
     if (std::find(name.regions.begin(), name.regions.end(), -1) != name.regions.end()) return false;
     const std::uint64_t digest = detail::name_digest(name);

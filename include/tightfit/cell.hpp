@@ -116,6 +116,9 @@ struct ConstraintSource {
 /// for n robot points and v obstacle vertices near p convex pieces; a piece's bounding circle
 /// settles most vertex-piece pairs of a many-vertex robot without looking at its edges.
 CellName cell_name(const CellContext& ctx, const Pose& q);
+/// The rotation and translation range of pose q (CellName's angle, x and y buckets): the part of the
+/// name that depends on the pose alone.  O(1).
+CellName cell_range(const CellContext& ctx, const Pose& q);
 
 namespace detail {
 struct CellCandidate;  // src/cell.cpp: a constraint before the cell keeps or drops it

@@ -48,10 +48,19 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
 }
 
 bool CellIndex::explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const {
+  return explores_in_ranges(q, name, &name, digest, parent, careful);
+}
+
+bool CellIndex::explores_by_any_name(const Pose& q, const CellName& range, int parent, bool careful) const {
+  return explores_in_ranges(q, range, nullptr, 0, parent, careful);
+}
+
+bool CellIndex::explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
+                                   int parent, bool careful) const {
   for (long da = -1; da <= 1; ++da)
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = by_range_.find(range_key(name.angle_bucket + da, name.x_bucket + dx, name.y_bucket + dy));
+        const auto it = by_range_.find(range_key(range.angle_bucket + da, range.x_bucket + dx, range.y_bucket + dy));
         if (it == by_range_.end()) continue;
         for (int i : it->second) {
           const FiledCell& c = cells_[static_cast<std::size_t>(i)];
@@ -62,10 +71,10 @@ bool CellIndex::explores(const Pose& q, const CellName& name, std::uint64_t dige
   return false;
 }
 
-bool CellIndex::inside(const FiledCell& c, const Pose& q, const CellName& name, std::uint64_t digest,
+bool CellIndex::inside(const FiledCell& c, const Pose& q, const CellName* name, std::uint64_t digest,
                        bool careful) const {
   const Vec3 x{q.x - c.base.x, q.y - c.base.y, radius_ * (q.theta - c.base.theta)};
-  const bool same = c.digest == digest && c.name == name;
+  const bool same = name != nullptr && c.digest == digest && c.name == *name;
   const double deep = 0.05 * step_;
   for (std::size_t f = 0; f < c.facets.size(); ++f) {
     const HalfSpace& h = c.facets[f];

@@ -39,6 +39,11 @@ class CellIndex {
   /// True when a filed cell other than `parent`'s explores q (see the file comment).  O(k F) for the k
   /// cells filed in the 27 ranges around q's.
   bool explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const;
+  /// The same with every filed cell taken as one of another name, whose rule is the stricter on every
+  /// facet: true here implies explores() true whatever q's name, so the search can skip naming a pose
+  /// (the costly part of a push with many robot and obstacle vertices) when this says so.  `range`
+  /// holds q's rotation and translation range (cell_range()).
+  bool explores_by_any_name(const Pose& q, const CellName& range, int parent, bool careful) const;
 
   long size() const { return static_cast<long>(cells_.size()); }
   /// The memory it holds, by its own count (PlannerOptions::max_memory_mb).
@@ -55,7 +60,11 @@ class CellIndex {
     std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
     std::vector<char> crossable;    ///< per facet: a way out (LinearizedCell::facet_is_crossable)
   };
-  bool inside(const FiledCell& c, const Pose& q, const CellName& name, std::uint64_t digest, bool careful) const;
+  /// q in c, by the same-name rule when `name` is c's name, else by the other-name rule (name null:
+  /// the other-name rule).
+  bool inside(const FiledCell& c, const Pose& q, const CellName* name, std::uint64_t digest, bool careful) const;
+  bool explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
+                          int parent, bool careful) const;
   static std::uint64_t range_key(long a, long x, long y);
 
   double radius_, step_, locate_tol_;

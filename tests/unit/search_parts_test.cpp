@@ -90,6 +90,45 @@ TEST(CellIndex, AFiledCellExploresItsInteriorButNotItsRangeSides) {
   EXPECT_FALSE(index.explores(base, name, digest, -1, false));
 }
 
+TEST(CellIndex, ExploredByAnyNameImpliesExploredByItsOwnName) {
+  // explores_by_any_name lets the search skip naming a pose; it must never say "explored" where the
+  // rule with the pose's own name would not.
+  const Scene s = test_scene();
+  const FreeSpaceCover cover(s);
+  const CellContext ctx = context(s, cover);
+  detail::CellIndex index(ctx.radius, ctx.step, ctx.locate_tol);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> x(-4, 7), y(-4, 0.4), th(-0.5, 0.5), small(-0.3, 0.3);
+  std::vector<Pose> bases;
+  for (int i = 0; bases.size() < 30 && i < 500; ++i) {
+    const Pose b{x(rng), y(rng), th(rng)};
+    if (check_pose(s, b).collision) continue;
+    const LinearizedCell cell(ctx, b);
+    if (cell.empty()) continue;
+    index.file(static_cast<int>(bases.size()), b, cell.name(), detail::name_digest(cell.name()), cell);
+    bases.push_back(b);
+  }
+  ASSERT_EQ(bases.size(), 30u);
+  int by_any = 0, by_own = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Pose& b = bases[static_cast<std::size_t>(i) % bases.size()];
+    const Pose q{b.x + small(rng), b.y + small(rng), b.theta + small(rng)};
+    if (check_pose(s, q).collision) continue;
+    const CellName name = cell_name(ctx, q);
+    for (bool careful : {false, true}) {
+      const bool any = index.explores_by_any_name(q, cell_range(ctx, q), -1, careful);
+      const bool own = index.explores(q, name, detail::name_digest(name), -1, careful);
+      by_any += any;
+      by_own += own;
+      if (any) {
+        EXPECT_TRUE(own) << q.x << " " << q.y << " " << q.theta << " careful " << careful;
+      }
+    }
+  }
+  EXPECT_GT(by_any, 100);     // the shortcut is taken often ...
+  EXPECT_GE(by_own, by_any);  // ... and the own-name rule explores at least as much
+}
+
 TEST(CellIndex, NameDigestSeparatesNames) {
   CellName a;
   a.regions = {1, 2, 3};
