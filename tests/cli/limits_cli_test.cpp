@@ -49,17 +49,18 @@ double timed_run(const CliLimits& t, const std::vector<std::string>& args, CliRu
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-TEST_F(CliLimits, TimeLimitOfOneSecondOnFishIsHonouredWithinTenPercent) {
-  // fish needs 7-16 s.  The limit counts from the start of `plan` (it includes loading the scene); what
+TEST_F(CliLimits, TimeLimitOfOneSecondOnALongSearchIsHonouredWithinTenPercent) {
+  // infeasible.json with 400 robot points searches for more than 30 s before it could say no_path
+  // (with its 8 vertices alone it is exhausted in 0.2 s).  The limit counts from the start of `plan` (it includes loading the scene); what
   // the process adds outside it is the shell, exec, exit and the path file.  That is measured here by
   // the same command stopped after one node: 0.01-0.03 s in Release, 0.16-0.18 s under the asan preset
   // (its start-up and leak check).  The fixed allowance is that plus 0.1 s.
   CliRun baseline;
-  const double overhead = timed_run(*this, {"plan", scene("fish"), "-o", path("one.json"), "--max-nodes", "1"}, baseline);
+  const double overhead = timed_run(*this, {"plan", scene("infeasible"), "-o", path("one.json"), "--robot-points", "400", "--max-nodes", "1"}, baseline);
   ASSERT_EQ(baseline.exit_code, 1) << baseline.err;
   const std::string out = path("out.json");
   CliRun r;
-  const double wall = timed_run(*this, {"plan", scene("fish"), "-o", out, "--time-limit", "1"}, r);
+  const double wall = timed_run(*this, {"plan", scene("infeasible"), "-o", out, "--robot-points", "400", "--time-limit", "1"}, r);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const json p = read_json(out);
   EXPECT_EQ(p.at("status"), "limit");

@@ -54,10 +54,13 @@ std::string untimed(const PlanResult& r) {
 
 // ---- the time limit ------------------------------------------------------------------------------
 
-TEST(TimeLimit, SearchOfFishStopsWithinTenPercentOfOneSecond) {
-  // fish needs 5-16 s on 2 cores (by load); at 1 s the search is stopped with its statistics so far.
-  const Scene scene = example("fish");
-  CellPlanner planner(scene, options_from_scene(scene));
+TEST(TimeLimit, ALongSearchStopsWithinTenPercentOfOneSecond) {
+  // infeasible.json with 400 robot points searches for more than 30 s before it could say no_path (with
+  // its vertices alone it is exhausted in 0.2 s); at 1 s the search is stopped with its statistics so far.
+  const Scene scene = example("infeasible");
+  PlannerOptions options = options_from_scene(scene);
+  options.robot_points = 400;
+  CellPlanner planner(scene, options);
   const double limit = 1.0;
   const auto t0 = Clock::now();
   const PlanResult r = planner.solve(Termination(limit));
