@@ -9,17 +9,11 @@
 #include <string>
 #include <unistd.h>
 
+#include "detail/scene_input.hpp"
+
 namespace tightfit {
 
 using nlohmann::json;
-
-namespace detail {
-// Defined in scene.cpp (shared JSON-input checks); keep in sync.
-std::string describe(const json& v);
-double get_number(const json& v, const std::string& path);
-json parse_json_checked(std::string_view text, const std::string& root);
-std::string read_text_file(const std::string& file);
-}  // namespace detail
 
 json path_to_json(const PlanResult& result) {
   json poses = json::array();

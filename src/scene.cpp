@@ -2,6 +2,8 @@
 // one-line messages naming the JSON path, and polygon normalization.
 #include "tightfit/scene.hpp"
 
+#include "detail/scene_input.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -21,7 +23,7 @@ namespace tightfit {
 
 using nlohmann::json;
 
-// ---- helpers shared with path.cpp (declared there too; keep the signatures in sync) ------------
+// ---- helpers shared with path.cpp and the importer (declared in detail/scene_input.hpp) ---------
 namespace detail {
 
 /// Shortest "%.*g" representation that reads back as the same double.
@@ -235,14 +237,17 @@ json parse_json_checked(std::string_view text, const std::string& root) {
   }
 }
 
-/// Reads a whole file; SceneError "<file>: ..." when it cannot be read or is too big.
-std::string read_text_file(const std::string& file) {
+void check_input_file(const std::string& file) {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) throw SceneError(file + ": cannot read: " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw SceneError(file + ": cannot read: is a directory");
   if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > SceneLimits::max_file_bytes)
     throw SceneError(file + ": " + std::to_string(st.st_size) + " bytes exceed the size limit " +
                      std::to_string(SceneLimits::max_file_bytes));
+}
+
+std::string read_text_file(const std::string& file) {
+  check_input_file(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError(file + ": cannot read: " + std::strerror(errno));
   std::string text;

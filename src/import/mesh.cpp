@@ -13,6 +13,7 @@
 #include <string>
 #include <sys/stat.h>
 
+#include "detail/scene_input.hpp"
 #include "tightfit/scene.hpp"
 
 namespace tightfit::import_detail {
@@ -27,13 +28,10 @@ Vec3f to_vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 bool finite(const aiVector3D& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 void check_file(const std::string& file) {
+  detail::check_input_file(file);
   struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) throw SceneError(file + ": cannot read: " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw SceneError(file + ": cannot read: is a directory");
-  if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > SceneLimits::max_file_bytes)
-    throw SceneError(file + ": " + std::to_string(st.st_size) + " bytes exceed the size limit " +
-                     std::to_string(SceneLimits::max_file_bytes));
-  if (S_ISREG(st.st_mode) && st.st_size == 0) throw SceneError(file + ": empty file");
+  if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0)
+    throw SceneError(file + ": empty file");
 }
 
 /// scene::extractVerticesAux and extractTrianglesAux of OMPL.app in one walk: the same transform

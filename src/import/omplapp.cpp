@@ -9,16 +9,12 @@
 #include <utility>
 #include <vector>
 
+#include "detail/scene_input.hpp"
 #include "import/footprint.hpp"
 #include "import/mesh.hpp"
 #include "import/omplapp_cfg.hpp"
 
 namespace tightfit {
-namespace detail {
-std::string read_text_file(const std::string& file);  // scene.cpp: size limit, one-line errors
-std::string format_number(double v);                  // scene.cpp: shortest round-trip form
-}  // namespace detail
-
 namespace {
 
 using import_detail::MeshScene;

@@ -8,13 +8,10 @@
 #include <string_view>
 #include <utility>
 
+#include "detail/scene_input.hpp"
 #include "tightfit/scene.hpp"
 
 namespace tightfit {
-namespace detail {
-std::string read_text_file(const std::string& file);  // scene.cpp: size limit, one-line errors
-}  // namespace detail
-
 namespace import_detail {
 namespace {
 

@@ -1,0 +1,28 @@
+// Input checks shared by every reader of a user's file (scene.cpp defines them; path.cpp and the
+// OMPL.app importer use them), so that every bad input gets the same one-line message naming the
+// file, the JSON path or the value at fault.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+namespace tightfit::detail {
+
+/// One line describing a JSON value for an error message ("a string", "an array of 2", ...).
+std::string describe(const nlohmann::json& v);
+/// The number at `path`; SceneError naming `path` when it is not a finite number.
+double get_number(const nlohmann::json& v, const std::string& path);
+/// Parses `text` as JSON; SceneError "<root>: ..." with the line and column on a syntax error.
+nlohmann::json parse_json_checked(std::string_view text, const std::string& root);
+/// Checks that `file` names a readable, non-directory file within SceneLimits::max_file_bytes;
+/// SceneError "<file>: ..." otherwise.
+void check_input_file(const std::string& file);
+/// Reads a whole file after check_input_file; SceneError "<file>: ..." when it cannot be read, is too
+/// big or is empty.
+std::string read_text_file(const std::string& file);
+/// The shortest decimal form of v that reads back as v.
+std::string format_number(double v);
+
+}  // namespace tightfit::detail
