@@ -2,6 +2,8 @@
 // into simple polygons, rings that touch themselves split, a robot of several pieces joined.
 #include <gtest/gtest.h>
 
+#include "canonical_rings.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -12,20 +14,7 @@
 namespace tightfit::import_detail {
 namespace {
 
-/// The ring starting at its smallest vertex (x, then y): rings equal up to where they start.
-Polygon canonical(Polygon p) {
-  const auto less = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
-  std::rotate(p.begin(), std::min_element(p.begin(), p.end(), less), p.end());
-  return p;
-}
-
-std::vector<Polygon> canonical(std::vector<Polygon> ps) {
-  for (Polygon& p : ps) p = canonical(std::move(p));
-  std::sort(ps.begin(), ps.end(), [](const Polygon& a, const Polygon& b) {
-    return a.front().x < b.front().x || (a.front().x == b.front().x && a.front().y < b.front().y);
-  });
-  return ps;
-}
+using tightfit_support::canonical;
 
 /// Two triangles per axis-aligned rectangle, the second one clockwise (orientation must not matter).
 void add_rect(std::vector<Triangle>& t, double x0, double y0, double x1, double y1) {

@@ -3,6 +3,8 @@
 // exactly; and every bad config or mesh refused with one line naming the file.
 #include <gtest/gtest.h>
 
+#include "canonical_rings.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -46,19 +48,7 @@ class Folder {
   fs::path dir_;
 };
 
-Polygon canonical(Polygon p) {
-  const auto less = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
-  std::rotate(p.begin(), std::min_element(p.begin(), p.end(), less), p.end());
-  return p;
-}
-
-std::vector<Polygon> canonical(std::vector<Polygon> ps) {
-  for (Polygon& p : ps) p = canonical(std::move(p));
-  std::sort(ps.begin(), ps.end(), [](const Polygon& a, const Polygon& b) {
-    return a.front().x < b.front().x || (a.front().x == b.front().x && a.front().y < b.front().y);
-  });
-  return ps;
-}
+using tightfit_support::canonical;
 
 Polygon rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
