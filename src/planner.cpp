@@ -32,6 +32,7 @@
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
+#include <utility>
 
 #include "detail/cell_index.hpp"
 #include "detail/heuristic_field.hpp"
@@ -140,10 +141,12 @@ struct Node {
 class Search {
  public:
   /// Plans from `from` to `to`: the scene's start and goal, or the other way round (see solve()).
-  Search(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
-         const Termination& term, const Pose& from, const Pose& to)
+  /// `ctx` is make_context()'s for this scene (built once per solve: the robot's convex pieces cost
+  /// O(n^3)).
+  Search(const Scene& scene, CellContext ctx, const PlannerOptions& opt, const Termination& term,
+         const Pose& from, const Pose& to)
       : scene_(scene), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term), checker_(scene),
-        ctx_(make_context(scene, cover, opt)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
+        ctx_(std::move(ctx)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.
@@ -475,8 +478,7 @@ double polytope_volume(const Polytope& P) {
 /// curved_rail_10 57 -> 95.  Clearance, the first measure tried, does not separate them: the
 /// keyhole's goal in its chamber has 11 % of D, the curved rail's at 10 % has 5 %, and the keyhole
 /// from its goal takes 7,881+ cells against 568.
-bool search_from_goal(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& options) {
-  const CellContext ctx = make_context(scene, cover, options);
+bool search_from_goal(const Scene& scene, const CellContext& ctx) {
   const PoseChecker checker(scene);
   if (checker.check(scene.start).collision || checker.check(scene.goal).collision) return false;
   const double at_start = polytope_volume(LinearizedCell(ctx, scene.start).polytope());
@@ -500,8 +502,9 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       return res;
     }
     {
-      const bool from_goal = search_from_goal(scene_, *cover_, options_);
-      Search search(scene_, *cover_, options_, termination, from_goal ? scene_.goal : scene_.start,
+      CellContext ctx = make_context(scene_, *cover_, options_);
+      const bool from_goal = search_from_goal(scene_, ctx);
+      Search search(scene_, std::move(ctx), options_, termination, from_goal ? scene_.goal : scene_.start,
                     from_goal ? scene_.start : scene_.goal);
       res = search.run();
       if (from_goal) std::reverse(res.path.begin(), res.path.end());
