@@ -17,8 +17,11 @@
 //  * h adds the detour the walls force, from a 2-D cost-to-go field of the robot's inscribed disc
 //    (detail/heuristic_field.hpp), and each expansion also tries one long certified translation along
 //    that field (detail/move_generation.hpp);
+//  * once a search has closed 48 cells, h takes the detour from an (x, y, theta) lattice field of the
+//    robot's own footprint instead (detail/pose_field.hpp), which knows the gaps the disc passes and
+//    the robot does not;
 //  * the search runs from the goal when the goal is the tight end (search_from_goal below).
-// The search's parts -- the field, the cell index, move generation and the budget -- are units of
+// The search's parts -- the fields, the cell index, move generation and the budget -- are units of
 // their own in src/detail/, each with its unit test.
 #include "tightfit/planner.hpp"
 
@@ -37,6 +40,7 @@
 #include "detail/cell_index.hpp"
 #include "detail/heuristic_field.hpp"
 #include "detail/move_generation.hpp"
+#include "detail/pose_field.hpp"
 #include "detail/pose_metric.hpp"
 #include "detail/search_budget.hpp"
 #include "tightfit/cell.hpp"
@@ -170,7 +174,8 @@ class Search {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.should_stop = [this] { return term_.expired(); };
-      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), from_, to_, fo);
+      disc_ = detail::inscribed_disc(scene_.robot);
+      field_.emplace(scene_, *ctx_.cover, disc_, from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
     try {
@@ -225,8 +230,16 @@ class Search {
   /// the R dead zone wrench 366, feeder 459, rail 460; with h = max(Euclidean, field) the mazes 181 /
   /// 298 but feeder 639 and peg_slot_0.5 48.  A pose the field does not reach gets the field's largest
   /// value on top: late, never pruned, so no_path still means the cells were exhausted.
+  ///
+  /// Once the pose field is built (build_pose_field), its detour -- lattice distance minus the same
+  /// in the open, rotation included -- replaces the disc's, with the same R dead zone.
   double heuristic(const Pose& q) const {
     const double euclid = pose_distance(q, to_, 2.0 * ctx_.radius);
+    if (pose_field_ && pose_field_->available()) {
+      const double d = pose_field_->distance(q);
+      if (!std::isfinite(d)) return euclid + pose_field_->max_distance();
+      return euclid + std::max(0.0, d - pose_field_->open_distance(q) - ctx_.radius);
+    }
     if (!field_ || !field_->available()) return euclid;
     const double geo = field_->distance(q);
     if (!std::isfinite(geo)) return euclid + field_->max_distance();
@@ -288,6 +301,7 @@ class Search {
         if (index_.explores(node.pose, node.name, node.digest, node.parent, careful_)) continue;
         node.closed = true;
         ++closed_;
+        if (closed_ == kPoseFieldAfter) build_pose_field(res);
         if (expand(top.id)) {
           res.status = PlanStatus::solved;
           res.reason = "goal reached";
@@ -306,6 +320,45 @@ class Search {
     res.reason = "search exhausted " + std::to_string(closed_) +
                  " cells without reaching the goal (at alpha_max " + std::to_string(ctx_.alpha_max) +
                  ")";
+  }
+
+  /// The search has closed kPoseFieldAfter cells without reaching the goal: the disc's field may be
+  /// leading it into passages the robot's shape cannot pass (detail/pose_field.hpp).  Builds the pose
+  /// field and, when it connects start and goal, re-keys every open node and pending move by the new
+  /// heuristic.  Later searches of this query (the careful one) keep it.  Not built at once because
+  /// it costs 5-20 ms (400,000 lattice nodes on OMPL.app's mazes), more than most searches that
+  /// need no help take in all: Maze_planar closes 51 cells in about 20 ms.
+  void build_pose_field(PlanResult& res) {
+    if (pose_field_) return;
+    const auto t0 = Clock::now();
+    detail::PoseFieldOptions po;
+    po.rotation_weight = ctx_.radius;
+    po.should_stop = [this] { return term_.expired(); };
+    pose_field_.emplace(scene_, *ctx_.cover, disc_.radius / 2, from_, to_, po);
+    res.stats.field_time_s += seconds_since(t0);
+    if (!pose_field_->available()) return;
+    open_ = {};
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      Node& n = nodes_[i];
+      if (!n.closed) {
+        n.f = n.g + opt_.heuristic_weight * heuristic(n.pose);
+        open_.push({n.f, n.g, static_cast<int>(i)});
+        continue;
+      }
+      if (n.pending.empty()) continue;
+      for (auto& [f, q] : n.pending) f = n.g + pose_distance(n.pose, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q);
+      sort_pending(n.pending);
+      open_.push({n.pending.back().first, n.g, static_cast<int>(i)});
+    }
+  }
+
+  /// Best (smallest f) last; ties by pose so that the order is deterministic.
+  static void sort_pending(std::vector<std::pair<double, Pose>>& pending) {
+    std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
+      if (a.first != b.first) return a.first > b.first;
+      return std::tie(a.second.x, a.second.y, a.second.theta) >
+             std::tie(b.second.x, b.second.y, b.second.theta);
+    });
   }
 
   /// Builds the node's cell, files it, and lists its moves (detail/move_generation.hpp), each
@@ -342,12 +395,7 @@ class Search {
     if (field_)
       if (auto q = detail::guide_move(*field_, checker_, base, 1.5 * ctx_.radius)) add(*q);
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
-    // Best (smallest f) last; ties by pose so that the order is deterministic.
-    std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
-      if (a.first != b.first) return a.first > b.first;
-      return std::tie(a.second.x, a.second.y, a.second.theta) >
-             std::tie(b.second.x, b.second.y, b.second.theta);
-    });
+    sort_pending(pending);
     return false;
   }
 
@@ -393,6 +441,12 @@ class Search {
   PoseChecker checker_;
   CellContext ctx_;
   std::optional<detail::HeuristicField> field_;
+  std::optional<detail::PoseField> pose_field_;
+  detail::InscribedDisc disc_;
+  /// Measured (closed cells) building it after 1 / 48 / 100 closed cells: fish 283 / 319 / 373,
+  /// keyhole_5 123 / 159 / 227, Barriers 546 / 578 / 630, UniqueSolutionMaze 411 / 458 / 510; and
+  /// after 48 the searches that need no help (bend, peg_slot, Maze_planar, BugTrap) never build it.
+  static constexpr long kPoseFieldAfter = 48;
   detail::CellIndex index_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;

@@ -1,6 +1,8 @@
 // The 2-D cost-to-go field of the search's heuristic; see heuristic_field.hpp.
 #include "detail/heuristic_field.hpp"
 
+#include "detail/free_space_grid.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -96,74 +98,14 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
     return options.should_stop && options.should_stop();
   };
 
-  // 1. Blocked cells: every cell a polygon edge touches (supercover, column by column).
+  // 1. Blocked cells: those an edge touches and those wholly forbidden (free_space_grid.hpp).
+  const GridFrame grid{box_.lo, s_, nx_, ny_};
+  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, stop);
+  if (cls.empty()) return;
   std::vector<char> blocked(n, 0);
-  auto col = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - box_.lo.x) / s_)), 0, nx_ - 1); };
-  auto row = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - box_.lo.y) / s_)), 0, ny_ - 1); };
-  auto rasterize = [&](const Polygon& poly) {
-    for (std::size_t e = 0; e < poly.size(); ++e) {
-      const Vec2 a = poly[e], b = poly[(e + 1) % poly.size()];
-      const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
-      const int i0 = col(x0), i1 = col(x1);
-      for (int i = i0; i <= i1; ++i) {
-        // The segment's y-range over this column's x-interval (clipped to the segment).
-        const double cx0 = std::max(x0, box_.lo.x + i * s_), cx1 = std::min(x1, box_.lo.x + (i + 1) * s_);
-        double ya, yb;
-        if (b.x == a.x) {
-          ya = a.y, yb = b.y;
-        } else {
-          ya = a.y + (cx0 - a.x) / (b.x - a.x) * (b.y - a.y);
-          yb = a.y + (cx1 - a.x) / (b.x - a.x) * (b.y - a.y);
-        }
-        const int j0 = row(std::min(ya, yb)), j1 = row(std::max(ya, yb));
-        for (int j = j0; j <= j1; ++j) blocked[static_cast<std::size_t>(j) * nx_ + i] = 1;
-      }
-      if (stop(i1 - i0 + 1)) return false;
-    }
-    return true;
-  };
-  for (const Polygon& o : scene.obstacles)
-    if (!rasterize(o)) return;
-  if (!rasterize(scene.boundary)) return;
+  for (std::size_t k = 0; k < n; ++k) blocked[k] = cls[k] != CellClass::free;
 
-  // 2. Cells no edge touches are wholly free or wholly forbidden, and so is every 4-connected
-  // component of them: classify one centre per component with the cover.
-  auto centre = [&](std::size_t k) {
-    return Vec2{box_.lo.x + (static_cast<double>(k % nx_) + 0.5) * s_,
-                box_.lo.y + (static_cast<double>(k / nx_) + 0.5) * s_};
-  };
-  std::vector<int> found;
-  std::vector<std::size_t> stack;
-  std::vector<char> seen(n, 0);
-  std::vector<std::size_t> component;
-  for (std::size_t k0 = 0; k0 < n; ++k0) {
-    if (blocked[k0] || seen[k0]) continue;
-    cover.regions_containing(centre(k0), 0.0, found);
-    const bool free = !found.empty();
-    stack.assign(1, k0);
-    seen[k0] = 1;
-    component.clear();
-    while (!stack.empty()) {
-      const std::size_t k = stack.back();
-      stack.pop_back();
-      component.push_back(k);
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int d = 0; d < 4; ++d) {
-        const int a = i + di[d], b = j + dj[d];
-        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-        if (blocked[m] || seen[m]) continue;
-        seen[m] = 1;
-        stack.push_back(m);
-      }
-    }
-    if (!free)
-      for (std::size_t k : component) blocked[k] = 1;
-    if (stop(static_cast<long>(component.size()))) return;
-  }
-
-  // 3. Squared distance (in cells) from each centre to the nearest blocked centre, where erosion is
+  // 2. Squared distance (in cells) from each centre to the nearest blocked centre, where erosion is
   // possible at all.
   const double erosion = disc.radius - 1.5 * s_;
   std::vector<double> edt(n, INFINITY);

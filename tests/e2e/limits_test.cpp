@@ -151,14 +151,17 @@ TEST(TimeLimit, CertificationPollsItsStopRequest) {
 // ---- the memory cap --------------------------------------------------------------------------------
 
 TEST(MemoryLimit, SmallCapEndsTheSearchWithLimitNamingIt) {
-  const Scene scene = example("fish");
+  // A search that stays long (see above): fish now solves in a few hundred nodes, under any cap.
+  const Scene scene = example("infeasible");
   PlannerOptions o = options_from_scene(scene);
+  o.robot_points = 400;
   o.max_memory_mb = 2;
   CellPlanner planner(scene, o);
   const PlanResult r = planner.solve(Termination(60.0));
   EXPECT_EQ(r.status, PlanStatus::limit) << r.reason;
   EXPECT_TRUE(r.reason.starts_with("memory limit of 2 MiB reached")) << r.reason;
-  // About 3 KiB a node by the planner's count (measured 706 nodes at 2 MiB): far from fish's 25,668.
+  // A few KiB a node by the planner's count: hundreds of nodes at 2 MiB, not the search's tens of
+  // thousands.
   EXPECT_GT(r.stats.opened_nodes, 100);
   EXPECT_LT(r.stats.opened_nodes, 5000);
 }

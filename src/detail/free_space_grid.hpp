@@ -1,0 +1,42 @@
+// A uniform grid's cells classified against the free space: the one rasterization that both search
+// fields (heuristic_field.hpp, pose_field.hpp) build on.
+//
+// A cell is an *edge* cell when an edge of the boundary or of an obstacle touches it (every edge is
+// rasterized into every cell its segment meets: a supercover).  The other cells are wholly free or
+// wholly forbidden, and so is each 4-connected component of them, so one cover lookup at one centre
+// per component classifies it.  Cost: O(m (L / s + 1)) for m edges of length L, plus O(N) for the N
+// cells and one cover lookup per component.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tightfit/cover.hpp"
+#include "tightfit/geometry.hpp"
+#include "tightfit/scene.hpp"
+
+namespace tightfit::detail {
+
+/// nx x ny square cells of side s, the first with its lower-left corner at `origin`; cell (i, j) is
+/// entry j * nx + i.
+struct GridFrame {
+  Vec2 origin;
+  double s = 1.0;
+  int nx = 0, ny = 0;
+  std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+  Vec2 centre(std::size_t k) const {
+    return {origin.x + (static_cast<double>(k % static_cast<std::size_t>(nx)) + 0.5) * s,
+            origin.y + (static_cast<double>(k / static_cast<std::size_t>(nx)) + 0.5) * s};
+  }
+};
+
+enum class CellClass : std::uint8_t { free = 0, edge = 1, forbidden = 2 };
+
+/// Classifies every cell of `grid`.  `stop(work)` is called with the work done since the last call
+/// and returns true to abandon the classification; the result is then empty.  Cells outside the
+/// boundary are forbidden (the cover has no region there).
+std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& cover, const GridFrame& grid,
+                                      const std::function<bool(long)>& stop);
+
+}  // namespace tightfit::detail

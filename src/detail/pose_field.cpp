@@ -1,0 +1,215 @@
+// The (x, y, theta) lattice cost-to-go of the search's heuristic; see pose_field.hpp.
+#include "detail/pose_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "detail/free_space_grid.hpp"
+
+namespace tightfit::detail {
+
+namespace {
+
+constexpr std::uint32_t kUnreached = std::numeric_limits<std::uint32_t>::max();
+/// Lattice costs are integers, kUnit per pixel of translation, so that Dial's buckets are exact.
+constexpr std::uint32_t kUnit = 10;
+constexpr std::uint32_t kDiagonal = 14;  // kUnit sqrt 2, rounded down: the field stays optimistic
+
+/// Bits [pos, pos + 64) of a bit row (bit b is word b / 64, bit b % 64).  The row has a spare word at
+/// its end.
+std::uint64_t bits_at(const std::uint64_t* row, long pos) {
+  const long q = pos >> 6;
+  const int r = static_cast<int>(pos & 63);
+  if (r == 0) return row[q];
+  return (row[q] >> r) | (row[q + 1] << (64 - r));
+}
+
+double boundary_distance(const Polygon& poly, Vec2 p) {
+  double d = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+}  // namespace
+
+PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
+                     const Pose& goal, const PoseFieldOptions& options)
+    : rotation_weight_(options.rotation_weight), goal_(goal) {
+  nk_ = std::max(4, options.orientations);
+  dtheta_ = 2.0 * M_PI / nk_;
+  const Box b = bounding_box(scene.boundary);
+  const double radius = scene.robot_radius();
+  const double w = b.hi.x - b.lo.x, h = b.hi.y - b.lo.y;
+  s_ = std::max(min_pixel, std::sqrt((w + 2 * radius) * (h + 2 * radius) /
+                                     static_cast<double>(std::max(options.max_pixels, 16L))));
+  // Pad the boundary's box by the robot's radius: a pose near the boundary has its footprint in it.
+  const double pad = radius + s_;
+  box_.lo = {b.lo.x - pad, b.lo.y - pad};
+  box_.hi = {b.hi.x + pad, b.hi.y + pad};
+  nx_ = std::max(1, static_cast<int>(std::ceil((box_.hi.x - box_.lo.x) / s_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((box_.hi.y - box_.lo.y) / s_)));
+  long polled = 0;
+  auto stop = [&](long work) {
+    polled += work;
+    if (polled < 4096) return false;
+    polled = 0;
+    return options.should_stop && options.should_stop();
+  };
+
+  // 1. Obstacle pixels: those an edge touches or wholly forbidden, so that no wall, however thin, has
+  // a gap.  As a bitmap padded by P pixels of obstacle on every side, so that a footprint may reach
+  // past the lattice.
+  const GridFrame grid{box_.lo, s_, nx_, ny_};
+  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, stop);
+  if (cls.empty()) return;
+  const int P = static_cast<int>(std::ceil(radius / s_)) + 1;
+  const long row_bits = nx_ + 2L * P;
+  const long words = (row_bits + 63) / 64 + 1;  // + the spare word bits_at reads
+  const int rows = ny_ + 2 * P;
+  std::vector<std::uint64_t> solid(static_cast<std::size_t>(rows * words), ~std::uint64_t{0});
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i)
+      if (cls[static_cast<std::size_t>(j) * nx_ + i] == CellClass::free) {
+        const long bit = i + P;
+        solid[static_cast<std::size_t>((j + P) * words + (bit >> 6))] &= ~(std::uint64_t{1} << (bit & 63));
+      }
+
+  // 2. Blocked nodes, per orientation: the obstacle bitmap dilated by the footprint, the pixels whose
+  // centres lie at least footprint_depth pixels deep inside the robot turned by theta_k about a pixel
+  // centre.
+  const long node_words = (nx_ + 63) / 64;
+  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk_) * ny_ * node_words, 0);
+  auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny_ + j) * node_words]; };
+  for (int k = 0; k < nk_; ++k) {
+    const Pose q{0.0, 0.0, k * dtheta_};
+    const Polygon placed = place(q, scene.robot);
+    const double depth = options.footprint_depth * s_;
+    for (int dj = -P; dj <= P; ++dj)
+      for (int di = -P; di <= P; ++di) {
+        const Vec2 c{di * s_, dj * s_};
+        if (point_in_polygon(placed, c) <= 0 || boundary_distance(placed, c) < depth) continue;
+        for (int j = 0; j < ny_; ++j) {
+          const std::uint64_t* src = &solid[static_cast<std::size_t>((j + dj + P) * words)];
+          std::uint64_t* dst = blocked_row(k, j);
+          for (long wd = 0; wd < node_words; ++wd) dst[wd] |= bits_at(src, wd * 64 + di + P);
+        }
+        if (stop(ny_ * node_words)) return;
+      }
+  }
+  auto is_blocked = [&](int i, int j, int k) {
+    return (blocked_row(k, j)[i >> 6] >> (i & 63)) & 1u;
+  };
+
+  // 3. Dial's algorithm from the goal's node over the free nodes: 8 translations in the plane, a turn
+  // by one step either way.  Costs are small integers, so a ring of max-cost + 1 buckets holds every
+  // distance still pending.
+  const auto rot_cost = static_cast<std::uint32_t>(
+      std::max(1L, std::lround(kUnit * rotation_weight_ * dtheta_ / s_)));
+  const std::uint32_t max_cost = std::max(kDiagonal, rot_cost);
+  const std::size_t n = static_cast<std::size_t>(nk_) * ny_ * nx_;
+  dist_.assign(n, kUnreached);
+  const long seed = node_of(goal);
+  if (seed < 0) {
+    dist_.clear();
+    return;
+  }
+  std::vector<std::vector<std::uint32_t>> ring(max_cost + 1);
+  dist_[static_cast<std::size_t>(seed)] = 0;
+  ring[0].push_back(static_cast<std::uint32_t>(seed));
+  std::size_t pending = 1;
+  for (std::uint32_t current = 0; pending > 0; ++current) {
+    std::vector<std::uint32_t>& bucket = ring[current % ring.size()];
+    for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
+      const std::uint32_t id = bucket[idx];
+      --pending;
+      if (dist_[id] != current) continue;  // improved since it was filed
+      if (stop(1)) {
+        dist_.clear();
+        return;
+      }
+      const int i = static_cast<int>(id % nx_);
+      const int j = static_cast<int>((id / nx_) % ny_);
+      const int k = static_cast<int>(id / (static_cast<std::size_t>(nx_) * ny_));
+      auto relax = [&](int a, int bb, int kk, std::uint32_t cost) {
+        if (is_blocked(a, bb, kk)) return;
+        const std::size_t m = (static_cast<std::size_t>(kk) * ny_ + bb) * nx_ + a;
+        const std::uint32_t nd = current + cost;
+        if (nd < dist_[m]) {
+          dist_[m] = nd;
+          ring[nd % ring.size()].push_back(static_cast<std::uint32_t>(m));
+          ++pending;
+        }
+      };
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int a = i + di, bb = j + dj;
+          if (a < 0 || bb < 0 || a >= nx_ || bb >= ny_) continue;
+          relax(a, bb, k, di != 0 && dj != 0 ? kDiagonal : kUnit);
+        }
+      relax(i, j, (k + 1) % nk_, rot_cost);
+      relax(i, j, (k + nk_ - 1) % nk_, rot_cost);
+    }
+    bucket.clear();
+  }
+  available_ = std::isfinite(distance(start));
+  if (!available_) {
+    dist_.clear();
+    return;
+  }
+  std::uint32_t far = 0;
+  for (std::uint32_t d : dist_)
+    if (d != kUnreached) far = std::max(far, d);
+  max_distance_ = far * (s_ / kUnit);
+}
+
+long PoseField::node_of(const Pose& q) const {
+  const double fx = (q.x - box_.lo.x) / s_, fy = (q.y - box_.lo.y) / s_;
+  if (!(fx >= 0.0 && fy >= 0.0)) return -1;
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  if (i >= nx_ || j >= ny_) return -1;
+  long k = std::lround(q.theta / dtheta_) % nk_;
+  if (k < 0) k += nk_;
+  return (k * ny_ + j) * static_cast<long>(nx_) + i;
+}
+
+double PoseField::node_distance(int i, int j, int k) const {
+  const std::uint32_t d = dist_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i];
+  return d == kUnreached ? INFINITY : d * (s_ / kUnit);
+}
+
+double PoseField::distance(const Pose& q) const {
+  if (dist_.empty()) return INFINITY;
+  const long id = node_of(q);
+  if (id < 0) return INFINITY;
+  const int i = static_cast<int>(id % nx_);
+  const int j = static_cast<int>((id / nx_) % ny_);
+  const int k = static_cast<int>(id / (static_cast<long>(nx_) * ny_));
+  const double here = node_distance(i, j, k);
+  if (std::isfinite(here)) return here;
+  // A pose the lattice marks blocked (in contact, or in a gap narrower than the lattice's optimism):
+  // the best neighbour plus the step to it.
+  double best = INFINITY;
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int a = i + di, b = j + dj, c = (k + dk + nk_) % nk_;
+        if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
+        const double d = node_distance(a, b, c);
+        if (!std::isfinite(d)) continue;
+        best = std::min(best, d + s_ * std::hypot(di, dj) + rotation_weight_ * dtheta_ * std::abs(dk));
+      }
+  return best;
+}
+
+double PoseField::open_distance(const Pose& q) const {
+  const double ax = std::fabs(q.x - goal_.x), ay = std::fabs(q.y - goal_.y);
+  return std::max(ax, ay) + (std::sqrt(2.0) - 1.0) * std::min(ax, ay) +
+         rotation_weight_ * std::fabs(wrap_angle(q.theta - goal_.theta));
+}
+
+}  // namespace tightfit::detail

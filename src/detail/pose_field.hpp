@@ -1,0 +1,90 @@
+// PoseField: a cost-to-go over an (x, y, theta) lattice that knows the robot's shape, built when the
+// 2-D field misleads the search (issue 8: the "orientation-bound gaps" of OMPL.app's Barriers and
+// UniqueSolutionMaze).
+//
+// The 2-D field (heuristic_field.hpp) follows the robot's inscribed disc, which passes every gap wider
+// than the disc whatever the robot's orientation.  Where a gap lets the robot through only turned one
+// way, or not at all (a corridor as wide as the robot, whose corners it cannot turn), the disc's field
+// leads the search into it, and A* then closes every cell of the dead end at every orientation before
+// it looks elsewhere: on UniqueSolutionMaze, 2,200 of 6,100 closed cells lay in such a corridor
+// outside the maze, most of the rest behind it.  This field is the shortest lattice path from the goal
+// through poses where the robot's footprint misses the obstacles, as a lattice planner's
+// (SBPL's x-y-theta Dijkstra) -- a heuristic only: A* still decides with the certified cells.
+//
+// An obstacle pixel is one the forbidden set touches (so that no wall, however thin, has a gap), and
+// the robot's footprint at orientation theta_k is the pixels whose centres lie at least
+// footprint_depth pixels deep inside the rotated robot.  Both are approximations of a pixel's size in
+// opposite directions: the obstacle pixels grow the forbidden set by up to a pixel's diagonal, the
+// depth shrinks the robot.  Measured over examples/scenes and OMPL.app's problems (closed cells):
+// depth 0.35 (the default) fish 2,226 -> 283, keyhole_5 988 -> 123, Barriers 6,851 -> 546,
+// UniqueSolutionMaze 6,136 -> 411; depth 0 closes keyhole_5's passage (4,036 cells), depth 0.7 opens
+// UniqueSolutionMaze's dead-end corridor again (6,036).  Lattice poses are not certified, and the
+// search never relies on them: a passage the lattice closes only makes the heuristic wrong there.  The
+// orientation is periodic (K steps over a turn), so the field does not see which way round the robot
+// turns; the Euclidean part of the heuristic does.
+//
+// Cost: O(K (P F / 64 + N)) to build, for P pixels, a footprint of F pixels and N = K P lattice nodes
+// (bit-parallel dilation of the obstacle bitmap by each footprint, then Dial's algorithm over the
+// nodes; K = 24).  Polls `stop` every few thousand nodes.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tightfit/cover.hpp"
+#include "tightfit/geometry.hpp"
+#include "tightfit/scene.hpp"
+
+namespace tightfit::detail {
+
+struct PoseFieldOptions {
+  /// Upper bound on pixels per orientation: the pixel size s is the larger of extent / sqrt(max_pixels)
+  /// and `min_pixel`.
+  long max_pixels = 1L << 14;
+  int orientations = 24;
+  /// The robot footprint's inset, in pixels (see above).
+  double footprint_depth = 0.35;
+  /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
+  double rotation_weight = 1.0;
+  /// Polled every few thousand nodes; true stops the construction (the field is then unavailable).
+  std::function<bool()> should_stop = nullptr;
+};
+
+class PoseField {
+ public:
+  /// Builds the field from `goal`, for pixels no smaller than `min_pixel` (the planner passes half the
+  /// robot's inscribed radius).  `available()` is false when the lattice does not connect `start` to
+  /// `goal` (a passage narrower than a pixel's optimism, or a goal in a pocket smaller than a pixel),
+  /// or when should_stop stopped it.
+  PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
+            const Pose& goal, const PoseFieldOptions& options = {});
+
+  bool available() const { return available_; }
+  double pixel_size() const { return s_; }
+  long nodes() const { return static_cast<long>(dist_.size()); }
+  /// Lattice path length (translation plus rotation_weight times rotation) from q's node to the goal;
+  /// for a node the lattice does not reach, the best neighbour's plus the step to it; +inf when none.
+  /// O(1).
+  double distance(const Pose& q) const;
+  /// The same length with no obstacles: octile translation plus the weighted rotation the short way
+  /// round.  distance(q) minus this is the detour that the robot's shape and the walls force.
+  double open_distance(const Pose& q) const;
+  /// The largest finite distance in the field (0 when not available).
+  double max_distance() const { return max_distance_; }
+
+ private:
+  Box box_;  ///< the lattice's pixels tile this box (the boundary's, padded by the robot's radius)
+  double s_ = 1.0;
+  double dtheta_ = 0.0;
+  double rotation_weight_ = 1.0;
+  int nx_ = 0, ny_ = 0, nk_ = 0;
+  Pose goal_;
+  std::vector<std::uint32_t> dist_;  ///< per node, in units of s / kUnit; kUnreached where unreached
+  double max_distance_ = 0.0;
+  bool available_ = false;
+  long node_of(const Pose& q) const;  ///< -1 outside the lattice
+  double node_distance(int i, int j, int k) const;
+};
+
+}  // namespace tightfit::detail
