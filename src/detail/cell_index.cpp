@@ -1,6 +1,9 @@
 // The search's index of expanded cells; see cell_index.hpp.
 #include "detail/cell_index.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace tightfit::detail {
 
 std::uint64_t name_digest(const CellName& name) {
@@ -33,6 +36,15 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
   c.facets.reserve(P.facets.size());
   c.range_facet.reserve(P.facets.size());
   c.crossable.reserve(P.facets.size());
+  const double m = kBoxMargin * locate_tol_;
+  c.lo = {INFINITY, INFINITY, INFINITY};
+  c.hi = {-INFINITY, -INFINITY, -INFINITY};
+  const Vec3 origin{base.x, base.y, radius_ * base.theta};
+  for (const Vec3& v : P.vertices)
+    for (int k = 0; k < 3; ++k) {
+      c.lo[k] = std::min(c.lo[k], origin[k] + v[k] - m);
+      c.hi[k] = std::max(c.hi[k], origin[k] + v[k] + m);
+    }
   for (std::size_t f = 0; f < P.facets.size(); ++f) {
     const Polytope::Facet& facet = P.facets[f];
     const Vec3& v = P.vertices[static_cast<std::size_t>(facet.vertices.front())];
@@ -57,6 +69,7 @@ bool CellIndex::explores_by_any_name(const Pose& q, const CellName& range, int p
 
 bool CellIndex::explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
                                    int parent, bool careful) const {
+  const Vec3 p{q.x, q.y, radius_ * q.theta};
   for (long da = -1; da <= 1; ++da)
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy) {
@@ -64,6 +77,8 @@ bool CellIndex::explores_in_ranges(const Pose& q, const CellName& range, const C
         if (it == by_range_.end()) continue;
         for (int i : it->second) {
           const FiledCell& c = cells_[static_cast<std::size_t>(i)];
+          if (p[0] < c.lo[0] || p[0] > c.hi[0] || p[1] < c.lo[1] || p[1] > c.hi[1] || p[2] < c.lo[2] || p[2] > c.hi[2])
+            continue;
           // A child lies on its parent's boundary, so the parent is not asked.
           if (c.id != parent && inside(c, q, name, digest, careful)) return true;
         }

@@ -59,7 +59,16 @@ class CellIndex {
     std::vector<HalfSpace> facets;  ///< in steps from `base`
     std::vector<char> range_facet;  ///< per facet: a side of the cell's rotation or translation range
     std::vector<char> crossable;    ///< per facet: a way out (LinearizedCell::facet_is_crossable)
+    /// The box of the cell's vertices in (x, y, R theta), widened by kBoxMargin locate_tol: a pose
+    /// outside it is not inside the cell, which saves the facet tests for most filed cells (in a
+    /// tight passage thousands share a range; measured on a generated keyhole at 0.5 %, 30 % of the
+    /// plan's time was those tests).  Only a filter: a pose in the box still takes every facet test.
+    Vec3 lo{}, hi{};
   };
+  /// Offsetting a facet by t moves a vertex of the cell by t / sin(phi / 2) at a wedge of angle phi,
+  /// so the margin covers wedges down to about 7 degrees.  A sharper wedge can at worst make a pose
+  /// beyond its apex count as unexplored: one more cell, never a pose pruned.
+  static constexpr double kBoxMargin = 16.0;
   /// q in c, by the same-name rule when `name` is c's name, else by the other-name rule (name null:
   /// the other-name rule).
   bool inside(const FiledCell& c, const Pose& q, const CellName* name, std::uint64_t digest, bool careful) const;
