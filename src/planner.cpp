@@ -17,7 +17,7 @@
 //  * h adds the detour the walls force, from a 2-D cost-to-go field of the robot's inscribed disc
 //    (detail/heuristic_field.hpp), and each expansion also tries one long certified translation along
 //    that field (detail/move_generation.hpp);
-//  * once a search has closed 48 cells, h takes the detour from an (x, y, theta) lattice field of the
+//  * once a search has closed 64 cells, h takes the detour from an (x, y, theta) lattice field of the
 //    robot's own footprint instead (detail/pose_field.hpp), which knows the gaps the disc passes and
 //    the robot does not;
 //  * the search runs from the goal when the goal is the tight end (search_from_goal below).
@@ -443,10 +443,11 @@ class Search {
   std::optional<detail::HeuristicField> field_;
   std::optional<detail::PoseField> pose_field_;
   detail::InscribedDisc disc_;
-  /// Measured (closed cells) building it after 1 / 48 / 100 closed cells: fish 283 / 319 / 373,
-  /// keyhole_5 123 / 159 / 227, Barriers 546 / 578 / 630, UniqueSolutionMaze 411 / 458 / 510; and
-  /// after 48 the searches that need no help (bend, peg_slot, Maze_planar, BugTrap) never build it.
-  static constexpr long kPoseFieldAfter = 48;
+  /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
+  /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /
+  /// 458 / 474 / 510.  After 64 the searches that need no help (bend, peg_slot, OMPL.app's Maze and
+  /// BugTrap, 50-69 cells) never build it; after 48 Maze_planar (51) did, a tenth of its time.
+  static constexpr long kPoseFieldAfter = 64;
   detail::CellIndex index_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;
