@@ -1,15 +1,11 @@
-// The path file: PlanResult -> JSON, JSON -> poses, and atomic file writes.
+// The path file: PlanResult -> JSON, JSON -> poses; file writes are output.cpp's.
 #include "tightfit/path.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fcntl.h>
-#include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 #include "detail/scene_input.hpp"
+#include "tightfit/output.hpp"
 
 namespace tightfit {
 
@@ -57,49 +53,14 @@ std::vector<Pose> parse_path(const json& j) {
 std::vector<Pose> load_path(const std::string& file) {
   const std::string text = detail::read_text_file(file);  // its errors name the file already
   try {
-    return parse_path(detail::parse_json_checked(text, "path"));
+    json j = detail::parse_json_checked(text, "path");
+    const detail::DismantleOnExit guard{j};
+    return parse_path(j);
   } catch (const SceneError& e) {
     throw SceneError(file + ": " + e.what());
   }
 }
 
-void write_file_atomically(const std::string& file, const std::string& text) {
-  const std::string tmp = file + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  auto fail = [&](const char* what, int err) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + file + ": " + what + ": " + std::strerror(err));
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    const int err = errno;
-    throw std::runtime_error("cannot write " + file + ": " + std::strerror(err));
-  }
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fail("write", err);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail("fsync", err);
-  }
-  if (::close(fd) != 0) fail("close", errno);
-  if (::rename(tmp.c_str(), file.c_str()) != 0) fail("rename", errno);
-  // Make the rename durable too (best effort: not every file system lets a folder be fsync'ed).
-  const std::size_t slash = file.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : file.substr(0, slash));
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    (void)::fsync(dfd);
-    ::close(dfd);
-  }
-}
+void write_file_atomically(const std::string& file, const std::string& text) { write_output(file, text); }
 
 }  // namespace tightfit

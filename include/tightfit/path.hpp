@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tightfit/output.hpp"
 #include "tightfit/planner.hpp"
 
 namespace tightfit {
@@ -18,8 +19,10 @@ nlohmann::json path_to_json(const PlanResult& result);
 std::vector<Pose> parse_path(const nlohmann::json& j);
 std::vector<Pose> load_path(const std::string& file);
 
-/// Writes `text` to `file` atomically: a temporary file in the same folder, flushed, then renamed over
-/// the target, so that a reader never sees half a file.  Throws std::runtime_error on failure.
+/// Writes `text` to `file` with write_output() (output.hpp): a regular file is replaced atomically (a
+/// temporary file in the same folder, flushed, then renamed over the target, so that a reader never
+/// sees half a file), a symlink's target is replaced and the link kept, a device or FIFO is streamed
+/// to.  Throws OutputError (a std::runtime_error) on failure, leaving nothing behind.
 void write_file_atomically(const std::string& file, const std::string& text);
 
 }  // namespace tightfit
