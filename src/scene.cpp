@@ -106,7 +106,7 @@ constexpr int max_nesting_depth = 64;
 /// errors into one-line messages naming the JSON path where they happened.
 class CheckingSax : public nlohmann::json_sax<json> {
  public:
-  explicit CheckingSax(std::string root) : root_(std::move(root)) {}
+  CheckingSax(std::string root, std::string_view text) : root_(std::move(root)), text_(text) {}
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
@@ -141,14 +141,20 @@ class CheckingSax : public nlohmann::json_sax<json> {
       if (c == '\n' || c == '\r' || c == '\t') c = ' ';
     if (msg.size() > 300) msg = msg.substr(0, 297) + "...";
     // Name where the parser stopped: the value it was reading (scene.start[0]), as for every other
-    // error.  NaN and Infinity are common in files written by other tools, and JSON has neither.
-    std::string what = "not JSON";
+    // error, with a hint when the word there is another language's spelling of a JSON value.
+    // `position` counts the bytes read, the offending one included; the word being read began
+    // `read` bytes before it.
     const std::size_t cut = last_token.find_last_of("[{,: \t\r\n");
-    std::string_view word = std::string_view(last_token).substr(cut == std::string::npos ? 0 : cut + 1);
-    if (!word.empty() && (word.front() == '-' || word.front() == '+')) word.remove_prefix(1);
-    if (starts_like(word, "nan") || starts_like(word, "infinity"))
-      what = "not JSON (NaN and Infinity are not JSON numbers)";
-    throw SceneError(child_path() + ": " + what + ": " + msg + " (byte " + std::to_string(position) + ")");
+    const std::size_t read = std::max<std::size_t>(1, last_token.size() - (cut == std::string::npos ? 0 : cut + 1));
+    if (complete_ && frames_.empty()) {
+      // Garbage after a complete value: name the offset of the word the parser stopped in.
+      std::size_t at = std::min(position > 0 ? position - 1 : 0, text_.size());
+      while (at > 0 && at <= text_.size() && std::isalnum(static_cast<unsigned char>(text_[at - 1]))) --at;
+      throw SceneError(root_ + ": text after the JSON value at offset " + std::to_string(at));
+    }
+    const std::string hint = literal_hint(word_at(position >= read ? position - read : 0));
+    throw SceneError(child_path() + ": not JSON" + (hint.empty() ? "" : " (" + hint + ")") + ": " + msg + " (byte " +
+                     std::to_string(position) + ")");
   }
 
  private:
@@ -160,12 +166,23 @@ class CheckingSax : public nlohmann::json_sax<json> {
     std::set<std::string> keys;
   };
 
-  /// Whether `word` and `name` agree, ignoring case, on their common length (word not empty).
-  static bool starts_like(std::string_view word, std::string_view name) {
-    if (word.empty()) return false;
-    for (std::size_t i = 0; i < std::min(word.size(), name.size()); ++i)
-      if (std::tolower(static_cast<unsigned char>(word[i])) != name[i]) return false;
-    return true;
+  /// The word of the text starting at byte `start`: letters, digits and a leading sign.
+  std::string word_at(std::size_t start) const {
+    std::size_t end = std::min(start, text_.size());
+    if (end < text_.size() && (text_[end] == '-' || text_[end] == '+')) ++end;
+    while (end < text_.size() && end - start < 40 && std::isalnum(static_cast<unsigned char>(text_[end]))) ++end;
+    return std::string(text_.substr(std::min(start, text_.size()), end - std::min(start, text_.size())));
+  }
+  /// A hint for a whole word that another language writes where JSON has a literal of its own (or
+  /// none): NaN and Infinity, Python's None, True and False, null and nil in other cases.  Only the
+  /// whole word counts: "None" is not "NaN" because both begin with N.
+  static std::string literal_hint(std::string word) {
+    if (!word.empty() && (word.front() == '-' || word.front() == '+')) word.erase(0, 1);
+    for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (word == "nan" || word == "inf" || word == "infinity") return "NaN and Infinity are not JSON numbers";
+    if (word == "null" || word == "none" || word == "nil") return "JSON's null is written null, in lower case";
+    if (word == "true" || word == "false") return "JSON's true and false are written in lower case";
+    return "";
   }
   static std::string quote(const std::string& k) {
     std::string q = json(k).dump(-1, ' ', true, json::error_handler_t::replace);
@@ -191,7 +208,8 @@ class CheckingSax : public nlohmann::json_sax<json> {
     if (f.key_waits) return key_path(p, f.key);
     return f.key.empty() ? p : p + " (after key " + quote(f.key) + ")";
   }
-  bool value() {
+  bool value(bool scalar = true) {
+    if (frames_.empty() && scalar) complete_ = true;
     if (!frames_.empty()) {
       if (frames_.back().array) ++frames_.back().count;
       frames_.back().key_waits = false;
@@ -202,17 +220,20 @@ class CheckingSax : public nlohmann::json_sax<json> {
     if (frames_.size() >= static_cast<std::size_t>(max_nesting_depth))
       throw SceneError(child_path() + ": nested deeper than " + std::to_string(max_nesting_depth) +
                        " levels");
-    value();
+    value(false);
     frames_.push_back(Frame{array, 0, {}, false, {}});
     return true;
   }
   bool close() {
     frames_.pop_back();
+    if (frames_.empty()) complete_ = true;
     return true;
   }
 
   std::string root_;
+  std::string_view text_;
   std::vector<Frame> frames_;
+  bool complete_ = false;  ///< the top-level value has been read
 };
 
 }  // namespace
@@ -228,12 +249,44 @@ json parse_json_checked(std::string_view text, const std::string& root) {
   if (ws == text.size()) throw SceneError(root + ": empty");
   if (const std::size_t bad = find_invalid_utf8(text); bad != std::string_view::npos)
     throw SceneError(root + ": invalid UTF-8 at byte " + std::to_string(bad));
-  CheckingSax sax(root);
+  // nlohmann's lexer takes a NUL byte for the end of the input, so "{...}\0garbage" would pass; JSON
+  // text has no NUL byte (not even inside a string, where it must be written \u0000).
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw SceneError(root + ": a NUL byte at offset " + std::to_string(nul) + " (JSON text has none)");
+  CheckingSax sax(root, text);
   if (!json::sax_parse(text, &sax)) throw SceneError(root + ": not JSON");
+  // The document is built into a value of ours, not by json::parse: if memory runs out half-way,
+  // json::parse's unwinding destroys the partial document with nlohmann's destructor, which allocates
+  // (its flattening stack) and so, out of memory, throws through a noexcept function: std::terminate,
+  // exit 134.  dismantle() takes it apart without allocating, and the std::bad_alloc goes on.
+  json document;
   try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // not expected after the SAX pass
+    nlohmann::detail::json_sax_dom_parser<json> builder(document, true);
+    if (!json::sax_parse(text, &builder)) throw SceneError(root + ": not JSON");
+  } catch (const json::exception& e) {  // not expected after the checking pass
+    dismantle(document);
     throw SceneError(root + ": not JSON: " + e.what());
+  } catch (...) {
+    dismantle(document);
+    throw;
+  }
+  return document;
+}
+
+void dismantle(json& j) noexcept {
+  // Leaves first, so that every value nlohmann's destructor sees is a scalar or an empty container
+  // (for which it allocates nothing).  Recursion depth: the nesting, at most max_nesting_depth for a
+  // document parse_json_checked built.
+  if (j.is_array()) {
+    auto& a = j.get_ref<json::array_t&>();
+    while (!a.empty()) {
+      dismantle(a.back());
+      a.pop_back();
+    }
+  } else if (j.is_object()) {
+    auto& o = j.get_ref<json::object_t&>();
+    for (auto& item : o) dismantle(item.second);
+    o.clear();
   }
 }
 
@@ -522,7 +575,11 @@ Scene parse_scene(const json& j) {
   return s;
 }
 
-Scene parse_scene_text(std::string_view text) { return parse_scene(detail::parse_json_checked(text, "scene")); }
+Scene parse_scene_text(std::string_view text) {
+  json j = detail::parse_json_checked(text, "scene");
+  const detail::DismantleOnExit guard{j};  // also when parse_scene runs out of memory
+  return parse_scene(j);
+}
 
 Scene load_scene(const std::string& path) {
   const std::string text = detail::read_text_file(path);  // its errors name the file already

@@ -14,8 +14,19 @@ namespace tightfit::detail {
 std::string describe(const nlohmann::json& v);
 /// The number at `path`; SceneError naming `path` when it is not a finite number.
 double get_number(const nlohmann::json& v, const std::string& path);
-/// Parses `text` as JSON; SceneError "<root>: ..." with the line and column on a syntax error.
+/// Parses `text` as JSON; SceneError "<root>: ..." with the line and column on a syntax error, or naming
+/// the offset of a NUL byte or of text after the JSON value.  Out of memory, the partial document is
+/// dismantled and std::bad_alloc rethrown.
 nlohmann::json parse_json_checked(std::string_view text, const std::string& root);
+/// Empties `j` from the leaves up, allocating nothing, so that destroying it cannot throw
+/// std::bad_alloc through nlohmann's destructor (which allocates to flatten a non-empty container).
+/// Recursive: depth = the nesting of `j` (parse_json_checked bounds it at 64).
+void dismantle(nlohmann::json& j) noexcept;
+/// dismantle() on scope exit, normal or by an exception.
+struct DismantleOnExit {
+  nlohmann::json& j;
+  ~DismantleOnExit() { dismantle(j); }
+};
 /// Checks that `file` names a readable, non-directory file within SceneLimits::max_file_bytes;
 /// SceneError "<file>: ..." otherwise.
 void check_input_file(const std::string& file);
