@@ -39,17 +39,54 @@ std::string points(const View& view, const Polygon& poly) {
   return s;
 }
 
+/// Length of the well-formed UTF-8 sequence at s[i] and its code point, or 0 when it is not one.
+std::size_t utf8_sequence(const std::string& s, std::size_t i, unsigned& cp) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned c = byte(i);
+  std::size_t len = 0;
+  if (c < 0x80) { cp = c; return 1; }
+  if (c >= 0xC2 && c <= 0xDF) { len = 2; cp = c & 0x1F; }
+  else if (c >= 0xE0 && c <= 0xEF) { len = 3; cp = c & 0x0F; }
+  else if (c >= 0xF0 && c <= 0xF4) { len = 4; cp = c & 0x07; }
+  else return 0;
+  if (i + len > s.size()) return 0;
+  for (std::size_t k = 1; k < len; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (byte(i + k) & 0x3F);
+  }
+  if ((len == 3 && cp < 0x800) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF))
+    return 0;
+  return len;
+}
+
+/// Whether XML 1.0 allows the character (its production Char): a scene's name may hold any JSON string,
+/// control characters included, and the title may come from a file name that is not UTF-8 at all.
+bool xml_char(unsigned cp) {
+  return cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) || (cp >= 0xE000 && cp <= 0xFFFD) ||
+         (cp >= 0x10000 && cp <= 0x10FFFF);
+}
+
+/// Text for an XML text node or attribute: markup characters escaped, and every character XML 1.0
+/// does not allow (a control character, U+FFFE, U+FFFF, a byte that is not UTF-8) replaced by U+FFFD.
 std::string escape_xml(const std::string& text) {
   std::string out;
-  for (const char c : text) {
-    switch (c) {
+  for (std::size_t i = 0; i < text.size();) {
+    unsigned cp = 0;
+    const std::size_t len = utf8_sequence(text, i, cp);
+    if (len == 0 || !xml_char(cp)) {
+      out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
+      i += len == 0 ? 1 : len;
+      continue;
+    }
+    switch (text[i]) {
       case '&': out += "&amp;"; break;
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
-      default: out += c;
+      default: out.append(text, i, len);
     }
+    i += len;
   }
   return out;
 }
