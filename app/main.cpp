@@ -7,15 +7,16 @@
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
-// scene or path file; nothing is written and an existing output file is left untouched),
-// 3 internal error (`import`: 0 written, 2 bad input, 3 internal error).  Errors are one line on stderr: "tightfit: error: ..." or
-// "tightfit: internal error: ...".  SIGINT/SIGTERM stop the search; the path file (status "limit"
+// scene or path file, an output that names an input or another output; nothing is written and an
+// existing output file is left untouched), 3 internal error, 4 an output could not be written or
+// memory ran out outside the search (`import`: 0 written, 2 bad input, 3 internal error, 4 the same).
+// Errors are one line on stderr: "tightfit: error: ..." or "tightfit: internal error: ...".  Outputs
+// follow output.hpp: "-" is standard output, a device or FIFO is streamed to, a symlink is written
+// through, a regular file is replaced atomically.  `plan -` reads the scene from standard input.  SIGINT/SIGTERM stop the search; the path file (status "limit"
 // or whatever the planner reports) is still written.  --time-limit counts from the start of `plan`,
 // so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
 // replays it (docs/limits.md).  TIGHTFIT_INJECT_FAULT=certify in the environment makes the planner
 // report a certification failure (for the tests of that path only).
-#include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -36,8 +37,10 @@
 #include <malloc.h>
 #endif
 
+#include "command_line.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/import_omplapp.hpp"
+#include "tightfit/output.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/render.hpp"
@@ -57,11 +60,15 @@ constexpr int exit_solved = 0;
 constexpr int exit_not_solved = 1;
 constexpr int exit_bad_input = 2;
 constexpr int exit_internal = 3;
+constexpr int exit_output = 4;
 
-/// Bad input detected by the front end itself (flags, output locations).
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using cli::ImportArgs;
+using cli::PlanArgs;
+using cli::UsageError;
+using cli::ValidateArgs;
+
+/// What the command is doing, for the out-of-memory line (a literal: printing it allocates nothing).
+const char* g_stage = "starting";
 
 std::atomic<Termination*> g_termination{nullptr};
 
@@ -119,34 +126,10 @@ std::string format_path_file(const json& j) {
   return out;
 }
 
-/// Refuses, before any work is done, an output location that cannot be written.
-void check_output_location(const std::string& file, const char* what) {
-  namespace fs = std::filesystem;
-  const fs::path p(file);
-  if (p.filename().empty()) throw UsageError(std::string(what) + " " + file + ": not a file name");
-  std::error_code ec;
-  if (fs::is_directory(p, ec)) throw UsageError(std::string(what) + " " + file + ": is a directory");
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) throw UsageError(std::string(what) + " " + file + ": folder " + dir.string() + " does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw UsageError(std::string(what) + " " + file + ": cannot write to folder " + dir.string() + ": " +
-                     std::strerror(errno));
-}
-
 void require_finite(double v, const char* flag, double lo, const char* range) {
   if (!std::isfinite(v) || v < lo)
     throw UsageError(std::string(flag) + ": " + std::to_string(v) + " is not " + range);
 }
-
-struct PlanArgs {
-  std::string scene_file, output, svg, reproducer;
-  bool svg_cover = false, no_certify = false;
-  double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0, max_memory_mb = 0.0;
-  long max_nodes = 0;
-  int robot_points = 0;
-  CLI::Option *o_time = nullptr, *o_nodes = nullptr, *o_points = nullptr, *o_alpha = nullptr,
-              *o_weight = nullptr, *o_memory = nullptr;
-};
 
 /// The reproducer file: the scene as the planner saw it, its effective settings under "tightfit"
 /// (so that `tightfit plan FILE -o out.json` replays the failure), and under "reproducer" what failed.
@@ -193,15 +176,12 @@ std::string format_scene_file(const json& j) {
   return out + "\n}\n";
 }
 
-struct ImportArgs {
-  std::string cfg, output;
-};
-
 int run_import_omplapp(const ImportArgs& a) {
   const auto started = std::chrono::steady_clock::now();
-  check_output_location(a.output, "-o");
+  g_stage = "importing the problem";
   const OmplappProblem problem = import_omplapp_problem(a.cfg);
-  write_file_atomically(a.output, format_scene_file(problem.to_json()));
+  g_stage = "writing the scene file";
+  write_output(a.output, format_scene_file(problem.to_json()));
   std::size_t vertices = 0;
   for (const Polygon& o : problem.scene.obstacles) vertices += o.size();
   std::fprintf(stderr, "tightfit: imported %s: robot %zu vertices (%zu triangles), %zu obstacles (%zu vertices, "
@@ -212,10 +192,49 @@ int run_import_omplapp(const ImportArgs& a) {
   return exit_solved;
 }
 
-struct ValidateArgs {
-  std::string scene_file, path_file;
-  double tol = 0.0;
-};
+/// Standard input, whole, within the scene file's size limit.
+std::string read_standard_input(const std::string& name) {
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(0, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw SceneError(name + ": cannot read: " + std::strerror(errno));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > SceneLimits::max_file_bytes)
+      throw SceneError(name + ": more than " + std::to_string(SceneLimits::max_file_bytes) +
+                       " bytes exceed the size limit");
+  }
+  if (text.empty()) throw SceneError(name + ": empty file");
+  return text;
+}
+
+/// The scene named on the command line ("-": standard input), with the planner settings under its
+/// "tightfit" key checked: every error names the file (docs/bad_input.md).
+Scene load_scene_argument(const std::string& file, PlannerOptions& options) {
+  g_stage = "loading the scene";
+  const std::string name = file == "-" ? "standard input" : file;
+  Scene scene;
+  if (file == "-") {
+    const std::string text = read_standard_input(name);
+    try {
+      scene = parse_scene_text(text);
+    } catch (const SceneError& e) {
+      throw SceneError(name + ": " + e.what());
+    }
+  } else {
+    scene = load_scene(file);
+  }
+  try {
+    options = options_from_scene(scene, options);
+  } catch (const SceneError& e) {
+    throw SceneError(name + ": " + e.what());
+  }
+  return scene;
+}
 
 int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // The time limit counts from here: loading a large scene takes a noticeable part of it.
@@ -241,12 +260,10 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
       throw UsageError(std::string("TIGHTFIT_INJECT_FAULT: unknown fault \"") + f + "\" (known: certify)");
     inject = true;
   }
-  check_output_location(a.output, "-o");
-  if (!a.svg.empty()) check_output_location(a.svg, "--svg");
-  if (!a.reproducer.empty()) check_output_location(a.reproducer, "--reproducer");
+  // The output locations were checked with the command line (check_command_outputs).
 
-  const Scene scene = load_scene(a.scene_file);
-  PlannerOptions opts = options_from_scene(scene, PlannerOptions{});
+  PlannerOptions opts;
+  const Scene scene = load_scene_argument(a.scene_file, opts);
   if (*a.o_time) opts.time_limit_s = a.time_limit;
   if (*a.o_nodes) opts.max_nodes = a.max_nodes;
   if (*a.o_points) opts.robot_points = a.robot_points;
@@ -262,11 +279,14 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   g_termination.store(&term);
   install_signal_handlers();
   PlanResult result;
+  g_stage = "planning";
   try {
     inject_certification_failure.store(inject);
     result = planner.solve(term);
   } catch (const SceneError&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    throw;  // solve() answers `limit` for its own; this one came from around it
   } catch (const std::exception& e) {
     // An internal error: the reproducer first (if asked for), then the one line, exit 3.
     g_termination.store(nullptr);
@@ -274,7 +294,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     std::string line = "tightfit: internal error: ";
     if (!a.reproducer.empty()) {
       try {
-        write_file_atomically(a.reproducer, reproducer_text(scene, opts, e, command));
+        write_output(a.reproducer, reproducer_text(scene, opts, e, command));
         line += (ie != nullptr ? ie->summary() : std::string(e.what())) + " (reproducer written to " + a.reproducer + ")";
       } catch (const std::exception& w) {
         line += std::string(e.what()) + " (and the reproducer could not be written: " + w.what() + ")";
@@ -287,15 +307,27 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   }
   g_termination.store(nullptr);
 
-  write_file_atomically(a.output, format_path_file(path_to_json(result)));
+  std::string svg;
   if (!a.svg.empty()) {
+    g_stage = "drawing the picture";
     if (a.svg_cover && planner.cover() == nullptr) planner.setup();
     RenderOptions ro;
     ro.show_cover = a.svg_cover;
     std::string name = scene.name;
-    if (name.empty()) name = std::filesystem::path(a.scene_file).stem().string();
+    if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
     ro.title = name + ": " + to_string(result.status);
-    write_file_atomically(a.svg, render_svg(scene, a.svg_cover ? planner.cover() : nullptr, result.path, ro));
+    svg = render_svg(scene, a.svg_cover ? planner.cover() : nullptr, result.path, ro);
+  }
+  // Both outputs complete before either is renamed into place: a failure leaves neither (a stream
+  // written before the failure stays written).
+  g_stage = "writing the outputs";
+  PendingOutput path_file(a.output, format_path_file(path_to_json(result)));
+  if (!a.svg.empty()) {
+    PendingOutput picture(a.svg, svg);
+    path_file.commit();
+    picture.commit();
+  } else {
+    path_file.commit();
   }
 
   const PlanStats& s = result.stats;
@@ -311,8 +343,12 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
 
 int run_validate(const ValidateArgs& a) {
   if (!std::isfinite(a.tol) || a.tol < 0) throw UsageError("--tol: must be a finite number >= 0");
-  const Scene scene = load_scene(a.scene_file);
+  // The scene's settings are checked as `plan` checks them: a scene plan refuses, validate refuses.
+  PlannerOptions unused;
+  const Scene scene = load_scene_argument(a.scene_file, unused);
+  g_stage = "loading the path";
   const std::vector<Pose> path = load_path(a.path_file);
+  g_stage = "validating the path";
   Validation v;
   if (path.empty()) {
     v.valid = false;
@@ -322,56 +358,33 @@ int run_validate(const ValidateArgs& a) {
     vo.tolerance = a.tol;
     v = validate_path(scene, path, vo);
   }
-  std::cout << v.to_json().dump() << '\n' << std::flush;
+  // The verdict is the command's output: a failure to write it (a full disk) is exit 4, not a silent 0.
+  g_stage = "writing the verdict";
+  write_output("-", v.to_json().dump() + "\n");
   return v.valid ? exit_solved : exit_not_solved;
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"tightfit: motion planning for a polygonal robot in tight spaces", "tightfit"};
-  app.set_version_flag("--version", std::string("tightfit ") + TIGHTFIT_VERSION);
-  app.require_subcommand(1);
-
-  PlanArgs pa;
-  CLI::App* plan = app.add_subcommand("plan", "Plan a path for the scene's robot from start to goal");
-  plan->add_option("scene", pa.scene_file, "Scene file (JSON)")->required();
-  plan->add_option("-o,--output", pa.output, "Path file to write (JSON; written whatever the outcome)")->required();
-  plan->add_option("--svg", pa.svg, "Also write a picture of the scene and the path");
-  plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover's regions in the picture (with --svg)");
-  pa.o_time = plan->add_option("--time-limit", pa.time_limit, "Wall-clock limit in seconds (<= 0: none)");
-  pa.o_nodes = plan->add_option("--max-nodes", pa.max_nodes, "Limit on opened search nodes");
-  pa.o_memory = plan->add_option("--max-memory-mb", pa.max_memory_mb,
-                                 "Limit on the search's memory in MiB (default 4096; see docs/limits.md)");
-  pa.o_points = plan->add_option("--robot-points", pa.robot_points, "Robot points (0: the robot's vertices)");
-  pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one cell, radians, at most 0.5 (0: the default, 0.2)");
-  pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w >= 1 in f = g + w h (default 4)");
-  plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
-  plan->add_option("--reproducer", pa.reproducer,
-                   "On an internal error (exit 3), write a scene file that replays it (JSON)");
-
-  ValidateArgs va;
-  CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
-  validate->add_option("scene", va.scene_file, "Scene file (JSON)")->required();
-  validate->add_option("path", va.path_file, "Path file (JSON)")->required();
-  validate->add_option("--tol", va.tol, "Allowed penetration (0: 1e-9 * robot diameter)");
-
-  ImportArgs ia;
-  CLI::App* import = app.add_subcommand("import", "Convert another tool's problem into a tightfit scene file");
-  import->require_subcommand(1);
-  CLI::App* omplapp = import->add_subcommand(
-      "omplapp", "An OMPL.app planar problem: its .cfg and the meshes it names (read with assimp), mapped as OMPL.app maps them");
-  omplapp->add_option("cfg", ia.cfg, "OMPL.app problem config (.cfg)")->required();
-  omplapp->add_option("-o,--output", ia.output, "Scene file to write (JSON)")->required();
-
+  const std::unique_ptr<cli::CommandLine> cl = cli::make_command_line(TIGHTFIT_VERSION);
   try {
-    app.parse(argc, argv);
+    cl->app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    if (e.get_exit_code() == 0) return cl->app.exit(e);  // --help, --version
     std::cerr << "tightfit: error: " << one_line(e.what()) << " (see tightfit --help)\n";
     return exit_bad_input;
   }
-  if (plan->parsed()) return run_plan(pa, std::vector<std::string>(argv, argv + argc));
-  if (omplapp->parsed()) return run_import_omplapp(ia);
-  return run_validate(va);
+  cli::check_command_outputs(*cl);  // before any work: nothing is read or written yet
+  if (cl->plan->parsed()) return run_plan(cl->plan_args, std::vector<std::string>(argv, argv + argc));
+  if (cl->omplapp->parsed()) return run_import_omplapp(cl->import_args);
+  return run_validate(cl->validate_args);
+}
+
+/// The out-of-memory line, printed without allocating.
+int out_of_memory() {
+  std::fputs("tightfit: error: out of memory (std::bad_alloc) while ", stderr);
+  std::fputs(g_stage, stderr);
+  std::fputs("\n", stderr);
+  return exit_output;
 }
 
 }  // namespace
@@ -385,19 +398,36 @@ int main(int argc, char** argv) {
   // LinearizedCell sized its rows once; 540 with this).
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
+  // A write beyond the file size limit (ulimit -f) then fails with EFBIG, and the temporary file is
+  // removed, instead of SIGXFSZ ending the process and leaving it; a closed pipe gives EPIPE.
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);
+  // The outer try: a handler below that runs out of memory itself (it builds its line) ends as one.
   try {
-    return run(argc, argv);
-  } catch (const SceneError& e) {
-    std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
-    return exit_bad_input;
-  } catch (const UsageError& e) {
-    std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "tightfit: internal error: " << one_line(e.what()) << '\n';
-    return exit_internal;
+    try {
+      return run(argc, argv);
+    } catch (const std::bad_alloc&) {
+      return out_of_memory();
+    } catch (const OutputError& e) {
+      std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
+      return exit_output;
+    } catch (const SceneError& e) {
+      std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
+      return exit_bad_input;
+    } catch (const UsageError& e) {
+      std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
+      return exit_bad_input;
+    } catch (const std::exception& e) {
+      std::cerr << "tightfit: internal error: " << one_line(e.what()) << '\n';
+      return exit_internal;
+    } catch (...) {
+      std::cerr << "tightfit: internal error: unknown exception\n";
+      return exit_internal;
+    }
+  } catch (const std::bad_alloc&) {
+    return out_of_memory();
   } catch (...) {
-    std::cerr << "tightfit: internal error: unknown exception\n";
+    std::fputs("tightfit: internal error: unknown exception\n", stderr);
     return exit_internal;
   }
 }

@@ -1,0 +1,174 @@
+// The CLI's argument handling (see command_line.hpp).
+#include "command_line.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <utility>
+
+#include "tightfit/output.hpp"
+
+namespace tightfit::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A file as the checks compare it: its normalized name and, when it exists, its identity.
+struct FileId {
+  std::string name;
+  bool exists = false;
+  struct stat st {};
+};
+
+std::string normal_name(const std::string& file) {
+  std::error_code ec;
+  fs::path p = fs::absolute(file, ec);
+  if (ec) return file;
+  const fs::path c = fs::weakly_canonical(p, ec);  // follows symlinks where the path exists
+  return (ec ? p.lexically_normal() : c).string();
+}
+
+/// An output: "-" and /dev/stdout are descriptor 1, and so on (inherited_descriptor).
+FileId output_id(const std::string& file) {
+  FileId id;
+  if (const int fd = inherited_descriptor(file); fd >= 0) {
+    id.name = "descriptor " + std::to_string(fd);
+    id.exists = ::fstat(fd, &id.st) == 0;
+  } else {
+    id.name = normal_name(file);
+    id.exists = ::stat(file.c_str(), &id.st) == 0;
+  }
+  return id;
+}
+
+/// An input: "-" is standard input.
+FileId input_id(const std::string& file) {
+  if (file == "-") {
+    FileId id;
+    id.name = "descriptor 0";
+    id.exists = ::fstat(0, &id.st) == 0;
+    return id;
+  }
+  FileId id = output_id(file);
+  if (file == "/dev/stdin") id.name = "descriptor 0";
+  return id;
+}
+
+/// Whether writing `a` could destroy `b` or mix with it.  A character device (a terminal, /dev/null)
+/// keeps nothing, so it may be named twice.
+bool same_file(const FileId& a, const FileId& b) {
+  const bool same_inode = a.exists && b.exists && a.st.st_dev == b.st.st_dev && a.st.st_ino == b.st.st_ino;
+  if (!(same_inode || a.name == b.name)) return false;
+  return !((a.exists && S_ISCHR(a.st.st_mode)) || (b.exists && S_ISCHR(b.st.st_mode)));
+}
+
+/// The checks on one output's location (check_outputs).
+void check_location(const std::string& flag, const std::string& file) {
+  if (inherited_descriptor(file) >= 0) return;  // a stream the process holds
+  const std::string what = flag + " " + file;
+  if (fs::path(file).filename().empty()) throw UsageError(what + ": not a file name");
+  std::string target;
+  try {
+    target = resolve_output(file);
+  } catch (const OutputError&) {
+    throw UsageError(what + ": a symlink whose target does not exist (a symlink is written through, not replaced)");
+  }
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw UsageError(what + ": is a directory");
+    if (!S_ISREG(st.st_mode)) return;  // a device or a FIFO: streamed to
+  }
+  const fs::path p(target);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw UsageError(what + ": folder " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw OutputError("cannot write " + file + ": folder " + dir.string() + ": " + std::strerror(errno));
+  const long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max > 0 && p.filename().string().size() > static_cast<std::size_t>(name_max))
+    throw OutputError("cannot write " + file + ": " + std::strerror(ENAMETOOLONG) + " (" +
+                      std::to_string(p.filename().string().size()) + " bytes; the folder's file system allows " +
+                      std::to_string(name_max) + ")");
+}
+
+}  // namespace
+
+void check_outputs(const std::vector<std::pair<std::string, std::string>>& inputs,
+                   const std::vector<std::pair<std::string, std::string>>& outputs) {
+  for (const auto& [flag, file] : outputs) check_location(flag, file);
+  std::vector<FileId> in, out;
+  for (const auto& f : inputs) in.push_back(input_id(f.second));
+  for (const auto& f : outputs) out.push_back(output_id(f.second));
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string what = outputs[i].first + " " + outputs[i].second;
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+      if (same_file(out[i], in[k]))
+        throw UsageError(what + ": is the " + inputs[k].first + " " + inputs[k].second +
+                         " (refused: writing it would destroy the input)");
+    for (std::size_t k = 0; k < i; ++k)
+      if (same_file(out[i], out[k]))
+        throw UsageError(what + ": is the same file as " + outputs[k].first + " " + outputs[k].second +
+                         " (refused: one output would replace the other)");
+  }
+}
+
+void check_command_outputs(const CommandLine& cl) {
+  if (cl.plan->parsed()) {
+    const PlanArgs& a = cl.plan_args;
+    std::vector<std::pair<std::string, std::string>> outputs = {{"-o", a.output}};
+    if (!a.svg.empty()) outputs.emplace_back("--svg", a.svg);
+    if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
+    check_outputs({{"scene", a.scene_file}}, outputs);
+  } else if (cl.omplapp->parsed()) {
+    check_outputs({{"config", cl.import_args.cfg}}, {{"-o", cl.import_args.output}});
+  }
+}
+
+std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
+  auto cl = std::make_unique<CommandLine>();
+  CLI::App& app = cl->app;
+  app.set_version_flag("--version", "tightfit " + version);
+  app.require_subcommand(1);
+
+  PlanArgs& pa = cl->plan_args;
+  CLI::App* plan = app.add_subcommand("plan", "Plan a path for the scene's robot from start to goal");
+  plan->add_option("scene", pa.scene_file, "Scene file (JSON; - reads standard input)")->required();
+  plan->add_option("-o,--output", pa.output,
+                   "Path file to write (JSON; written whatever the outcome; - writes standard output)")->required();
+  plan->add_option("--svg", pa.svg, "Also write a picture of the scene and the path");
+  plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover's regions in the picture (with --svg)");
+  pa.o_time = plan->add_option("--time-limit", pa.time_limit, "Wall-clock limit in seconds (<= 0: none)");
+  pa.o_nodes = plan->add_option("--max-nodes", pa.max_nodes, "Limit on opened search nodes");
+  pa.o_memory = plan->add_option("--max-memory-mb", pa.max_memory_mb,
+                                 "Limit on the search's memory in MiB (default 4096; see docs/limits.md)");
+  pa.o_points = plan->add_option("--robot-points", pa.robot_points, "Robot points (0: the robot's vertices)");
+  pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one cell, radians, at most 0.5 (0: the default, 0.2)");
+  pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w >= 1 in f = g + w h (default 4)");
+  plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
+  plan->add_option("--reproducer", pa.reproducer,
+                   "On an internal error (exit 3), write a scene file that replays it (JSON)");
+  cl->plan = plan;
+
+  ValidateArgs& va = cl->validate_args;
+  CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
+  validate->add_option("scene", va.scene_file, "Scene file (JSON)")->required();
+  validate->add_option("path", va.path_file, "Path file (JSON)")->required();
+  validate->add_option("--tol", va.tol, "Allowed penetration (0: 1e-9 * robot diameter)");
+  cl->validate = validate;
+
+  ImportArgs& ia = cl->import_args;
+  CLI::App* import = app.add_subcommand("import", "Convert another tool's problem into a tightfit scene file");
+  import->require_subcommand(1);
+  CLI::App* omplapp = import->add_subcommand(
+      "omplapp", "An OMPL.app planar problem: its .cfg and the meshes it names (read with assimp), mapped as OMPL.app maps them");
+  omplapp->add_option("cfg", ia.cfg, "OMPL.app problem config (.cfg)")->required();
+  omplapp->add_option("-o,--output", ia.output, "Scene file to write (JSON)")->required();
+  cl->omplapp = omplapp;
+  return cl;
+}
+
+}  // namespace tightfit::cli

@@ -1,0 +1,69 @@
+// The CLI's argument handling, apart from running the commands: the flags of each subcommand (CLI11)
+// and the checks made on the files named before any work is done.  main.cpp runs what this parses;
+// fuzz/fuzz_cli.cpp feeds it arbitrary argument vectors.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tightfit::cli {
+
+/// Bad input detected by the front end itself (flags, output locations): exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PlanArgs {
+  std::string scene_file, output, svg, reproducer;
+  bool svg_cover = false, no_certify = false;
+  double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0, max_memory_mb = 0.0;
+  long max_nodes = 0;
+  int robot_points = 0;
+  CLI::Option *o_time = nullptr, *o_nodes = nullptr, *o_points = nullptr, *o_alpha = nullptr,
+              *o_weight = nullptr, *o_memory = nullptr;
+};
+
+struct ValidateArgs {
+  std::string scene_file, path_file;
+  double tol = 0.0;
+};
+
+struct ImportArgs {
+  std::string cfg, output;
+};
+
+/// The parser and the variables it fills.  CLI11 keeps references to the variables and pointers to
+/// its options, so a CommandLine stays where make_command_line() put it.
+struct CommandLine {
+  CLI::App app{"tightfit: motion planning for a polygonal robot in tight spaces", "tightfit"};
+  PlanArgs plan_args;
+  ValidateArgs validate_args;
+  ImportArgs import_args;
+  CLI::App* plan = nullptr;
+  CLI::App* validate = nullptr;
+  CLI::App* omplapp = nullptr;
+};
+
+/// The parser of tightfit's subcommands and flags, not yet run: call `app.parse(argc, argv)`, which
+/// throws CLI::ParseError for a bad command line and for --help and --version.
+std::unique_ptr<CommandLine> make_command_line(const std::string& version);
+
+/// Refuses, before any work is done, outputs that cannot be written or that would destroy something:
+///  * UsageError (exit 2): an output that is not a file name, a folder, in a folder that does not
+///    exist, a symlink whose target is missing; an output that names an input (by name, or as the
+///    same file: st_dev and st_ino, after symlinks; "-" as input is standard input's file); two
+///    outputs that name one file (a character device such as /dev/null may take several);
+///  * tightfit::OutputError (exit 4): an output in a folder that cannot be written to, or whose
+///    name is longer than the folder's file system allows.
+/// `outputs` are (flag, file) pairs; `inputs` are (what, file) pairs.  Only stats files and folders.
+void check_outputs(const std::vector<std::pair<std::string, std::string>>& inputs,
+                   const std::vector<std::pair<std::string, std::string>>& outputs);
+
+/// check_outputs for the subcommand `cl` parsed.
+void check_command_outputs(const CommandLine& cl);
+
+}  // namespace tightfit::cli
