@@ -18,17 +18,31 @@
 #include <string>
 #include <vector>
 
+#include "tightfit/output.hpp"
+#include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
 
 namespace {
 
 /// Allocations to let through before the one that fails; < 0: none fails.  Counting is always on.
 std::atomic<long> g_fail_after{-1};
 std::atomic<long> g_allocations{0};
+/// Allocations to let through before every later one fails (memory that stays exhausted, as under
+/// ulimit -v); < 0: off.
+std::atomic<long> g_exhausted_after{-1};
 
 void* allocate(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_exhausted_after.load(std::memory_order_relaxed) >= 0 && g_exhausted_after.fetch_sub(1) <= 0) {
+    g_exhausted_after.store(0);
+    throw std::bad_alloc();
+  }
   // Exactly one allocation fails (a transient failure): the handler, which itself allocates a reason
   // string, is exercised the way it runs after the search's memory was given back.
   if (g_fail_after.load(std::memory_order_relaxed) >= 0 && g_fail_after.fetch_sub(1) == 0) throw std::bad_alloc();
@@ -108,6 +122,85 @@ TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers
   }
   EXPECT_EQ(limits, static_cast<long>(points.size()));
   std::printf("%zu failure points over %ld allocations of one solve\n", points.size(), total);
+}
+
+/// Runs f with memory exhausted after `n` allocations (every later allocation fails until f returns);
+/// returns whether f threw std::bad_alloc.  Anything else thrown fails the test; a throw through a
+/// noexcept function (nlohmann's destructor allocates) would end the program here.
+template <class F>
+bool exhausted_after(long n, F&& f) {
+  g_exhausted_after.store(n);
+  bool threw = false;
+  try {
+    f();
+  } catch (const std::bad_alloc&) {
+    threw = true;
+  } catch (...) {
+    g_exhausted_after.store(-1);
+    ADD_FAILURE() << "threw something other than std::bad_alloc";
+    return false;
+  }
+  g_exhausted_after.store(-1);
+  return threw;
+}
+
+std::string read_file(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Failure points: the first `head` one by one, then `spread` more evenly over the rest of `total`.
+std::vector<long> failure_points(long total, long head, long spread) {
+  std::vector<long> points;
+  for (long n = 0; n < head && n < total; ++n) points.push_back(n);
+  for (long k = 0; k < spread && total > head + 1; ++k) points.push_back(head + (total - head - 1) * k / (spread - 1));
+  return points;
+}
+
+TEST(AllocationFailure, LoadingAScenePathOrOutputWithMemoryExhaustedThrowsBadAllocAndNothingElse) {
+  // Issue 9 item 4: under ulimit -v the scene loader ended in std::terminate (exit 134): the partial
+  // JSON document was destroyed by nlohmann's destructor, which allocates.  Memory stays exhausted here
+  // from the chosen allocation on, as it does under a real limit.
+  const std::string scene_text = read_file(std::string(TIGHTFIT_SCENES_DIR) + "/peg_slot_3.json");
+  ASSERT_FALSE(scene_text.empty());
+  const long scene_total = allocations_of([&] { (void)parse_scene_text(scene_text); });
+  long failed = 0;
+  for (const long n : failure_points(scene_total, 40, 160)) {
+    SCOPED_TRACE("scene: allocations exhausted after " + std::to_string(n) + " of " + std::to_string(scene_total));
+    failed += exhausted_after(n, [&] { (void)parse_scene_text(scene_text); });
+  }
+  EXPECT_EQ(failed, static_cast<long>(failure_points(scene_total, 40, 160).size()));
+  const Scene scene = parse_scene_text(scene_text);  // and memory back, it parses
+  EXPECT_FALSE(scene.obstacles.empty());
+
+  std::string path_text = "{\"path\": [";
+  for (int i = 0; i < 500; ++i) path_text += (i ? ", [" : "[") + std::to_string(i) + ", 1.5, 0.25]";
+  path_text += "]}";
+  const long path_total = allocations_of([&] { (void)parse_path_text(path_text); });
+  failed = 0;
+  for (const long n : failure_points(path_total, 20, 80)) {
+    SCOPED_TRACE("path: allocations exhausted after " + std::to_string(n));
+    failed += exhausted_after(n, [&] { (void)parse_path_text(path_text); });
+  }
+  EXPECT_EQ(failed, static_cast<long>(failure_points(path_total, 20, 80).size()));
+  EXPECT_EQ(parse_path_text(path_text).size(), 500u);
+
+  // Writing an output: either it is written, or std::bad_alloc and no temporary file is left.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("tightfit-alloc-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "out.json").string();
+  const long write_total = allocations_of([&] { write_output(out, scene_text); });
+  for (long n = 0; n <= write_total; ++n) {
+    std::filesystem::remove(out);
+    const bool threw = exhausted_after(n, [&] { write_output(out, scene_text); });
+    long files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, threw ? 0 : 1) << "allocations exhausted after " << n;
+  }
+  std::filesystem::remove_all(dir);
+  std::printf("exhausted memory: %ld scene, %ld path, %ld write allocations\n", scene_total, path_total, write_total);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // atomic writes.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -225,6 +227,78 @@ TEST_F(PathFile, LoadPathErrorsNameTheFile) {
   write_file_atomically(file, R"({"path": [], "path": []})");
   EXPECT_THROW((void)load_path(file), SceneError);
   EXPECT_THROW((void)load_path((dir_ / "missing.json").string()), SceneError);
+}
+
+TEST(PathText, ANulByteOrTextAfterTheJsonValueIsRefusedWithItsOffset) {
+  using namespace std::string_literals;
+  const std::string text = R"({"path": [[0, 0, 0], [1, 2, 3]]})";
+  const std::string n = std::to_string(text.size());
+  auto error_of_text = [](const std::string& t) -> std::string {
+    try {
+      (void)parse_path_text(t);
+    } catch (const SceneError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of_text(text), "");
+  EXPECT_EQ(parse_path_text(text).size(), 2u);
+  EXPECT_EQ(error_of_text(text + "\0{\"path\": []}"s), "path: a NUL byte at offset " + n + " (JSON text has none)");
+  EXPECT_EQ(error_of_text(text + "garbage"), "path: text after the JSON value at offset " + n);
+  EXPECT_EQ(error_of_text(text + text), "path: text after the JSON value at offset " + n);
+  EXPECT_EQ(error_of_text(text + "\n"), "");
+  EXPECT_PREFIX(error_of_text(R"({"path": [[0, None, 0]]})"),
+                "path.path[0][1]: not JSON (JSON's null is written null, in lower case): ");
+}
+
+TEST_F(PathFile, WriteOutputStreamsToADeviceAndWritesASymlinkThrough) {
+  write_output("/dev/null", "x");  // a device is written to, never replaced
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  const std::string target = (dir_ / "target.json").string(), link = (dir_ / "link.json").string();
+  std::filesystem::create_symlink("target.json", link);
+  EXPECT_THROW(write_output(link, "x"), OutputError);  // its target is missing: refused, not replaced
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  write_output(target, "old");
+  write_output(link, "through");
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(slurp(target), "through");
+  EXPECT_EQ(output_kind(link), OutputKind::replace);
+  EXPECT_EQ(output_kind("/dev/null"), OutputKind::stream);
+  EXPECT_EQ(output_kind("-"), OutputKind::inherited);
+  EXPECT_EQ(inherited_descriptor("/dev/fd/7"), 7);
+  EXPECT_EQ(inherited_descriptor("/dev/fd/"), -1);
+  EXPECT_EQ(inherited_descriptor("/dev/fd/7x"), -1);
+  EXPECT_EQ(inherited_descriptor("/proc/self/fd/2"), 2);
+  EXPECT_EQ(listing(), (std::vector<std::string>{"link.json", "target.json"}));
+  // A full device: OutputError (a std::runtime_error), one line naming the file.
+  try {
+    write_output("/dev/full", "x");
+    FAIL() << "no error";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write /dev/full: write: No space left on device");
+  }
+}
+
+TEST_F(PathFile, PendingOutputsAppearTogetherOrNotAtAll) {
+  const std::string a = (dir_ / "a.json").string(), b = (dir_ / "b.svg").string();
+  {
+    PendingOutput pa(a, "A");
+    PendingOutput pb(b, "B");
+    EXPECT_FALSE(std::filesystem::exists(a));  // not before commit()
+    EXPECT_EQ(listing().size(), 2u);           // the two temporary files
+    pa.commit();
+    pb.commit();
+  }
+  EXPECT_EQ(slurp(a), "A");
+  EXPECT_EQ(slurp(b), "B");
+  {
+    PendingOutput pa(a, "A2");
+    EXPECT_THROW(PendingOutput("/dev/full", "B2"), OutputError);
+  }  // pa is not committed: its temporary is removed, a.json keeps its content
+  EXPECT_EQ(slurp(a), "A");
+  EXPECT_EQ(listing(), (std::vector<std::string>{"a.json", "b.svg"}));
 }
 
 }  // namespace

@@ -65,5 +65,35 @@ TEST(Render, EmptyPathDrawsSceneOnly) {
   EXPECT_EQ(count(svg, "class=\"obstacle\""), 3u);
 }
 
+TEST(Render, TextHasOnlyCharactersXmlAllows) {
+  // XML 1.0's Char: #x9 | #xA | #xD | [#x20-#xD7FF] | [#xE000-#xFFFD] | [#x10000-#x10FFFF].  Everything
+  // else in a title becomes U+FFFD; well-formed UTF-8 that XML allows is kept as it is.
+  const std::string fffd = "\xEF\xBF\xBD";
+  RenderOptions o;
+  for (int c = 0; c < 0x20; ++c) {
+    SCOPED_TRACE(c);
+    o.title = std::string("a") + static_cast<char>(c) + "b";
+    const std::string svg = render_svg(scene(), nullptr, {}, o);
+    const bool allowed = c == 0x9 || c == 0xA || c == 0xD;
+    EXPECT_NE(svg.find(allowed ? o.title : "a" + fffd + "b"), std::string::npos);
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"\xEF\xBF\xBE", fffd},              // U+FFFE
+      {"\xEF\xBF\xBF", fffd},              // U+FFFF
+      {"\xFF", fffd},                       // not UTF-8
+      {"\xC3", fffd},                       // a sequence cut short
+      {"\xC0\xAF", fffd + fffd},            // overlong
+      {"\xED\xA0\x80", fffd + fffd + fffd},  // an encoded surrogate
+      {"\xC3\xA9", "\xC3\xA9"},             // e acute, kept
+      {"\xF0\x9F\x99\x82", "\xF0\x9F\x99\x82"},  // U+1F642, kept
+      {"\x7F", "\x7F"},                     // DEL is a Char in XML 1.0
+  };
+  for (const auto& [in, out] : cases) {
+    SCOPED_TRACE(in);
+    o.title = "[" + in + "]";
+    EXPECT_NE(render_svg(scene(), nullptr, {}, o).find("[" + out + "]"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace tightfit

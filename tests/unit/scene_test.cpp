@@ -412,7 +412,55 @@ TEST(SceneText, NotJsonIsOneLineWithBytePosition) {
   EXPECT_PREFIX(text_error_of("{\"a\": [1, NaN]}"), "scene.a[1]: not JSON (NaN and Infinity are not JSON numbers): ");
   EXPECT_PREFIX(text_error_of("{\"a\": -inf}"), "scene.a: not JSON (NaN and Infinity are not JSON numbers): ");
   EXPECT_PREFIX(text_error_of("{\"a\": nul}"), "scene.a: not JSON: ");
-  EXPECT_PREFIX(text_error_of(base_scene().dump() + " trailing"), "scene: not JSON: ");
+  const std::string text = base_scene().dump();
+  EXPECT_EQ(text_error_of(text + " trailing"), "scene: text after the JSON value at offset " + std::to_string(text.size() + 1));
+}
+
+TEST(SceneText, ANulByteOrTextAfterTheJsonValueIsRefusedWithItsOffset) {
+  // nlohmann's lexer reads a NUL byte as the end of the input: without the check, all of these passed.
+  const std::string text = base_scene().dump();
+  const std::string n = std::to_string(text.size());
+  using namespace std::string_literals;
+  EXPECT_EQ(text_error_of(text + "\0garbage"s), "scene: a NUL byte at offset " + n + " (JSON text has none)");
+  EXPECT_EQ(text_error_of(text + "\0"s), "scene: a NUL byte at offset " + n + " (JSON text has none)");
+  EXPECT_EQ(text_error_of(text + "\n\0"s), "scene: a NUL byte at offset " + std::to_string(text.size() + 1) +
+                                                 " (JSON text has none)");
+  EXPECT_EQ(text_error_of("\0"s + text), "scene: a NUL byte at offset 0 (JSON text has none)");
+  std::string in_string = text;
+  in_string.insert(in_string.find("\"robot\"") + 2, 1, '\0');  // inside a key
+  EXPECT_PREFIX(text_error_of(in_string), "scene: a NUL byte at offset ");
+  // Text after the value, whatever it is; trailing white space is fine.
+  for (const std::string tail : {"}", "]", "x", "null", "0", ",", "{\"name\": \"b\"}", "\"s\""}) {
+    SCOPED_TRACE(tail);
+    EXPECT_EQ(text_error_of(text + tail), "scene: text after the JSON value at offset " + n);
+    EXPECT_EQ(text_error_of(text + "\n  " + tail), "scene: text after the JSON value at offset " +
+                                                      std::to_string(text.size() + 3));
+  }
+  EXPECT_EQ(text_error_of(text + " \n\t\r\n"), "");
+}
+
+TEST(SceneText, LiteralHintsAreForWholeWords) {
+  const std::string nan_hint = "not JSON (NaN and Infinity are not JSON numbers): ";
+  const std::string null_hint = "not JSON (JSON's null is written null, in lower case): ";
+  const std::string bool_hint = "not JSON (JSON's true and false are written in lower case): ";
+  for (const char* w : {"None", "NONE", "Null", "NULL", "nil", "Nil"}) {
+    SCOPED_TRACE(w);
+    EXPECT_PREFIX(text_error_of(std::string("{\"a\": [1, ") + w + "]}"), "scene.a[1]: " + null_hint);
+    EXPECT_PREFIX(text_error_of(std::string("{\"a\": ") + w + "}"), "scene.a: " + null_hint);
+  }
+  for (const char* w : {"True", "TRUE", "False", "FALSE"}) {
+    SCOPED_TRACE(w);
+    EXPECT_PREFIX(text_error_of(std::string("{\"a\": ") + w + "}"), "scene.a: " + bool_hint);
+  }
+  for (const char* w : {"NaN", "nan", "-NaN", "Infinity", "-Infinity", "+inf", "INF"}) {
+    SCOPED_TRACE(w);
+    EXPECT_PREFIX(text_error_of(std::string("{\"a\": ") + w + "}"), "scene.a: " + nan_hint);
+  }
+  // Words that only begin like one: no hint.
+  for (const char* w : {"Nope", "N", "Nonesuch", "nul", "Infinite", "Tru", "n0"}) {
+    SCOPED_TRACE(w);
+    EXPECT_PREFIX(text_error_of(std::string("{\"a\": ") + w + "}"), "scene.a: not JSON: ");
+  }
 }
 
 TEST(SceneText, DuplicateKeysAreRejected) {
