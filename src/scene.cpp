@@ -148,8 +148,17 @@ class CheckingSax : public nlohmann::json_sax<json> {
     const std::size_t read = std::max<std::size_t>(1, last_token.size() - (cut == std::string::npos ? 0 : cut + 1));
     if (complete_ && frames_.empty()) {
       // Garbage after a complete value: name the offset of the word the parser stopped in.
-      std::size_t at = std::min(position > 0 ? position - 1 : 0, text_.size());
-      while (at > 0 && at <= text_.size() && std::isalnum(static_cast<unsigned char>(text_[at - 1]))) --at;
+      // The parser has read that token (a word, a number, a string or one character): back to its start.
+      std::size_t at = std::min(position > 0 ? position - 1 : 0, text_.size() > 0 ? text_.size() - 1 : 0);
+      auto word_char = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.';
+      };
+      if (at < text_.size() && text_[at] == '"' && at > 0) {
+        do --at;
+        while (at > 0 && !(text_[at] == '"' && text_[at - 1] != '\\'));
+      } else {
+        while (at > 0 && word_char(text_[at - 1]) && at < text_.size() && word_char(text_[at])) --at;
+      }
       throw SceneError(root_ + ": text after the JSON value at offset " + std::to_string(at));
     }
     const std::string hint = literal_hint(word_at(position >= read ? position - read : 0));
