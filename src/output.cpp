@@ -83,10 +83,10 @@ OutputKind output_kind(const std::string& file) {
 
 PendingOutput::PendingOutput(const std::string& file, std::string_view text) : file_(file) {
   if (const int fd = inherited_descriptor(file); fd >= 0) {
-    write_all(fd, text, file, "");
+    write_all(fd, text, file == "-" ? "standard output" : file, "");
     return;
   }
-  const std::string target = resolve_output(file);
+  std::string target = resolve_output(file);
   struct stat st {};
   const bool exists = ::stat(target.c_str(), &st) == 0;
   if (exists && S_ISDIR(st.st_mode)) fail(file, "", EISDIR);
@@ -104,7 +104,10 @@ PendingOutput::PendingOutput(const std::string& file, std::string_view text) : f
     if (::close(fd) != 0) fail(file, "close", errno);
     return;
   }
-  const std::string tmp = temporary_name(target);
+  // Everything that allocates comes before the temporary file exists or after it is gone, so that
+  // running out of memory cannot leave it behind.
+  std::string tmp = temporary_name(target);
+  std::string dir = fs::path(target).parent_path().string();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) fail(file, "", errno);
   // A replaced file keeps its permission bits; a new one gets 0666 less the umask, as any file.
@@ -121,12 +124,14 @@ PendingOutput::PendingOutput(const std::string& file, std::string_view text) : f
     ::unlink(tmp.c_str());
     fail(file, "close", err);
   }
-  target_ = target;
-  tmp_ = tmp;
+  target_ = std::move(target);  // moves: nothing allocated
+  dir_ = std::move(dir);
+  tmp_ = std::move(tmp);
 }
 
 PendingOutput::PendingOutput(PendingOutput&& other) noexcept
-    : file_(std::move(other.file_)), target_(std::move(other.target_)), tmp_(std::move(other.tmp_)) {
+    : file_(std::move(other.file_)), target_(std::move(other.target_)), dir_(std::move(other.dir_)),
+      tmp_(std::move(other.tmp_)) {
   other.tmp_.clear();
 }
 
@@ -144,8 +149,7 @@ void PendingOutput::commit() {
   }
   tmp_.clear();
   // Make the rename durable too (best effort: not every file system lets a folder be fsync'ed).
-  const fs::path dir = fs::path(target_).parent_path();
-  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int dfd = ::open(dir_.empty() ? "." : dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     (void)::fsync(dfd);
     ::close(dfd);

@@ -62,6 +62,7 @@ class PendingOutput {
  private:
   std::string file_;    ///< as the user named it (for messages)
   std::string target_;  ///< the file replaced (a symlink's target), empty for a stream
+  std::string dir_;     ///< target_'s folder (empty: the current one), fsync'ed after the rename
   std::string tmp_;     ///< the temporary file, empty once renamed or removed
 };
 
