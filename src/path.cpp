@@ -50,12 +50,16 @@ std::vector<Pose> parse_path(const json& j) {
   return out;
 }
 
+std::vector<Pose> parse_path_text(std::string_view text) {
+  json j = detail::parse_json_checked(text, "path");
+  const detail::DismantleOnExit guard{j};  // also when parse_path runs out of memory
+  return parse_path(j);
+}
+
 std::vector<Pose> load_path(const std::string& file) {
   const std::string text = detail::read_text_file(file);  // its errors name the file already
   try {
-    json j = detail::parse_json_checked(text, "path");
-    const detail::DismantleOnExit guard{j};
-    return parse_path(j);
+    return parse_path_text(text);
   } catch (const SceneError& e) {
     throw SceneError(file + ": " + e.what());
   }

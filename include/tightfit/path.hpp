@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tightfit/output.hpp"
@@ -17,6 +18,11 @@ namespace tightfit {
 nlohmann::json path_to_json(const PlanResult& result);
 /// Reads the "path" array of a path file; throws SceneError naming the entry at fault.
 std::vector<Pose> parse_path(const nlohmann::json& j);
+/// Reads path-file text with the checks every input file gets (size, UTF-8, nesting, duplicate keys,
+/// syntax, no NUL byte or text after the JSON value), then parse_path; throws SceneError ("path...: ...")
+/// naming the entry or offset at fault.  Linear in the text's size.
+std::vector<Pose> parse_path_text(std::string_view text);
+/// parse_path_text on the file's content; SceneError messages start with the file's name.
 std::vector<Pose> load_path(const std::string& file);
 
 /// Writes `text` to `file` with write_output() (output.hpp): a regular file is replaced atomically (a
