@@ -12,8 +12,9 @@
 // memory ran out outside the search (`import`: 0 written, 2 bad input, 3 internal error, 4 the same).
 // Errors are one line on stderr: "tightfit: error: ..." or "tightfit: internal error: ...".  Outputs
 // follow output.hpp: "-" is standard output, a device or FIFO is streamed to, a symlink is written
-// through, a regular file is replaced atomically.  `plan -` reads the scene from standard input.  SIGINT/SIGTERM stop the search; the path file (status "limit"
-// or whatever the planner reports) is still written.  --time-limit counts from the start of `plan`,
+// through, a regular file is replaced atomically.  `plan -` reads the scene from standard input.
+// SIGINT/SIGTERM stop the search; the path file (status "limit" or whatever the planner reports) is
+// still written.  --time-limit counts from the start of `plan`,
 // so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
 // replays it (docs/limits.md).  TIGHTFIT_INJECT_FAULT=certify in the environment makes the planner
 // report a certification failure (for the tests of that path only).
