@@ -34,6 +34,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     std::abort();
   }
   g_dir = name;
+  std::atexit([] { ::rmdir(g_dir.c_str()); });  // empty, or a finding was reported
   return 0;
 }
 

@@ -6,6 +6,7 @@
 //   exit 2  bad input (flags, scene file, path file): one stderr line "tightfit: error: ..." naming
 //           the field; no output is written and an existing output file is left untouched
 //   exit 3  internal error
+//   exit 4  an output could not be written, or memory ran out outside the search (output_cli_test.cpp)
 #include <gtest/gtest.h>
 
 #include "cli_support.hpp"

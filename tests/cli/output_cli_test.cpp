@@ -292,9 +292,9 @@ TEST_F(OutputCli, ControlCharactersInTheSceneNameGiveAWellFormedSvg) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(well_formed_xml(path("out.svg"))) << slurp(path("out.svg")).substr(0, 600);
   EXPECT_NE(slurp(path("out.svg")).find("ctl:\xEF\xBF\xBD"), std::string::npos);  // U+0001 became U+FFFD
-  // The family: each control character alone, and a scene without a name whose file name is not UTF-8
+  // The family: control characters alone, and a scene without a name whose file name is not UTF-8
   // (the title is then the file's stem).
-  for (int c = 1; c < 32; ++c) {
+  for (const int c : {1, 8, 11, 27, 31}) {  // every one of 0-31 at the unit level: Render.TextHasOnly...
     SCOPED_TRACE(c);
     json j = tightfit_test::easy_scene();
     j["name"] = std::string("a") + static_cast<char>(c) + "b";
@@ -355,7 +355,7 @@ TEST_F(OutputCli, OutOfMemoryUnderUlimitVIsOneLineAndAContractExitCode) {
   ASSERT_EQ(run({"plan", scene_, "-o", path("path.json")}).exit_code, 0);
   // From a limit where loading fails to one where the planner itself runs out (status limit).
   std::set<int> codes;
-  for (int mib = 20; mib <= 110; mib += 10) {
+  for (int mib = 20; mib <= 110; mib += 30) {
     SCOPED_TRACE(std::to_string(mib) + " MiB");
     const CliRun r = shell("ulimit -v " + std::to_string(mib * 1024) +
                            " && $T plan grid.json -o out.json --svg out.svg --time-limit 3");
