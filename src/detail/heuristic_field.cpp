@@ -196,10 +196,8 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
 
 int HeuristicField::cell_of(Vec2 p) const {
   const double fx = (p.x - box_.lo.x) / s_, fy = (p.y - box_.lo.y) / s_;
-  if (!(fx >= 0.0 && fy >= 0.0)) return -1;
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  if (i >= nx_ || j >= ny_) return -1;
-  return j * nx_ + i;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return -1;  // before the cast: no overflow
+  return static_cast<int>(fy) * nx_ + static_cast<int>(fx);
 }
 
 double HeuristicField::distance_at(Vec2 p) const {

@@ -169,10 +169,9 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
 
 long PoseField::node_of(const Pose& q) const {
   const double fx = (q.x - box_.lo.x) / s_, fy = (q.y - box_.lo.y) / s_;
-  if (!(fx >= 0.0 && fy >= 0.0)) return -1;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_ && std::isfinite(q.theta))) return -1;
   const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  if (i >= nx_ || j >= ny_) return -1;
-  long k = std::lround(q.theta / dtheta_) % nk_;
+  long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta_) % nk_;
   if (k < 0) k += nk_;
   return (k * ny_ + j) * static_cast<long>(nx_) + i;
 }
