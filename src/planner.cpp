@@ -166,6 +166,13 @@ class Search {
       res.path = {from_, to_};
       return res;
     }
+    // The target's own cell: a pose in it reaches the target by one certified step.  A target in
+    // contact lies on the boundary of every other cell's certified set (each row keeps a rotation
+    // margin, so a tight constraint there has no slack to give), and only its own cell, built about
+    // it, contains it: without this the search exhausts every cell next to it (a goal touching a
+    // face: no_path after 10,180 cells; the same scene from that pose as the start: 5 cells).
+    target_cell_.emplace(ctx_, to_);
+    if (target_cell_->empty()) target_cell_.reset();
     {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
@@ -320,6 +327,7 @@ class Search {
     ++lps_;
     if (cell.empty()) return false;
     if (cell.contains(to_)) return true;
+    if (target_cell_ && target_cell_->contains(base)) return true;  // base -> target inside its cell
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     auto add = [&](const Pose& q) {
@@ -393,6 +401,7 @@ class Search {
   PoseChecker checker_;
   CellContext ctx_;
   std::optional<detail::HeuristicField> field_;
+  std::optional<LinearizedCell> target_cell_;  ///< the cell about to_ (run()), if not empty
   detail::CellIndex index_;
   double theta_lo_ = 0.0, theta_hi_ = 0.0;
   std::vector<Node> nodes_;

@@ -165,7 +165,9 @@ class LinearizedCell {
   /// exact end values and the curvature bound (see the file comment).  0 if none.
   double step_fraction(const Vec3& x) const;
   /// True when q is reachable from base() by a certified straight step inside the cell.
-  bool contains(const Pose& q) const { return step_fraction(step_to(q)) == 1.0; }
+  /// The same segment, base() to q, whichever end the path runs from: a pose on it is base() + t x.
+  /// One certification, not step_fraction's halving.
+  bool contains(const Pose& q) const { return certified(step_to(q)); }
 
  private:
   friend struct detail::CellInternals;
