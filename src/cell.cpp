@@ -159,14 +159,47 @@ bool within_reach(const Polygon& piece, std::size_t best, Vec2 ro, Vec2 inside, 
   return distance_to_convex(piece, ro) <= reach;
 }
 
+/// The region robot point i goes to: its deepest region.  A robot vertex on an artificial wall (depth
+/// within locate_tol) is on the boundary of every region it is in, and the deepest-region rule then
+/// picks one by index -- for a vertex at an obstacle's corner, often the region on the far side of the
+/// corner, which with the contact's own constraint pins the cell to one pose (zero volume: a goal
+/// touching a face next to the corner got no cell and no path).  The tie goes instead to the region
+/// that holds the robot itself next to the vertex: the one containing a probe a little way into the
+/// robot, along the bisector of its interior angle there, deepest at that probe.
+int vertex_region(const CellContext& ctx, const Placement& at, std::size_t i) {
+  const Vec2 v = at(ctx.points[i]);
+  const int id = ctx.cover->deepest_region(v, ctx.locate_tol);
+  const Polygon& robot = ctx.scene->robot;
+  if (id < 0 || i >= robot.size() || ctx.cover->depth(id, v) > ctx.locate_tol) return id;
+  const std::size_t n = robot.size();
+  const Vec2 u = robot[(i + n - 1) % n], w = robot[(i + 1) % n], r = robot[i];
+  const Vec2 in_a = perp(r - u), in_b = perp(w - r);  // inward normals of the edges (counter-clockwise)
+  Vec2 d = (1.0 / norm(in_a)) * in_a + (1.0 / norm(in_b)) * in_b;
+  if (norm(d) == 0.0) return id;
+  d = (1e3 * ctx.locate_tol / norm(d)) * d;
+  const Vec2 probe = at(r + d);
+  thread_local std::vector<int> candidates;
+  ctx.cover->regions_containing(v, ctx.locate_tol, candidates);
+  int best = id;
+  double best_depth = -1.0;
+  for (const int c : candidates) {
+    thread_local std::vector<int> at_probe;
+    if (ctx.cover->depth(c, probe) <= best_depth) continue;
+    ctx.cover->regions_containing(probe, 0.0, at_probe);
+    if (!std::binary_search(at_probe.begin(), at_probe.end(), c)) continue;
+    best = c, best_depth = ctx.cover->depth(c, probe);
+  }
+  return best;
+}
+
 /// The cell's name at `base`: every point in its deepest region, every obstacle vertex within reach
 /// of a piece guarded by the piece's edge line it is farthest outside of.
 CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
   CellName name = cell_range(ctx, base);
   name.regions.reserve(ctx.points.size());
   const Placement at(base);
-  for (const Vec2& r : ctx.points) {
-    const int id = ctx.cover->deepest_region(at(r), ctx.locate_tol);
+  for (std::size_t i = 0; i < ctx.points.size(); ++i) {
+    const int id = vertex_region(ctx, at, i);
     name.regions.push_back(id);
     if (id < 0) return name;
   }
