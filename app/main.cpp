@@ -228,7 +228,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // names the flag.
   if (*a.o_alpha) {
     require_finite(a.alpha_max, "--alpha-max", 0.0, "a finite angle in [0, 0.5] radians");
-    if (a.alpha_max > 0.5) throw UsageError("--alpha-max: " + std::to_string(a.alpha_max) + " is not in [0, 0.5] radians");
+    if (const std::string e = alpha_max_range_error(a.alpha_max); !e.empty())
+      throw UsageError("--alpha-max: " + e);
   }
   if (*a.o_weight) require_finite(a.heuristic_weight, "--heuristic-weight", 1.0, "a finite weight >= 1");
   if (*a.o_memory) {

@@ -38,6 +38,7 @@
 #include "detail/heuristic_field.hpp"
 #include "detail/move_generation.hpp"
 #include "detail/pose_metric.hpp"
+#include "detail/scene_input.hpp"
 #include "detail/search_budget.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
@@ -87,16 +88,48 @@ PlannerOptions options_from_scene(const Scene& scene, PlannerOptions o) {
       }
       return x;
     };
+    // The cell's size: its own range, shared with the constructor and the CLI.
+    auto sized = [&]() {
+      if (!v.is_number()) throw SceneError("scene.tightfit." + key + ": expected a number");
+      const double x = v.get<double>();
+      if (const std::string e = setting_range_error(scene, key, x); !e.empty())
+        throw SceneError("scene.tightfit." + key + ": " + e);
+      return x;
+    };
     if (key == "robot_points") o.robot_points = static_cast<int>(number(0, 100000));
-    else if (key == "alpha_max") o.alpha_max = number(0, 0.5);
+    else if (key == "alpha_max") o.alpha_max = sized();
     else if (key == "heuristic_weight") o.heuristic_weight = number(1, 100);
-    else if (key == "step") o.step = number(0, SceneLimits::max_abs_coordinate);
+    else if (key == "step") o.step = sized();
     else if (key == "time_limit_s") o.time_limit_s = number(0, 1e7);
     else if (key == "max_nodes") o.max_nodes = static_cast<long>(number(1, 1e12));
     else if (key == "max_memory_mb") o.max_memory_mb = number(1, 1e9);
     else throw SceneError("scene.tightfit." + key + ": unknown setting");
   }
   return o;
+}
+
+double min_step(const Scene& scene) { return 1e-3 * scene.robot_diameter(); }
+
+std::string alpha_max_range_error(double x) {
+  using detail::format_number;
+  if (x == 0.0 || (x >= kMinAlphaMax && x <= kMaxAlphaMax)) return "";
+  return format_number(x) + " is outside [" + format_number(kMinAlphaMax) + ", " + format_number(kMaxAlphaMax) +
+         "] radians (0: the default, 0.2); " + format_number(kMinAlphaMax) +
+         " is the smallest that works: a smaller turn moves the robot less than the planner's smallest move, "
+         "1e-3 of its diameter";
+}
+
+std::string setting_range_error(const Scene& scene, const std::string& key, double x) {
+  using detail::format_number;
+  if (key == "alpha_max") return alpha_max_range_error(x);
+  if (key == "step") {
+    const double lo = min_step(scene), hi = SceneLimits::max_abs_coordinate;
+    if (x == 0.0 || (x >= lo && x <= hi)) return "";
+    return format_number(x) + " is outside [" + format_number(lo) + ", " + format_number(hi) +
+           "] (0: the default, the robot radius); " + format_number(lo) +
+           " is the smallest that works: 1e-3 of the robot's diameter, the planner's smallest move";
+  }
+  return "";
 }
 
 namespace {
@@ -311,8 +344,8 @@ class Search {
     }
     res.status = PlanStatus::no_path;
     res.reason = "search exhausted " + std::to_string(closed_) +
-                 " cells without reaching the goal (at alpha_max " + std::to_string(ctx_.alpha_max) +
-                 ")";
+                 " cells without reaching the goal (at alpha_max " + detail::format_number(ctx_.alpha_max) +
+                 ", step " + detail::format_number(ctx_.step) + ")";
   }
 
   /// Builds the node's cell, files it, and lists its moves (detail/move_generation.hpp), each
@@ -420,8 +453,9 @@ class Search {
 CellPlanner::CellPlanner(const Scene& scene, PlannerOptions options)
     : scene_(scene), options_(options) {
   if (options_.robot_points < 0) throw SceneError("robot_points: must be >= 0");
-  if (!(options_.alpha_max >= 0.0 && options_.alpha_max <= 0.5))
-    throw SceneError("alpha_max: must be in [0, 0.5] radians");
+  for (const auto& [key, value] : {std::pair<std::string, double>{"alpha_max", options_.alpha_max},
+                                   std::pair<std::string, double>{"step", options_.step}})
+    if (const std::string e = setting_range_error(scene, key, value); !e.empty()) throw SceneError(key + ": " + e);
   if (!(options_.heuristic_weight >= 1.0)) throw SceneError("heuristic_weight: must be >= 1");
   if (options_.max_nodes < 1) throw SceneError("max_nodes: must be >= 1");
   if (!(options_.max_memory_mb > 0.0)) throw SceneError("max_memory_mb: must be > 0");

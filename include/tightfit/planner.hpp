@@ -56,6 +56,25 @@ struct PlannerOptions {
 /// Reads the scene's "tightfit" settings over `base` (unknown keys are rejected with SceneError).
 PlannerOptions options_from_scene(const Scene& scene, PlannerOptions base = {});
 
+/// The accepted ranges of the cell's size settings -- the one source of truth for
+/// options_from_scene, the CellPlanner constructor and the CLI.  The planner drops moves shorter
+/// than 10^-3 of the robot's diameter D (they only creep towards a pinch point: docs/planner.md,
+/// "Moves"), so a cell must be able to move the robot farther than that:
+///  * alpha_max (rotation weighted by R, the largest vertex distance from the origin, and D <= 2R):
+///    0 (the default, 0.2) or [kMinAlphaMax, 0.5] radians;
+///  * step: 0 (the default, R) or [min_step(scene), SceneLimits::max_abs_coordinate].
+/// Smaller values used to end with no_path after two cells in an empty box.
+inline constexpr double kMinAlphaMax = 2e-3;
+inline constexpr double kMaxAlphaMax = 0.5;
+/// The smallest step that moves the robot: 10^-3 of its diameter.  O(n^2) for n robot vertices.
+double min_step(const Scene& scene);
+/// Empty when `value` is in the range of setting `key` ("alpha_max" or "step"), else the message
+/// (without the setting's name), e.g. "1e-12 is outside [0.002, 0.5] radians (0: the default 0.2);
+/// 0.002 is the smallest that works: ...".  Numbers in their shortest round-trip form.
+std::string setting_range_error(const Scene& scene, const std::string& key, double value);
+/// setting_range_error for alpha_max, whose range does not depend on the scene.  O(1).
+std::string alpha_max_range_error(double value);
+
 struct PlanStats {
   long opened_nodes = 0;  ///< cells constructed (pushed on the open list)
   long closed_nodes = 0;  ///< cells expanded

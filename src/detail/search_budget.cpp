@@ -1,6 +1,8 @@
 // When the search stops with `limit`; see search_budget.hpp.
 #include "detail/search_budget.hpp"
 
+#include "detail/scene_input.hpp"
+
 #include <sstream>
 
 namespace tightfit::detail {
@@ -26,7 +28,7 @@ std::string SearchBudget::reason(Cause cause, std::size_t memory_bytes, long nod
     case Cause::time: return "time limit reached";
     case Cause::memory: {
       std::ostringstream m;
-      m << "memory limit of " << options_.max_memory_mb << " MiB reached (the search holds about "
+      m << "memory limit of " << format_number(options_.max_memory_mb) << " MiB reached (the search holds about "
         << (memory_bytes >> 20) << " MiB in " << nodes << " nodes)";
       return m.str();
     }
