@@ -7,7 +7,7 @@ packages=(
   build-essential cmake g++
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  libglpk-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
+  libglpk-dev libgmp-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
   python3 python3-shapely python3-numpy
   clang-14 libclang-rt-14-dev
 )

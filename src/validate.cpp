@@ -34,6 +34,8 @@
 // against each, not against their union.
 #include "tightfit/validate.hpp"
 
+#include "detail/scene_input.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -499,7 +501,8 @@ bool ObstacleGrid::query(const Box& b, double radius, std::vector<int>& out) con
 
 }  // namespace detail
 
-PoseChecker::PoseChecker(const Scene& scene, double tol) : scene_(scene), tol_(default_tol(scene, tol)) {
+PoseChecker::PoseChecker(const Scene& scene, double tol)
+    : scene_(scene), tol_(default_tol(scene, tol)), exact_(!(tol > 0.0)) {
   obstacle_boxes_.reserve(scene.obstacles.size());
   for (const Polygon& o : scene.obstacles) obstacle_boxes_.push_back(bounding_box(o));
   grid_.build(obstacle_boxes_);
@@ -510,7 +513,35 @@ PoseChecker::PoseChecker(const Scene& scene, double tol) : scene_(scene), tol_(d
 PoseCheck PoseChecker::check(const Pose& q, double cap) const {
   const Polygon a = place(q, scene_.robot);
   const Vec2 pole = place(q, robot_pole_);
-  return check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, a, &pole, tol_, cap);
+  PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, a, &pole, tol_, cap);
+  // Within tol of something, the floating-point check cannot tell touching from a shallow overlap:
+  // the exact test decides (the contact policy: touching allowed, any overlap of interiors refused).
+  if (exact_ && !r.collision && r.clearance <= tol_) exact_contact(a, r);
+  return r;
+}
+
+void PoseChecker::exact_contact(const Polygon& a, PoseCheck& r) const {
+  if (!scene_.boundary.empty()) {
+    if (std::string what = leaves_closed_polygon(a, scene_.boundary, "robot"); !what.empty()) {
+      r = PoseCheck{true, 0.0, std::move(what), -1};
+      return;
+    }
+  }
+  const Box box = bounding_box(a);
+  thread_local std::vector<int> near;
+  if (!grid_.query(box, tol_, near)) {
+    near.resize(obstacle_boxes_.size());
+    for (std::size_t k = 0; k < near.size(); ++k) near[k] = static_cast<int>(k);
+  }
+  for (const int k : near) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (box_gap(obstacle_boxes_[kk], box) > 0.0) continue;  // apart: nothing to decide
+    if (std::string what = interiors_overlap(a, scene_.obstacles[kk], "robot", "obstacle " + std::to_string(k));
+        !what.empty()) {
+      r = PoseCheck{true, 0.0, std::move(what), k};
+      return;
+    }
+  }
 }
 
 bool PoseChecker::translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
@@ -686,10 +717,9 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
   } else if (!v.goal_ok) {
     v.reason = "path ends at " + fmt_pose(path.back()) + ", scene goal is " + fmt_pose(scene.goal);
   } else if (v.first_collision) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v.first_collision->t);
     v.reason = std::to_string(v.collisions) + " colliding segment(s); first: segment " +
-               std::to_string(v.first_collision->segment) + " at t=" + buf + ": " + v.first_collision->what;
+               std::to_string(v.first_collision->segment) + " at t=" + detail::format_number(v.first_collision->t) +
+               ": " + v.first_collision->what;
   } else if (v.unresolved > 0) {
     v.reason = std::to_string(v.unresolved) + " unresolved segment(s); first: segment " +
                std::to_string(first_unresolved) + " after " + std::to_string(first_unresolved_checks) + " checks";

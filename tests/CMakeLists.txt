@@ -2,6 +2,9 @@ find_package(GTest REQUIRED)
 find_package(Qhull REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+# GMP's exact rationals: the oracle of the exact predicates (tests/property/exact_predicates_test.cpp).
+find_library(GMP_LIBRARY gmp REQUIRED)
+find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
 # The independent checker needs Debian's python3 with python3-shapely and python3-numpy (installed by
 # scripts/install-deps.sh), not whatever python3 comes first on PATH.
 find_program(TIGHTFIT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
@@ -13,9 +16,9 @@ add_subdirectory(support)
 set(TIGHTFIT_TEST_GLOB "unit/*.cpp;property/*.cpp;e2e/*.cpp;cli/*.cpp" CACHE STRING "test sources")
 file(GLOB TIGHTFIT_TEST_SOURCES CONFIGURE_DEPENDS ${TIGHTFIT_TEST_GLOB})
 add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
-target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR})
+target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR} ${GMP_INCLUDE_DIR})
 target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_import tightfit_scene_generators GTest::gtest_main
-                      Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY})
+                      Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY} ${GMP_LIBRARY})
 target_compile_options(tightfit_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_tests PRIVATE
   TIGHTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

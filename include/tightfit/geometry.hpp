@@ -2,12 +2,15 @@
 //
 // Predicates (orientation, containment, crossing) are kept apart from constructions (intersection
 // points, distances), as in CGAL: a predicate answers a question with a sign; a construction builds a
-// number.  Predicates here use double arithmetic with an explicit error bound on orient2d, so that a
-// near-zero answer is reported as zero (collinear) rather than with a random sign.
+// number.  The predicates are exact on their double inputs: a floating-point filter (Shewchuk's
+// error bound) answers most calls, and below the bound the sign is computed exactly with
+// floating-point expansions (Shewchuk 1997).  Exact unless a partial product underflows, which needs
+// nonzero coordinate differences below about 1e-290 beside ordinary ones.
 #pragma once
 
 #include <cmath>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace tightfit {
@@ -75,17 +78,36 @@ struct Box {
 
 // ---- predicates -------------------------------------------------------------------------------
 
-/// Sign of the turn a -> b -> c: +1 left (counter-clockwise), -1 right, 0 collinear within the
-/// floating-point error bound of the determinant (Shewchuk's first-stage bound).
+/// Sign of the turn a -> b -> c: +1 left (counter-clockwise), -1 right, 0 exactly collinear.  Exact
+/// (filter, then expansions).  O(1); the exact stage costs about 200 flops and runs only when the
+/// filter cannot decide.
 int orient2d(Vec2 a, Vec2 b, Vec2 c);
+/// Sign of the cross product (b - a) x (d - c), exactly: +1 when d - c points to the left of b - a.
+/// O(1), as orient2d (which is cross_sign(a, b, a, c)).
+int cross_sign(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 
 /// True when segments [a,b] and [c,d] cross at a single point interior to both (a proper crossing).
 bool segments_cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 /// True when the closed segments [a,b] and [c,d] share at least one point.
 bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 
-/// +1 strictly inside, 0 on the boundary (within tol), -1 strictly outside.  O(n).
+/// +1 strictly inside, 0 on the boundary (within tol), -1 strictly outside.  O(n).  tol = 0 is
+/// point_in_polygon_exact.
 int point_in_polygon(const Polygon& poly, Vec2 p, double tol = 0.0);
+/// +1 strictly inside, 0 exactly on the boundary, -1 strictly outside: every decision an exact
+/// predicate.  Any simple polygon, either orientation.  O(n).
+int point_in_polygon_exact(const Polygon& poly, Vec2 p);
+
+/// Exact contact tests of two simple counter-clockwise polygons (touching allowed, any overlap of
+/// interiors refused), every decision an exact predicate on the given coordinates.  Empty when they
+/// only touch or are apart; otherwise one line naming the feature at fault, with `a_name` and
+/// `b_name` for the two polygons (e.g. "robot vertex 2 inside obstacle 5").  O(n m).
+/// Interiors meet iff two edges cross properly, or a piece of one boundary lies inside the other, or
+/// the boundaries share a segment with both interiors on the same side (two equal squares, or two
+/// offset along a common side, have no proper crossing and no vertex strictly inside).
+std::string interiors_overlap(const Polygon& a, const Polygon& b, const std::string& a_name, const std::string& b_name);
+/// The same for `a` against the outside of `boundary`: empty when `a` lies in the closed boundary.
+std::string leaves_closed_polygon(const Polygon& a, const Polygon& boundary, const std::string& a_name);
 
 // ---- constructions ----------------------------------------------------------------------------
 

@@ -48,7 +48,11 @@ struct PoseCheck {
   int obstacle = -1;        ///< index of the obstacle hit, -1 for none or the boundary
 };
 
-/// Checks the robot placed at q.  tol: allowed penetration (contact); 0 means 1e-9 * robot diameter.
+/// Checks the robot placed at q.  The contact policy (docs/limits.md, "Contact"): touching is allowed,
+/// any overlap of interiors is a collision.  tol = 0 (the default) applies it exactly: a pose within
+/// 1e-9 * robot diameter of an obstacle or the boundary is decided by exact predicates
+/// (interiors_overlap, leaves_closed_polygon) on the placed robot's coordinates.  tol > 0 tolerates
+/// penetration up to tol instead (a looser check, for paths made by other tools).
 /// O(n m) for n robot edges and m obstacle edges.
 PoseCheck check_pose(const Scene& scene, const Pose& q, double tol = 0.0);
 
@@ -56,6 +60,8 @@ PoseCheck check_pose(const Scene& scene, const Pose& q, double tol = 0.0);
 /// when many poses of one scene are checked.  Holds a reference to `scene`, which must outlive it.
 class PoseChecker {
  public:
+  /// tol as for check_pose: 0 is the exact policy at poses, with 1e-9 * robot diameter as the
+  /// tolerance of the motion between checked poses (translation_free, validate_path).
   explicit PoseChecker(const Scene& scene, double tol = 0.0);
   /// As check_pose.  The clearance is exact when below `cap`; otherwise some value >= cap is reported
   /// (obstacles farther than cap are not looked at -- the certification needs no more).
@@ -66,10 +72,14 @@ class PoseChecker {
   bool translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
                         double& clearance) const;
   double tolerance() const { return tol_; }
+  bool exact() const { return exact_; }
 
  private:
+  /// The exact test of a placed robot already found within tol_ of something; sets r to the collision.
+  void exact_contact(const Polygon& a, PoseCheck& r) const;
   const Scene& scene_;
   double tol_ = 0.0;
+  bool exact_ = true;
   std::vector<Box> obstacle_boxes_;
   detail::ObstacleGrid grid_;
   Box boundary_box_;
