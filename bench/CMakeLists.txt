@@ -22,6 +22,9 @@ else()
   set_target_properties(bench_polytope PROPERTIES EXCLUDE_FROM_ALL TRUE)
 endif()
 
+# red_team re-checks solved paths with the independent checker (--oracle-every).
+target_compile_definitions(red_team PRIVATE TIGHTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # stress and scale plan generated scenes from tests/support (shared with the stress and scale tests).
 if(NOT TARGET tightfit_scene_generators)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)

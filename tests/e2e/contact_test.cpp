@@ -153,5 +153,66 @@ TEST(ContactAtTheEnds, EveryStartAndGoalInContactIsSolvedAndCertifiedByBothCheck
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "the independent checker rejects a path:\n" << text.str();
 }
 
+// ---- issue 9 item 6: one policy, touching allowed and any overlap refused ------------------------
+
+TEST(ContactPolicy, AnyOverlapAtTheStartOrGoalIsRefusedByPlanAndValidate) {
+  const std::vector<Polygon> block{{{4, 4}, {6, 4}, {6, 6}, {4, 6}}};
+  const double th = std::numbers::pi / 6;
+  const std::vector<ContactCase> touching{
+      {"edge_on_face", kSquare, block, {6.5, 5.0, 0.0}},
+      {"vertex_on_face", kSquare, block, {touch_from_right(kSquare, th, 6.0, 5.0), 5.0, th}},
+      {"vertex_on_boundary", kSquare, block, {touch_from_right(kSquare, th, 0.0, 5.0), 5.0, th}},
+      {"l_robot_on_boundary", kEll, block, {0.5, 0.5, 0.0}}};
+  for (const ContactCase& t : touching) {
+    for (const double depth : {1e-9, 1e-12, 0.0}) {
+      ContactCase c = t;
+      // one ulp when depth is 0, else depth: always some overlap
+      c.contact.x = depth > 0 ? c.contact.x - depth : std::nextafter(c.contact.x, -INFINITY);
+      for (const bool as_goal : {true, false}) {
+        SCOPED_TRACE(t.name + " depth " + std::to_string(depth) + (as_goal ? " goal" : " start"));
+        const Scene s = parse_scene(scene_json(c, as_goal));
+        const PoseCheck pc = check_pose(s, c.contact);
+        EXPECT_TRUE(pc.collision) << "overlap by " << depth << " was accepted";
+        CellPlanner planner(s);
+        const PlanResult r = planner.solve(Termination(30.0));
+        EXPECT_EQ(r.status, as_goal ? PlanStatus::invalid_goal : PlanStatus::invalid_start) << r.reason;
+        // a hand-written path through a free pose: validate refuses it at its end in contact
+        const Pose free_pose{8.0, 8.0, 0.0};
+        const std::vector<Pose> path{s.start, free_pose, s.goal};
+        const Validation v = validate_path(s, path);
+        EXPECT_FALSE(v.valid) << v.reason;
+        EXPECT_EQ(v.collisions, 1u) << v.reason;
+      }
+    }
+  }
+}
+
+TEST(ContactPolicy, TheIndependentCheckerAgreesOnAFaceOverlapOfOneNanometreAndOnExactTouching) {
+  // Issue 9's case: a unit square overlapping a face by 1e-9 (overlap area 1e-9, above the checker's
+  // tol^2 = 2e-12, so it is outside the band where the two checkers' tolerances differ: see
+  // docs/limits.md, "Contact and penetration").  Both refuse it; both accept the same path touching.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "tightfit_contact_policy";
+  fs::create_directories(dir);
+  const std::vector<Polygon> block{{{4, 4}, {6, 4}, {6, 6}, {4, 6}}};
+  const std::string oracle = std::string(TIGHTFIT_PYTHON) + " " + TIGHTFIT_SOURCE_DIR + "/tests/oracle/validate_path.py";
+  for (const double x : {6.5 - 1e-9, 6.5}) {
+    const ContactCase c{"face", kSquare, block, {x, 5.0, 0.0}};
+    const json j = scene_json(c, false);
+    const Scene s = parse_scene(j);
+    const std::vector<Pose> path{s.start, {7.5, 5.0, 0.0}, {7.5, 8.0, 0.3}, s.goal};
+    const bool ours = validate_path(s, path).valid;
+    const std::string sf = (dir / "scene.json").string(), pf = (dir / "path.json").string();
+    write_file_atomically(sf, j.dump());
+    json pj = {{"status", "solved"}, {"path", json::array()}};
+    for (const Pose& q : path) pj["path"].push_back({q.x, q.y, q.theta});
+    write_file_atomically(pf, pj.dump());
+    const int rc = std::system((oracle + " " + sf + " " + pf + " > /dev/null 2>&1").c_str());
+    ASSERT_TRUE(WIFEXITED(rc));
+    EXPECT_EQ(ours, x == 6.5) << x;
+    EXPECT_EQ(WEXITSTATUS(rc), x == 6.5 ? 0 : 1) << x;
+  }
+}
+
 }  // namespace
 }  // namespace tightfit
