@@ -353,7 +353,7 @@ int run(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
   validate->add_option("scene", va.scene_file, "Scene file (JSON)")->required();
   validate->add_option("path", va.path_file, "Path file (JSON)")->required();
-  validate->add_option("--tol", va.tol, "Allowed penetration (0: 1e-9 * robot diameter)");
+  validate->add_option("--tol", va.tol, "Allowed penetration (0, the default: none, decided exactly at every checked pose; the motion between them to 1e-9 * robot diameter)");
 
   ImportArgs ia;
   CLI::App* import = app.add_subcommand("import", "Convert another tool's problem into a tightfit scene file");

@@ -87,7 +87,7 @@ class PoseChecker {
 };
 
 struct ValidationOptions {
-  double tolerance = 0.0;             ///< allowed penetration; 0 means 1e-9 * robot diameter
+  double tolerance = 0.0;             ///< allowed penetration; 0: none at checked poses (PoseChecker)
   long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)
   /// Asked every 64 pose checks; when it returns true the check stops, and the result is invalid with
   /// `stopped` set (the planner passes its Termination, so that certifying honours the time limit).

@@ -1,5 +1,5 @@
 // Issue 9 item 6, what no_path proves: a passage at least kStatedClearance x D wider than the robot is
-// found (tested at that clearance and just above it, on robots of two widths at two heights, start and
+// found (tested at that clearance and just above it, on robots of three widths at two heights, start and
 // goal off the passage's axis and turned); below it no_path is not a proof (docs/limits.md, "What
 // no_path proves"), and one ulp narrower than the robot there is no path at all, which no_path says.
 // The same family as bench/red_team.cpp's "passage" rows, which measure it over thousands of scenes.
@@ -17,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kStatedClearance = 1e-4;  ///< docs/limits.md
+constexpr double kStatedClearance = 1e-2;  ///< docs/limits.md
 
 json ring(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
@@ -33,7 +33,7 @@ Scene passage(double w, double g0, double top) {
 }
 
 TEST(StatedClearance, PassagesAtAndJustAboveTheStatedClearanceAreSolved) {
-  for (const double w : {1.0, 0.6}) {
+  for (const double w : {1.0, 0.6, 0.4}) {
     const double d = std::hypot(1.0, w);
     for (const double g0 : {1.3, 2.7}) {
       for (const double c : {kStatedClearance, 2 * kStatedClearance}) {

@@ -96,6 +96,23 @@ TEST(ExactPredicates, Orient2dAndCrossSignAgreeWithRationalArithmeticOnNearDegen
       filtered_out += ((naive > 0) - (naive < 0)) != want;
     }
   }
+  // Exactly collinear triples too: dyadic points (exact in binary) on a line, at every scale a power of 2.
+  for (int e = -500; e <= 19; e += 17) {
+    for (int i = 0; i < 200; ++i) {
+      const double s = std::ldexp(1.0, e);
+      const auto grid = [&](int k) { return s * static_cast<double>(k) / 8.0; };
+      const int ax = static_cast<int>(rng() % 64) - 32, ay = static_cast<int>(rng() % 64) - 32;
+      const int dx = static_cast<int>(rng() % 16) - 8, dy = static_cast<int>(rng() % 16) - 8;
+      const int t = static_cast<int>(rng() % 9) - 4;
+      const Vec2 a{grid(ax), grid(ay)}, b{grid(ax + dx), grid(ay + dy)}, c{grid(ax + t * dx), grid(ay + t * dy)};
+      ASSERT_EQ(oracle_orient2d(a, b, c), 0);
+      ASSERT_EQ(orient2d(a, b, c), 0);
+      // one ulp off the line: the sign the oracle gives
+      const Vec2 c1{std::nextafter(c.x, INFINITY), c.y};
+      ASSERT_EQ(orient2d(a, b, c1), oracle_orient2d(a, b, c1));
+      zeros += 1;
+    }
+  }
   EXPECT_GT(zeros, 100) << "the family should contain exactly collinear triples";
   EXPECT_GT(filtered_out, 1000) << "the family should defeat naive double arithmetic";
 }
@@ -152,7 +169,9 @@ TEST(ExactContact, TouchingIsAllowedAndAnyOverlapIsNot) {
   EXPECT_NE(interiors_overlap(box(in, 4.5, 7, 5.5), block, "robot", "obstacle 0"), "");
   EXPECT_NE(interiors_overlap({{in, 5}, {7, 4}, {8, 5}, {7, 6}}, block, "robot", "obstacle 0"), "");
   EXPECT_EQ(interiors_overlap({{in, 5}, {7, 4}, {8, 5}, {7, 6}}, block, "robot", "obstacle 0"),
-            "robot vertex 0 inside obstacle 0");
+            "robot edge 0 crosses obstacle 0 edge 1");  // the vertex's edges cross the face properly
+  EXPECT_EQ(interiors_overlap({{5, 5}, {7, 4}, {8, 5}, {7, 6}}, box(4, 4.9, 6, 5.1), "robot", "obstacle 0"),
+            "robot edge 0 crosses obstacle 0 edge 0");
   // 1e-9 of overlap (issue 9's start): refused
   EXPECT_NE(interiors_overlap(box(6 - 1e-9, 4.5, 7 - 1e-9, 5.5), block, "robot", "obstacle 0"), "");
   // no vertex strictly inside either: equal squares, and squares offset by half a side along a line
@@ -174,7 +193,9 @@ TEST(ExactContact, InsideTheClosedBoundary) {
   EXPECT_EQ(leaves_closed_polygon({{0, 5}, {1, 4}, {2, 5}, {1, 6}}, boundary, "robot"), "");  // a vertex on it
   const double out = std::nextafter(0.0, -1.0);
   EXPECT_EQ(leaves_closed_polygon({{out, 5}, {1, 4}, {2, 5}, {1, 6}}, boundary, "robot"),
-            "robot vertex 0 outside the boundary");
+            "robot edge 0 crosses the boundary edge 3");
+  // wholly outside: no crossing, the first vertex's piece decides
+  EXPECT_EQ(leaves_closed_polygon(box(20, 20, 21, 21), boundary, "robot"), "robot vertex 0 outside the boundary");
   EXPECT_NE(leaves_closed_polygon(box(out, 4, 1, 5), boundary, "robot"), "");
   EXPECT_NE(leaves_closed_polygon(box(-1, -1, 11, 11), boundary, "robot"), "");  // the boundary inside the robot
   EXPECT_NE(leaves_closed_polygon(box(20, 20, 21, 21), boundary, "robot"), "");  // wholly outside
