@@ -244,7 +244,7 @@ TEST_F(Cli, InfeasibleSceneExit1AndStillWritesThePathFile) {
 }
 
 TEST_F(Cli, SigtermStopsTheSearchAndThePathFileIsStillWritten) {
-  // The enclosed scene with a tiny step rotation takes ~20 s to exhaust; SIGTERM after 0.5 s.
+  // The enclosed scene at the smallest alpha_max, 0.002, searches for more than 20 s; SIGTERM after 0.5 s.
   const std::string scene = write("enclosed.json", enclosed_scene().dump());
   const std::string out = path("out.json"), err = path("err.txt");
   const auto t0 = std::chrono::steady_clock::now();
@@ -252,7 +252,7 @@ TEST_F(Cli, SigtermStopsTheSearchAndThePathFileIsStillWritten) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     if (!std::freopen(err.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) std::_Exit(127);
-    ::execl(TIGHTFIT_CLI, TIGHTFIT_CLI, "plan", scene.c_str(), "-o", out.c_str(), "--alpha-max", "1e-6",
+    ::execl(TIGHTFIT_CLI, TIGHTFIT_CLI, "plan", scene.c_str(), "-o", out.c_str(), "--alpha-max", "0.002",
             "--time-limit", "120", static_cast<char*>(nullptr));
     std::_Exit(127);
   }
