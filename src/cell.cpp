@@ -1,6 +1,9 @@
 // Linearized cells (paper sections 4.3-4.4, equation 3) and their exactness margins; see cell.hpp.
 #include "tightfit/cell.hpp"
 
+#include "detail/convex_decomposition.hpp"
+#include "detail/stop_poll.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -73,22 +76,6 @@ bool convex_loop(const Polygon& poly, const std::vector<int>& loop) {
     if (orient2d(a, b, c) < 0) return false;
   }
   return true;
-}
-
-/// Splices loops a and b along their shared edge u -> v (in a) / v -> u (in b); empty if none.
-std::vector<int> splice(const std::vector<int>& a, const std::vector<int>& b) {
-  const std::size_t na = a.size(), nb = b.size();
-  for (std::size_t i = 0; i < na; ++i) {
-    const int u = a[i], v = a[(i + 1) % na];
-    for (std::size_t j = 0; j < nb; ++j) {
-      if (b[j] != v || b[(j + 1) % nb] != u) continue;
-      std::vector<int> out;
-      for (std::size_t k = 0; k < na; ++k) out.push_back(a[(i + 1 + k) % na]);  // v ... u
-      for (std::size_t k = 2; k < nb; ++k) out.push_back(b[(j + k) % nb]);      // after u ... before v
-      return out;
-    }
-  }
-  return {};
 }
 
 /// Distance from p to a convex counter-clockwise polygon (0 inside).
@@ -370,60 +357,28 @@ bool never_binds(const ConstraintSource& s, const std::array<HalfSpace, 4>& rows
 
 }  // namespace
 
-std::vector<Polygon> convex_pieces(const Polygon& polygon) {
+std::vector<Polygon> convex_pieces(const Polygon& polygon, const Termination& termination) {
   const std::size_t n = polygon.size();
   std::vector<int> loop(n);
   std::iota(loop.begin(), loop.end(), 0);
   if (convex_loop(polygon, loop)) return {polygon};
-  // Ear clipping.
-  std::vector<std::vector<int>> pieces;
-  std::vector<int> rest = loop;
-  while (rest.size() > 3) {
-    const std::size_t m = rest.size();
-    bool clipped = false;
-    for (std::size_t i = 0; i < m && !clipped; ++i) {
-      const int ia = rest[(i + m - 1) % m], ib = rest[i], ic = rest[(i + 1) % m];
-      const Vec2 a = polygon[static_cast<std::size_t>(ia)], b = polygon[static_cast<std::size_t>(ib)],
-                 c = polygon[static_cast<std::size_t>(ic)];
-      const int turn = orient2d(a, b, c);
-      bool ear = turn > 0;
-      for (std::size_t k = 0; k < m && ear; ++k) {
-        const int ip = rest[k];
-        if (ip == ia || ip == ib || ip == ic) continue;
-        const Vec2 p = polygon[static_cast<std::size_t>(ip)];
-        if (orient2d(a, b, p) >= 0 && orient2d(b, c, p) >= 0 && orient2d(c, a, p) >= 0) ear = false;
-      }
-      if (turn == 0) ear = true;  // a collinear vertex: dropping it loses no area
-      if (!ear) continue;
-      if (turn > 0) pieces.push_back({ia, ib, ic});
-      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-    }
-    if (!clipped) {
-      nlohmann::json ring = nlohmann::json::array(), left = nlohmann::json::array();
-      for (const Vec2& v : polygon) ring.push_back({v.x, v.y});
-      for (int i : rest) left.push_back(i);
-      InternalError::Data data;  // no scene here: the CLI's reproducer adds the one it loaded
-      data.detail = {{"check", "convex_pieces"}, {"polygon", std::move(ring)}, {"unclipped_vertices", std::move(left)}};
-      throw InternalError("convex_pieces: no ear found (polygon not simple?)", std::move(data));
-    }
-  }
-  pieces.push_back(rest);
-  // Hertel-Mehlhorn: merge neighbours while the union stays convex.
-  for (bool merged = true; merged;) {
-    merged = false;
-    for (std::size_t a = 0; a < pieces.size() && !merged; ++a)
-      for (std::size_t b = a + 1; b < pieces.size() && !merged; ++b) {
-        std::vector<int> u = splice(pieces[a], pieces[b]);
-        if (u.empty() || !convex_loop(polygon, u)) continue;
-        pieces[a] = std::move(u);
-        pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(b));
-        merged = true;
-      }
+  // About 16,000 point-in-triangle tests (tens of microseconds) between two polls.
+  detail::StopPoll poll(termination, 1u << 14);
+  poll.now();
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> rest;
+  if (!detail::ear_clip(polygon, poll, triangles, rest)) {
+    nlohmann::json ring = nlohmann::json::array(), left = nlohmann::json::array();
+    for (const Vec2& v : polygon) ring.push_back({v.x, v.y});
+    for (int i : rest) left.push_back(i);
+    InternalError::Data data;  // no scene here: the CLI's reproducer adds the one it loaded
+    data.detail = {{"check", "convex_pieces"}, {"polygon", std::move(ring)}, {"unclipped_vertices", std::move(left)}};
+    throw InternalError("convex_pieces: no ear found (polygon not simple?)", std::move(data));
   }
   std::vector<Polygon> out;
-  for (const auto& p : pieces) {
+  for (const std::vector<int>& p : detail::merge_convex(polygon, triangles, poll)) {
     Polygon poly;
+    poly.reserve(p.size());
     for (int i : p) poly.push_back(polygon[static_cast<std::size_t>(i)]);
     out.push_back(std::move(poly));
   }

@@ -428,7 +428,7 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
 
   // Polled between and within the stages below; each stage is a fraction of a second even for 40,000
   // obstacle vertices, but together they take seconds (examples/scenes is far smaller: about 1 ms).
-  detail::StopPoll poll(&options.should_stop);
+  detail::StopPoll poll(options.termination);
   poll.now();
 
   // Vertical family.
@@ -470,7 +470,7 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
   build_grid(poll);
   build_vertex_grid();
   poll.now();
-  check_invariants(scene, &options.should_stop);
+  check_invariants(scene, options.termination);
 }
 
 void FreeSpaceCover::build_vertex_grid() {
@@ -682,10 +682,10 @@ int FreeSpaceCover::deepest_region(Vec2 p, double tol, int hint) const {
   return best;
 }
 
-void FreeSpaceCover::check_invariants(const Scene& scene) const { check_invariants(scene, nullptr); }
+void FreeSpaceCover::check_invariants(const Scene& scene) const { check_invariants(scene, Termination()); }
 
-void FreeSpaceCover::check_invariants(const Scene& scene, const std::function<bool()>* should_stop) const {
-  detail::StopPoll poll(should_stop);
+void FreeSpaceCover::check_invariants(const Scene& scene, const Termination& termination) const {
+  detail::StopPoll poll(termination);
   const std::vector<Polygon> polys = scene_polygons(scene);
   const Box box = scene_box(polys);
   const double diameter = box_diameter(box);

@@ -58,19 +58,6 @@ const char* to_string(PlanStatus s) {
 
 std::atomic<bool> inject_certification_failure{false};
 
-Termination::Termination(double seconds) {
-  if (seconds > 0.0) {
-    has_deadline_ = true;
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(seconds));
-  }
-}
-
-bool Termination::expired() const {
-  return stop_requested() || (has_deadline_ && std::chrono::steady_clock::now() >= deadline_);
-}
-
 PlannerOptions options_from_scene(const Scene& scene, PlannerOptions o) {
   const nlohmann::json& s = scene.settings;
   if (!s.is_object()) throw SceneError("scene.tightfit: expected an object");
@@ -87,7 +74,7 @@ PlannerOptions options_from_scene(const Scene& scene, PlannerOptions o) {
       }
       return x;
     };
-    if (key == "robot_points") o.robot_points = static_cast<int>(number(0, 100000));
+    if (key == "robot_points") o.robot_points = static_cast<int>(number(0, PlannerOptions::max_robot_points));
     else if (key == "alpha_max") o.alpha_max = number(0, 0.5);
     else if (key == "heuristic_weight") o.heuristic_weight = number(1, 100);
     else if (key == "step") o.step = number(0, SceneLimits::max_abs_coordinate);
@@ -108,12 +95,14 @@ double seconds_since(Clock::time_point t0) {
 
 using detail::pose_distance;
 
-CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt) {
+/// Throws Stopped when `termination` expires while the robot is decomposed.
+CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
+                         const Termination& termination) {
   CellContext ctx;
   ctx.scene = &scene;
   ctx.cover = &cover;
   ctx.points = robot_points(scene.robot, opt.robot_points);
-  ctx.pieces = convex_pieces(scene.robot);
+  ctx.pieces = convex_pieces(scene.robot, termination);
   ctx.radius = scene.robot_radius();
   ctx.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
   ctx.step = opt.step > 0.0 ? opt.step : ctx.radius;
@@ -169,7 +158,7 @@ class Search {
     {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
-      fo.should_stop = [this] { return term_.expired(); };
+      fo.termination = term_;
       field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
@@ -410,7 +399,8 @@ class Search {
 
 CellPlanner::CellPlanner(const Scene& scene, PlannerOptions options)
     : scene_(scene), options_(options) {
-  if (options_.robot_points < 0) throw SceneError("robot_points: must be >= 0");
+  if (options_.robot_points < 0 || options_.robot_points > PlannerOptions::max_robot_points)
+    throw SceneError("robot_points: must be in [0, " + std::to_string(PlannerOptions::max_robot_points) + "]");
   if (!(options_.alpha_max >= 0.0 && options_.alpha_max <= 0.5))
     throw SceneError("alpha_max: must be in [0, 0.5] radians");
   if (!(options_.heuristic_weight >= 1.0)) throw SceneError("heuristic_weight: must be >= 1");
@@ -426,10 +416,10 @@ bool CellPlanner::setup(const Termination& termination) {
   if (cover_) return true;
   const auto t0 = Clock::now();
   CoverOptions co;
-  co.should_stop = [&termination] { return termination.expired(); };
+  co.termination = termination;
   try {
     cover_ = std::make_unique<FreeSpaceCover>(scene_, co);
-  } catch (const CoverCancelled&) {
+  } catch (const Stopped&) {
     return false;
   }
   cover_time_s_ = seconds_since(t0);
@@ -502,7 +492,17 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       return res;
     }
     {
-      CellContext ctx = make_context(scene_, *cover_, options_);
+      CellContext ctx;
+      try {
+        ctx = make_context(scene_, *cover_, options_, termination);
+      } catch (const Stopped&) {
+        res.status = PlanStatus::limit;
+        res.reason = stop_reason(termination, "decomposing the robot into convex pieces");
+        res.stats.cover_regions = static_cast<long>(cover_->regions().size());
+        res.stats.cover_time_s = cover_time_s_;
+        res.stats.time_s = seconds_since(t0);
+        return res;
+      }
       const bool from_goal = search_from_goal(scene_, ctx);
       Search search(scene_, std::move(ctx), options_, termination, from_goal ? scene_.goal : scene_.start,
                     from_goal ? scene_.start : scene_.goal);
@@ -515,7 +515,7 @@ PlanResult CellPlanner::solve(const Termination& termination) {
     if (res.status == PlanStatus::solved && options_.certify) {
       const auto tv = Clock::now();
       ValidationOptions vo;
-      vo.should_stop = [&termination] { return termination.expired(); };
+      vo.termination = termination;
       const Validation v = validate_path(scene_, res.path, vo);
       res.stats.validate_time_s = seconds_since(tv);
       if (v.stopped) {

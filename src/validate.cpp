@@ -44,6 +44,8 @@
 #include <utility>
 #include <vector>
 
+#include "detail/stop_poll.hpp"
+
 namespace tightfit {
 
 namespace {
@@ -333,8 +335,11 @@ void check_pair(const PairQuery& q, PairResult& out) {
 }
 
 /// A point deep inside the polygon (largest distance to its boundary among a few candidates): the
-/// witness for the containment case (d).  O(n^2) candidates for small polygons, O(n) for large ones.
+/// witness for the containment case (d).  Each candidate costs O(n), so their number is bounded: the
+/// centroid, at most kMaxEarCandidates ear centroids (spread evenly) and, for n <= 32, the midpoints
+/// of the diagonals -- O(n) for a large polygon (it was O(n^2): 2 s for a 20,000-vertex robot).
 Vec2 deep_point(const Polygon& poly) {
+  constexpr std::size_t kMaxEarCandidates = 64;
   const std::size_t n = poly.size();
   std::vector<Vec2> cand;
   double a = 0.0, cx = 0.0, cy = 0.0;
@@ -345,7 +350,8 @@ Vec2 deep_point(const Polygon& poly) {
     cy += (poly[j].y + poly[i].y) * c;
   }
   if (a != 0.0) cand.push_back({cx / (3.0 * a), cy / (3.0 * a)});
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t stride = n <= kMaxEarCandidates ? 1 : (n + kMaxEarCandidates - 1) / kMaxEarCandidates;
+  for (std::size_t i = 0; i < n; i += stride) {
     const Vec2 p = poly[(i + n - 1) % n], v = poly[i], w = poly[(i + 1) % n];
     cand.push_back((1.0 / 3.0) * (p + v + w));
   }
@@ -581,10 +587,9 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
   v.start_ok = same_pose(path.front(), scene.start);
   v.goal_ok = same_pose(path.back(), scene.goal);
 
-  // Asked every 64 pose checks (a check is microseconds; the request may read a clock).
-  long polls = 0;
+  detail::StopPoll poll(options.termination, 64);
   const auto stop_now = [&] {
-    if (!v.stopped && options.should_stop && ++polls % 64 == 0 && options.should_stop()) v.stopped = true;
+    v.stopped = poll.expired_tick();
     return v.stopped;
   };
   auto record = [&](std::size_t segment, double t, const Pose& q, const std::string& what) {

@@ -51,6 +51,7 @@
 #include "tightfit/geometry.hpp"
 #include "tightfit/polytope.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit {
 
@@ -60,9 +61,13 @@ namespace tightfit {
 std::vector<Vec2> robot_points(const Polygon& robot, int count);
 
 /// A decomposition of a simple counter-clockwise polygon into convex counter-clockwise pieces (ear
-/// clipping, then Hertel-Mehlhorn merging: at most 4x the optimal number of pieces).  O(n^3) worst
-/// case, run once per problem.
-std::vector<Polygon> convex_pieces(const Polygon& polygon);
+/// clipping, then Hertel-Mehlhorn merging: at most 4x the optimal number of pieces); a convex polygon
+/// is its own single piece.  Run once per problem.  O(n r) worst case for r non-convex vertices (the
+/// ear tests look at the non-convex vertices near the ear through a grid: a 20,000-vertex star takes
+/// milliseconds, docs/limits.md), polling `termination` at least every few tens of microseconds of
+/// work: throws Stopped once it has expired.  Throws InternalError if the polygon has no ear left
+/// (it was not simple or not counter-clockwise).
+std::vector<Polygon> convex_pieces(const Polygon& polygon, const Termination& termination = Termination());
 
 /// What every cell of one planning problem shares.
 struct CellContext {

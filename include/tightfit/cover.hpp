@@ -18,6 +18,7 @@
 
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit {
 
@@ -59,25 +60,22 @@ struct CoverOptions {
   /// (keyhole_10 / 0.5 closed cells 568 / 1,438 -> 535 / 1,396) but lost a generated keyhole at 0.5 %
   /// (scripts/make_user_scenes.py --seed 7: 1,130 closed cells -> limit at 10 s), so it stays 32.
   int max_region_vertices = 32;
-  /// Polled during construction (every few hundred steps of the sweep, the merge and the self-check;
-  /// a poll costs one call): when it returns true the constructor gives up and throws CoverCancelled.
-  /// The planner passes its Termination here, so that a time limit or a stop request also bounds
-  /// building the cover of a large scene (40,000 obstacle vertices take seconds).  Empty: never stop.
-  std::function<bool()> should_stop = nullptr;
+  /// Polled during construction (every 128 steps of the sweep, the merge, the grid and the
+  /// self-check; docs/limits.md has the longest measured gap): once it has expired the constructor
+  /// gives up and throws Stopped.  The planner passes its own, so that a time limit or a stop request
+  /// also bounds building the cover of a large scene (40,000 obstacle vertices take seconds).  The
+  /// default never expires.
+  Termination termination = Termination();
 };
 
-/// Thrown by the FreeSpaceCover constructor when CoverOptions::should_stop asked it to stop.  Not an
-/// error: nothing is built, and a later construction starts afresh.
-class CoverCancelled : public std::runtime_error {
- public:
-  CoverCancelled() : std::runtime_error("building the free-space cover was stopped") {}
-};
+/// The name the cover's cancellation had before one Stopped served every stage (source compatibility).
+using CoverCancelled = Stopped;
 
 class FreeSpaceCover {
  public:
   /// Builds the cover.  Precondition: `scene` passed parse_scene.  O(m log m) for m polygon edges plus
   /// O(k log k) for the k trapezoids merged.  Throws InternalError (with a reproducer) if an invariant
-  /// fails, CoverCancelled when options.should_stop says so.
+  /// fails, Stopped when options.termination expired.
   explicit FreeSpaceCover(const Scene& scene, const CoverOptions& options = {});
 
   const std::vector<Region>& regions() const { return regions_; }
@@ -143,7 +141,7 @@ class FreeSpaceCover {
   };
   std::vector<std::vector<ArtificialWall>> walls_;  ///< per region
 
-  void check_invariants(const Scene& scene, const std::function<bool()>* should_stop) const;
+  void check_invariants(const Scene& scene, const Termination& termination) const;
   bool contains(int r, Vec2 p, double tol) const;
   int grid_cell(Vec2 p) const;  ///< -1 outside grid_box_
   void build_grid(detail::StopPoll& poll);

@@ -7,13 +7,13 @@
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit {
 
@@ -28,8 +28,12 @@ const char* to_string(PlanStatus s);
 struct PlannerOptions {
   /// Robot points (section 4.1): the robot's vertices, plus samples on its edges so that there are at
   /// least this many points.  0 = the robot's vertices only; the cells are exact for the polygon
-  /// either way (robot vertices stay in free regions, obstacle vertices outside robot edges).
+  /// either way (robot vertices stay in free regions, obstacle vertices outside robot edges).  At most
+  /// max_robot_points (the scene key, the CLI flag and the constructor refuse more).
   int robot_points = 0;
+  /// Every cell costs O(points) rows and is built between two polls of the termination, so the count
+  /// bounds the longest stretch without a poll (docs/limits.md: 0.2 s per cell at this bound).
+  static constexpr int max_robot_points = 100'000;
   /// Largest rotation of a cell, radians (section 4.6).  0 = 0.2.  The margin it costs is
   /// proportional to the rotation actually made (cell.hpp), so a large value is cheap.
   double alpha_max = 0.0;
@@ -86,25 +90,6 @@ struct PlanResult {
 /// The CLI sets it when the environment has TIGHTFIT_INJECT_FAULT=certify (docs/limits.md).
 extern std::atomic<bool> inject_certification_failure;
 
-/// Stops a solve() from outside: a deadline, a node budget (checked by the planner) and a flag that
-/// another thread (or a signal handler) may raise.  Modelled on OMPL's PlannerTerminationCondition.
-class Termination {
- public:
-  Termination() = default;
-  explicit Termination(double seconds);  ///< <= 0: no deadline
-  /// A deadline already fixed, e.g. counted from when the program started (the CLI's --time-limit
-  /// includes loading the scene); one in the past makes expired() true at once.
-  explicit Termination(std::chrono::steady_clock::time_point deadline)
-      : has_deadline_(true), deadline_(deadline) {}
-  void request_stop() { stop_.store(true, std::memory_order_relaxed); }
-  bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
-  bool expired() const;  ///< deadline passed or stop requested
- private:
-  std::atomic<bool> stop_{false};
-  bool has_deadline_ = false;
-  std::chrono::steady_clock::time_point deadline_{};
-};
-
 class CellPlanner {
  public:
   /// The planner keeps a reference: `scene` must outlive it.  Throws SceneError for bad options.
@@ -115,6 +100,9 @@ class CellPlanner {
 
   /// Builds the free-space cover (once; solve() calls it if needed).
   void setup();
+  /// The same, polling `termination`: false when it expired first (no cover is kept; a later call
+  /// starts afresh).  The CLI builds the cover of a picture this way after a solve that did not.
+  bool setup(const Termination& termination);
   /// Forgets the last search; the cover is kept.
   void clear();
   /// Plans from scene.start to scene.goal.  Never throws for a planning outcome: the termination's
@@ -131,8 +119,6 @@ class CellPlanner {
  private:
   const Scene& scene_;
   PlannerOptions options_;
-  /// setup() polling `termination`; false when it stopped the construction (no cover is kept).
-  bool setup(const Termination& termination);
   std::unique_ptr<FreeSpaceCover> cover_;
   double cover_time_s_ = 0.0;
 };

@@ -20,6 +20,7 @@
 
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit {
 
@@ -79,9 +80,10 @@ class PoseChecker {
 struct ValidationOptions {
   double tolerance = 0.0;             ///< allowed penetration; 0 means 1e-9 * robot diameter
   long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)
-  /// Asked every 64 pose checks; when it returns true the check stops, and the result is invalid with
-  /// `stopped` set (the planner passes its Termination, so that certifying honours the time limit).
-  std::function<bool()> should_stop = nullptr;
+  /// Polled every 64 pose checks (a check is microseconds): once it has expired the check stops, and
+  /// the result is invalid with `stopped` set (the planner passes its own, so that certifying honours
+  /// the time limit).  The default never expires.
+  Termination termination = Termination();
 };
 
 struct Validation {
@@ -93,7 +95,7 @@ struct Validation {
   double min_clearance = INFINITY;   ///< smallest distance seen at evaluated poses
   bool start_ok = false;             ///< first pose equals the scene start (1e-9 relative)
   bool goal_ok = false;              ///< last pose equals the scene goal (1e-9 relative)
-  bool stopped = false;              ///< ValidationOptions::should_stop ended the check early (invalid)
+  bool stopped = false;              ///< ValidationOptions::termination ended the check early (invalid)
   struct Hit {
     std::size_t segment = 0;
     double t = 0.0;

@@ -101,7 +101,7 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
 /// region gets more than max_vertices vertices (0: no bound).  Pairs are
 /// taken by increasing width of the thinner region, then by decreasing width of the union, then by
 /// index (deterministic).  Surviving regions keep the order of their first original region.
-/// `poll` (may be null) is ticked once per candidate pair: it throws CoverCancelled to stop.
+/// `poll` (may be null) is ticked once per candidate pair: it throws Stopped to stop.
 inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions, double eps,
                                               std::size_t max_vertices, StopPoll* poll = nullptr) {
   struct Node {

@@ -427,7 +427,7 @@ inline EventLines make_event_lines(std::vector<SweepEdge>& edges, const std::vec
 /// events, then at each event line O((t + 1) log m) for its t touched edges and gaps (see the file
 /// comment): each vertex, crossing and vertical edge touches O(1) gaps plus the edges within 1e3 eps of
 /// it, so O((m + I) log m) in all for I crossings.
-/// `poll` (may be null) is ticked per crossing candidate and per event line: it throws CoverCancelled.
+/// `poll` (may be null) is ticked per crossing candidate and per event line: it throws Stopped.
 inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);

@@ -93,7 +93,7 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
     polled += work;
     if (polled < 4096) return false;
     polled = 0;
-    return options.should_stop && options.should_stop();
+    return options.termination.expired();
   };
 
   // 1. Blocked cells: every cell a polygon edge touches (supercover, column by column).

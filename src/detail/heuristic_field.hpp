@@ -48,7 +48,7 @@ struct HeuristicFieldOptions {
   /// extent / sqrt(max_cells) and rho / 2 (no finer than the erosion needs).
   long max_cells = 1L << 16;
   /// Polled every few thousand cells; true stops the construction (the field is then unavailable).
-  std::function<bool()> should_stop = nullptr;
+  Termination termination = Termination();
 };
 
 class HeuristicField {
@@ -57,7 +57,7 @@ class HeuristicField {
   /// `disc.radius`; `start` is the pose it must reach.  Precondition: the goal pose is free.  `available()` is false when the grid
   /// leaves the start cut off from the goal (only possible for passages narrower than a grid cell,
   /// which then falls back to the free space without erosion, and failing that to no field), or when
-  /// should_stop stopped it.
+  /// the termination stopped it.
   HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc, const Pose& start,
                  const Pose& goal, const HeuristicFieldOptions& options = {});
 

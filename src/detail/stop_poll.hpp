@@ -1,33 +1,55 @@
-// Polling a stop request from the cover's long loops (CoverOptions::should_stop).
+// StopPoll: polling a Termination from a long loop with bounded work between two polls.
 //
-// Private to src/cover.cpp and the detail/ headers it includes.  The request may read a clock, which
-// costs about as much as one iteration of the inner loops, so it is polled only every kPeriod ticks;
-// with the loops' iterations in the microseconds, a stop is noticed within a millisecond or so.
+// Private to src/.  Asking the termination may read the clock, which costs about as much as one
+// iteration of the cheaper inner loops, so a loop ticks once per step of work and the termination is
+// asked only every `period` ticks; the caller picks the period so that `period` steps take well under
+// a millisecond (docs/limits.md has the measured gaps).
 #pragma once
 
-#include <functional>
-
-#include "tightfit/cover.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit::detail {
 
 class StopPoll {
  public:
-  /// `stop` may be null or empty: then tick() never throws.  It must outlive the StopPoll.
-  explicit StopPoll(const std::function<bool()>* stop) : stop_(stop != nullptr && *stop ? stop : nullptr) {}
-  /// Counts one step of work; every kPeriod-th step asks the request, and throws CoverCancelled if set.
+  /// Keeps a reference: `termination` must outlive the StopPoll.
+  explicit StopPoll(const Termination& termination, unsigned period = 128)
+      : termination_(termination), period_(period == 0 ? 1 : period) {}
+  /// Counts one step of work; every period-th step asks the termination and throws Stopped if it
+  /// expired.
   void tick() {
-    if (stop_ != nullptr && ++count_ % kPeriod == 0) now();
+    if (++count_ >= period_) {
+      count_ = 0;
+      now();
+    }
   }
-  /// Asks the request now (between stages).
+  /// Counts `steps` steps of work at once (a loop whose iterations differ in cost).
+  void tick(unsigned long steps) {
+    count_ += steps;
+    if (count_ >= period_) {
+      count_ = 0;
+      now();
+    }
+  }
+  /// Asks the termination now (between stages); throws Stopped if it expired.
   void now() const {
-    if (stop_ != nullptr && (*stop_)()) throw CoverCancelled();
+    if (termination_.expired()) throw Stopped();
+  }
+  /// As tick(), for a loop that stops by itself instead of throwing: true once expired (sticky).
+  bool expired_tick() {
+    if (expired_) return true;
+    if (++count_ >= period_) {
+      count_ = 0;
+      expired_ = termination_.expired();
+    }
+    return expired_;
   }
 
  private:
-  static constexpr unsigned kPeriod = 128;
-  const std::function<bool()>* stop_ = nullptr;
-  unsigned count_ = 0;
+  const Termination& termination_;
+  unsigned long period_;
+  unsigned long count_ = 0;
+  bool expired_ = false;
 };
 
 }  // namespace tightfit::detail

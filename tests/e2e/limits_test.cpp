@@ -117,10 +117,10 @@ TEST(TimeLimit, CoverConstructionPollsItsStopRequest) {
   const Scene scene = grid_scene(20);
   long polls = 0;
   CoverOptions o;
-  o.should_stop = [&polls] { return ++polls > 3; };
+  o.termination = Termination([&polls] { return ++polls > 3; });
   EXPECT_THROW((void)FreeSpaceCover(scene, o), CoverCancelled);
   EXPECT_EQ(polls, 4);
-  o.should_stop = [&polls] { return ++polls < 0; };  // asked, never stops
+  o.termination = Termination([&polls] { return ++polls < 0; });  // asked, never stops
   polls = 0;
   const FreeSpaceCover full(scene, o);
   EXPECT_GT(polls, 10);
@@ -135,14 +135,14 @@ TEST(TimeLimit, CertificationPollsItsStopRequest) {
   ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
   long polls = 0;
   ValidationOptions vo;
-  vo.should_stop = [&polls] { return ++polls >= 2; };
+  vo.termination = Termination([&polls] { return ++polls >= 2; });
   const Validation stopped = validate_path(scene, r.path, vo);
   EXPECT_TRUE(stopped.stopped);
   EXPECT_FALSE(stopped.valid);
   EXPECT_EQ(stopped.reason, "stopped on request before the check was complete");
   EXPECT_EQ(polls, 2);
   EXPECT_LT(stopped.checks, validate_path(scene, r.path).checks);
-  vo.should_stop = [] { return false; };
+  vo.termination = Termination([] { return false; });
   const Validation full = validate_path(scene, r.path, vo);
   EXPECT_TRUE(full.valid) << full.reason;
   EXPECT_FALSE(full.stopped);

@@ -132,7 +132,7 @@ TEST(HeuristicField, AStopRequestLeavesNoField) {
   const Scene s = box_scene(20, 10, {}, rect(-0.5, -0.5, 0.5, 0.5), {2, 2, 0}, {18, 8, 0});
   const FreeSpaceCover cover(s);
   detail::HeuristicFieldOptions o;
-  o.should_stop = [] { return true; };
+  o.termination.request_stop();
   const detail::HeuristicField f(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal, o);
   EXPECT_FALSE(f.available());
 }

@@ -268,7 +268,7 @@ TEST(MoveGeneration, TheGuideMoveGoesFarAndIsFreeForThePolygon) {
   EXPECT_GT(q.x, 4.0);
   // With no field there is no guide move.
   detail::HeuristicFieldOptions stop;
-  stop.should_stop = [] { return true; };
+  stop.termination.request_stop();
   const detail::HeuristicField none(s, cover, detail::inscribed_disc(s.robot), s.start, s.goal, stop);
   EXPECT_FALSE(detail::guide_move(none, checker, s.start, 0.0).has_value());
 }
