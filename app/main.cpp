@@ -9,9 +9,9 @@
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
 // scene or path file; nothing is written and an existing output file is left untouched),
 // 3 internal error (`import`: 0 written, 2 bad input, 3 internal error).  Errors are one line on stderr: "tightfit: error: ..." or
-// "tightfit: internal error: ...".  SIGINT/SIGTERM stop the search; the path file (status "limit"
-// or whatever the planner reports) is still written.  --time-limit counts from the start of `plan`,
-// so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
+// "tightfit: internal error: ...".  SIGINT/SIGTERM stop whatever stage runs (loading included); the
+// path file (status "limit" or whatever the planner reports) is still written, exit 1.  --time-limit
+// counts from the start of `plan`, so it includes loading the scene, and so does stats.time_s.  On an internal error, --reproducer FILE gets a scene file that
 // replays it (docs/limits.md).  TIGHTFIT_INJECT_FAULT=certify in the environment makes the planner
 // report a certification failure (for the tests of that path only).
 #include <CLI/CLI.hpp>
@@ -28,6 +28,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -63,10 +64,10 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::atomic<Termination*> g_termination{nullptr};
+std::atomic<const Termination*> g_termination{nullptr};
 
 extern "C" void on_signal(int) {
-  if (Termination* t = g_termination.load()) t->request_stop();
+  if (const Termination* t = g_termination.load()) t->request_stop();
 }
 
 void install_signal_handlers() {
@@ -223,7 +224,9 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // Flags first (cheap), then the output locations, then the scene: bad input writes nothing.
   if (*a.o_time) require_finite(a.time_limit, "--time-limit", -INFINITY, "a finite number of seconds");
   if (*a.o_nodes && a.max_nodes < 1) throw UsageError("--max-nodes: must be at least 1");
-  if (*a.o_points && a.robot_points < 0) throw UsageError("--robot-points: must be at least 0");
+  if (*a.o_points && (a.robot_points < 0 || a.robot_points > PlannerOptions::max_robot_points))
+    throw UsageError("--robot-points: " + std::to_string(a.robot_points) + " is not in [0, " +
+                     std::to_string(PlannerOptions::max_robot_points) + "]");
   // The ranges are the planner's own (CellPlanner's constructor); checked here too so that the message
   // names the flag.
   if (*a.o_alpha) {
@@ -245,7 +248,36 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (!a.svg.empty()) check_output_location(a.svg, "--svg");
   if (!a.reproducer.empty()) check_output_location(a.reproducer, "--reproducer");
 
-  const Scene scene = load_scene(a.scene_file);
+  // One termination for every stage from here on: loading, the robot's decomposition, the cover, the
+  // search, the certification and the picture's cover.  A limit set in the scene file (time_limit_s)
+  // is composed in once the scene is read.
+  const auto deadline_in = [&started](double seconds) {
+    return Termination(started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(std::min(seconds, 1e9))));
+  };
+  const Termination stop;  // raised by SIGINT / SIGTERM
+  g_termination.store(&stop);
+  const struct Unhook {
+    ~Unhook() { g_termination.store(nullptr); }
+  } unhook;
+  install_signal_handlers();
+  // Until the scene's own time_limit_s is known, the flag's limit or the default one.
+  const double load_limit = *a.o_time ? a.time_limit : PlannerOptions{}.time_limit_s;
+  const Termination load_term = load_limit > 0.0 ? (stop || deadline_in(load_limit)) : stop;
+  std::optional<Scene> loaded;
+  try {
+    loaded.emplace(load_scene(a.scene_file, load_term));
+  } catch (const Stopped&) {
+    PlanResult result;
+    result.status = PlanStatus::limit;
+    result.reason = std::string(stop.stop_requested() ? "stopped on request" : "time limit reached") +
+                    " while loading the scene";
+    result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    write_file_atomically(a.output, format_path_file(path_to_json(result)));
+    std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
+    return exit_not_solved;
+  }
+  const Scene& scene = *loaded;
   PlannerOptions opts = options_from_scene(scene, PlannerOptions{});
   if (*a.o_time) opts.time_limit_s = a.time_limit;
   if (*a.o_nodes) opts.max_nodes = a.max_nodes;
@@ -256,11 +288,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (a.no_certify) opts.certify = false;
 
   CellPlanner planner(scene, opts);  // throws SceneError for bad options
-  const auto limit = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(opts.time_limit_s));
-  Termination term = opts.time_limit_s > 0.0 ? Termination(started + limit) : Termination();
-  g_termination.store(&term);
-  install_signal_handlers();
+  const Termination term = opts.time_limit_s > 0.0 ? (stop || deadline_in(opts.time_limit_s)) : stop;
   PlanResult result;
   try {
     inject_certification_failure.store(inject);
@@ -269,7 +297,6 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     throw;
   } catch (const std::exception& e) {
     // An internal error: the reproducer first (if asked for), then the one line, exit 3.
-    g_termination.store(nullptr);
     const auto* ie = dynamic_cast<const InternalError*>(&e);
     std::string line = "tightfit: internal error: ";
     if (!a.reproducer.empty()) {
@@ -285,17 +312,20 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     std::cerr << one_line(line) << '\n';
     return exit_internal;
   }
-  g_termination.store(nullptr);
+  // The time the user waited: from the start of `plan`, loading included.
+  result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   write_file_atomically(a.output, format_path_file(path_to_json(result)));
   if (!a.svg.empty()) {
-    if (a.svg_cover && planner.cover() == nullptr) planner.setup();
+    // The cover of the picture is built under the same termination: after the limit, no cover.
+    const bool cover = a.svg_cover && (planner.cover() != nullptr || planner.setup(term));
     RenderOptions ro;
-    ro.show_cover = a.svg_cover;
+    ro.show_cover = cover;
     std::string name = scene.name;
     if (name.empty()) name = std::filesystem::path(a.scene_file).stem().string();
     ro.title = name + ": " + to_string(result.status);
-    write_file_atomically(a.svg, render_svg(scene, a.svg_cover ? planner.cover() : nullptr, result.path, ro));
+    if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
+    write_file_atomically(a.svg, render_svg(scene, cover ? planner.cover() : nullptr, result.path, ro));
   }
 
   const PlanStats& s = result.stats;

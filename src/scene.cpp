@@ -3,6 +3,7 @@
 #include "tightfit/scene.hpp"
 
 #include "detail/scene_input.hpp"
+#include "detail/stop_poll.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +13,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -101,12 +104,14 @@ std::size_t find_invalid_utf8(std::string_view s) {
 }
 
 constexpr int max_nesting_depth = 64;
+/// Keys of one object (a scene has a dozen at most; an object's keys are kept to find duplicates).
+constexpr std::size_t max_object_keys = 65536;
 
 /// A SAX pass before the DOM is built: rejects duplicate keys and deep nesting, and turns parse
 /// errors into one-line messages naming the JSON path where they happened.
 class CheckingSax : public nlohmann::json_sax<json> {
  public:
-  explicit CheckingSax(std::string root) : root_(std::move(root)) {}
+  CheckingSax(std::string root, StopPoll* poll) : root_(std::move(root)), poll_(poll) {}
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
@@ -121,6 +126,9 @@ class CheckingSax : public nlohmann::json_sax<json> {
   bool end_array() override { return close(); }
   bool key(string_t& k) override {
     Frame& f = frames_.back();
+    // The keys seen are kept to find duplicates: bounded, so that memory stays a multiple of the text.
+    if (f.keys.size() >= max_object_keys)
+      throw SceneError(path_of(frames_.size() - 1) + ": more than " + std::to_string(max_object_keys) + " keys");
     if (!f.keys.insert(k).second) throw SceneError(path_of(frames_.size() - 1) + ": duplicate key " + quote(k));
     f.key = k;
     f.key_waits = true;
@@ -192,6 +200,7 @@ class CheckingSax : public nlohmann::json_sax<json> {
     return f.key.empty() ? p : p + " (after key " + quote(f.key) + ")";
   }
   bool value() {
+    if (poll_ != nullptr) poll_->tick();
     if (!frames_.empty()) {
       if (frames_.back().array) ++frames_.back().count;
       frames_.back().key_waits = false;
@@ -212,6 +221,7 @@ class CheckingSax : public nlohmann::json_sax<json> {
   }
 
   std::string root_;
+  StopPoll* poll_ = nullptr;
   std::vector<Frame> frames_;
 };
 
@@ -219,7 +229,7 @@ class CheckingSax : public nlohmann::json_sax<json> {
 
 /// Parses JSON text after the checks every input file gets: size limit, UTF-8, nesting depth,
 /// duplicate keys, syntax, overflowing numbers.  `root` names the document in messages.
-json parse_json_checked(std::string_view text, const std::string& root) {
+void check_json_text(std::string_view text, const std::string& root, StopPoll* poll) {
   if (text.size() > SceneLimits::max_file_bytes)
     throw SceneError(root + ": " + std::to_string(text.size()) + " bytes exceed the size limit " +
                      std::to_string(SceneLimits::max_file_bytes));
@@ -228,8 +238,12 @@ json parse_json_checked(std::string_view text, const std::string& root) {
   if (ws == text.size()) throw SceneError(root + ": empty");
   if (const std::size_t bad = find_invalid_utf8(text); bad != std::string_view::npos)
     throw SceneError(root + ": invalid UTF-8 at byte " + std::to_string(bad));
-  CheckingSax sax(root);
+  CheckingSax sax(root, poll);
   if (!json::sax_parse(text, &sax)) throw SceneError(root + ": not JSON");
+}
+
+json parse_json_checked(std::string_view text, const std::string& root) {
+  check_json_text(text, root, nullptr);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // not expected after the SAX pass
@@ -298,9 +312,92 @@ struct Edge {
   double xlo, xhi, ylo, yhi;
 };
 
+bool adjacent_edges(std::size_t i, std::size_t j, std::size_t m) {
+  if (i > j) std::swap(i, j);
+  return j == i + 1 || (i == 0 && j == m - 1);
+}
+
+/// Sweep order of points: x, then y (a vertical edge starts at its lower end).
+bool sweep_before(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+
+/// Whether edge s is below edge t on the sweep line, for two edges that are both on it and do not
+/// cross before it: the end point of the later-starting edge is placed against the other's line (its
+/// right end breaks a tie at a shared left end; the index, a collinear overlap -- which the sweep then
+/// finds).  orient2d decides, so the order is as exact as the predicate.
+struct SweepBelow {
+  const std::vector<Edge>* edges;
+  bool operator()(int si, int ti) const {
+    if (si == ti) return false;
+    const Edge& s = (*edges)[static_cast<std::size_t>(si)];
+    const Edge& t = (*edges)[static_cast<std::size_t>(ti)];
+    if (sweep_before(t.a, s.a)) {  // s starts later: where is s against t?
+      int o = orient2d(t.a, t.b, s.a);
+      if (o == 0) o = orient2d(t.a, t.b, s.b);
+      return o != 0 ? o < 0 : si < ti;
+    }
+    int o = orient2d(s.a, s.b, t.a);  // t starts later, or both at one point
+    if (o == 0) o = orient2d(s.a, s.b, t.b);
+    return o != 0 ? o > 0 : si < ti;
+  }
+};
+
+/// Some pair of non-adjacent ring edges that meet, or {-1, -1} when none do: the Shamos-Hoey sweep
+/// (edges meet only where two of them are neighbours on the sweep line just before the leftmost such
+/// point; at a point, edges starting there are inserted before those ending there leave, so that
+/// touching edges are neighbours once).  `edges` have a before b in sweep order.  O(m log m).
+std::pair<int, int> find_meeting_edges(const std::vector<Edge>& edges, detail::StopPoll& poll) {
+  const std::size_t m = edges.size();
+  struct Event {
+    Vec2 p;
+    bool leaves;
+    int edge;
+  };
+  std::vector<Event> events;
+  events.reserve(2 * m);
+  for (std::size_t i = 0; i < m; ++i) {
+    events.push_back({edges[i].a, false, static_cast<int>(i)});
+    events.push_back({edges[i].b, true, static_cast<int>(i)});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& x, const Event& y) {
+    if (x.p.x != y.p.x || x.p.y != y.p.y) return sweep_before(x.p, y.p);
+    if (x.leaves != y.leaves) return !x.leaves;
+    return x.edge < y.edge;
+  });
+  std::set<int, SweepBelow> line(SweepBelow{&edges});
+  std::vector<std::set<int, SweepBelow>::iterator> where(m, line.end());
+  std::pair<int, int> found{-1, -1};
+  const auto meet = [&](int i, int j) {
+    if (adjacent_edges(static_cast<std::size_t>(i), static_cast<std::size_t>(j), m)) return false;
+    const Edge &e = edges[static_cast<std::size_t>(i)], &f = edges[static_cast<std::size_t>(j)];
+    if (!segments_intersect(e.a, e.b, f.a, f.b)) return false;
+    found = {std::min(i, j), std::max(i, j)};
+    return true;
+  };
+  for (const Event& ev : events) {
+    poll.tick();
+    if (!ev.leaves) {
+      const auto it = line.insert(ev.edge).first;
+      where[static_cast<std::size_t>(ev.edge)] = it;
+      if (it != line.begin() && meet(*std::prev(it), ev.edge)) return found;
+      if (std::next(it) != line.end() && meet(ev.edge, *std::next(it))) return found;
+    } else {
+      const auto it = where[static_cast<std::size_t>(ev.edge)];
+      const auto above = std::next(it);
+      if (it != line.begin() && above != line.end() && meet(*std::prev(it), *above)) return found;
+      line.erase(it);
+    }
+  }
+  return found;
+}
+
 /// Rejects self-intersecting or self-touching rings.  `ring` has no duplicate consecutive vertices;
-/// `orig[i]` is the input index of ring[i] (edge i of the message = input edge orig[i]).
-void check_simple(const Polygon& ring, const std::vector<int>& orig, const std::string& path) {
+/// `orig[i]` is the input index of ring[i] (edge i of the message = input edge orig[i]).  Whether any
+/// two edges meet is decided by a sweep in O(m log m); the message then names the first meeting pair
+/// in input order, found by a search over the edges whose x ranges overlap, which is cut short (the
+/// sweep's pair is named instead) after kMaxPairTests pairs: for a polygon like a star of 200,000
+/// vertices, whose edges' x ranges nearly all overlap, that search alone is quadratic.
+void check_simple(const Polygon& ring, const std::vector<int>& orig, const std::string& path,
+                  detail::StopPoll& poll) {
   const std::size_t m = ring.size();
   // adjacent edges doubling back on each other
   for (std::size_t i = 0; i < m; ++i) {
@@ -312,24 +409,31 @@ void check_simple(const Polygon& ring, const std::vector<int>& orig, const std::
   if (m < 4) return;
   std::vector<Edge> edges(m);
   for (std::size_t i = 0; i < m; ++i) {
-    const Vec2 a = ring[i], b = ring[(i + 1) % m];
+    Vec2 a = ring[i], b = ring[(i + 1) % m];
+    if (sweep_before(b, a)) std::swap(a, b);
     edges[i] = {a, b, static_cast<int>(i), std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y),
                 std::max(a.y, b.y)};
   }
+  const std::pair<int, int> any = find_meeting_edges(edges, poll);
+  if (any.first < 0) return;
   std::vector<std::size_t> order(m);
   for (std::size_t i = 0; i < m; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return edges[p].xlo < edges[q].xlo; });
   // sweep in x: only edges whose x ranges overlap are tested
+  constexpr long kMaxPairTests = 1L << 24;
+  long tests = 0;
   std::pair<int, int> worst{-1, -1};
   bool proper = false;
-  for (std::size_t s = 0; s < m; ++s) {
+  for (std::size_t s = 0; s < m && tests <= kMaxPairTests; ++s) {
     const Edge& e = edges[order[s]];
     for (std::size_t t = s + 1; t < m && edges[order[t]].xlo <= e.xhi; ++t) {
+      ++tests;
+      poll.tick();
       const Edge& f = edges[order[t]];
       if (f.ylo > e.yhi || e.ylo > f.yhi) continue;
       const std::size_t i = static_cast<std::size_t>(std::min(e.index, f.index));
       const std::size_t j = static_cast<std::size_t>(std::max(e.index, f.index));
-      if (j == i + 1 || (i == 0 && j == m - 1)) continue;  // adjacent: share a vertex
+      if (adjacent_edges(i, j, m)) continue;  // adjacent: share a vertex
       if (!segments_intersect(e.a, e.b, f.a, f.b)) continue;
       const std::pair<int, int> pr{orig[i], orig[j]};
       if (worst.first < 0 || pr < worst) {
@@ -338,10 +442,14 @@ void check_simple(const Polygon& ring, const std::vector<int>& orig, const std::
       }
     }
   }
-  if (worst.first >= 0)
-    throw SceneError(path + (proper ? ": self-intersecting (edge " : ": self-touching (edge ") +
-                     std::to_string(worst.first) + (proper ? " crosses edge " : " touches edge ") +
-                     std::to_string(worst.second) + ")");
+  if (tests > kMaxPairTests || worst.first < 0) {
+    const Edge &e = edges[static_cast<std::size_t>(any.first)], &f = edges[static_cast<std::size_t>(any.second)];
+    worst = {orig[static_cast<std::size_t>(any.first)], orig[static_cast<std::size_t>(any.second)]};
+    proper = segments_cross_properly(e.a, e.b, f.a, f.b);
+  }
+  throw SceneError(path + (proper ? ": self-intersecting (edge " : ": self-touching (edge ") +
+                   std::to_string(worst.first) + (proper ? " crosses edge " : " touches edge ") +
+                   std::to_string(worst.second) + ")");
 }
 
 /// Removes collinear middle vertices (cyclically).
@@ -370,16 +478,9 @@ Polygon drop_collinear(const Polygon& ring) {
   return Polygon(out.begin() + static_cast<std::ptrdiff_t>(head), out.end());
 }
 
-Polygon parse_polygon(const json& j, const std::string& path) {
-  if (!j.is_array()) throw SceneError(path + ": expected an array of [x, y] vertices, got " + describe(j));
-  Polygon in;
-  in.reserve(j.size());
-  for (std::size_t k = 0; k < j.size(); ++k) {
-    const std::string vp = path + "[" + std::to_string(k) + "]";
-    const json& v = j[k];
-    if (!v.is_array() || v.size() != 2) throw SceneError(vp + ": expected [x, y], got " + describe(v));
-    in.push_back({get_coordinate(v[0], vp + "[0]"), get_coordinate(v[1], vp + "[1]")});
-  }
+/// Normalizes one polygon read in input order (`in`): duplicates, collinear runs and orientation, after
+/// the checks parse_scene documents.  O(n log n).
+Polygon normalize_polygon(const Polygon& in, const std::string& path, detail::StopPoll& poll) {
   // Duplicate consecutive vertices (cyclically, so a repeated closing vertex too): keep the last of a
   // run, so that ring edge i is input edge orig[i].
   Polygon ring;
@@ -397,13 +498,406 @@ Polygon parse_polygon(const json& j, const std::string& path) {
   for (std::size_t i = 0; i < m && all_collinear; ++i)
     if (orient2d(ring[i], ring[(i + 1) % m], ring[(i + 2) % m]) != 0) all_collinear = false;
   if (all_collinear) throw SceneError(path + ": zero area (all vertices collinear)");
-  check_simple(ring, orig, path);
+  check_simple(ring, orig, path, poll);
   Polygon out = drop_collinear(ring);
   const double area = out.size() >= 3 ? signed_area(out) : 0.0;
   if (out.size() < 3 || area == 0.0) throw SceneError(path + ": zero area");
   if (area < 0) std::reverse(out.begin(), out.end());
   return out;
 }
+
+// ---- reading a scene: from a DOM (parse_scene) or streamed from text (parse_scene_text) ---------
+//
+// Both fill a SceneParts, and assemble() checks it in one order, so that both give the same message
+// for the same scene.  Streaming keeps the vertices out of a DOM (a DOM costs about 100 bytes per
+// vertex, 17 times the text "[0,0],"; 2.3 GB for a 64 MiB file of empty objects), skips the values of
+// keys a scene does not use, and holds at most kMaxSmallValues values of each other key.
+
+/// The vertices of the polygons of one key, in input order, as flat runs.
+struct RawPolygons {
+  std::vector<Vec2> vertices;
+  std::vector<std::size_t> ends;  ///< polygon i is vertices[ends[i-1], ends[i])
+  /// The first polygon with a bad element (not [x, y], not a number, out of range): its message.
+  /// Polygons after it are counted, not kept (it is the error assemble() reports, or an earlier one).
+  std::string first_error;
+  std::size_t first_error_at = 0;
+  std::size_t elements = 0;  ///< array elements of every polygon (the vertex budget counts them)
+  bool has_error() const { return !first_error.empty(); }
+  Polygon polygon(std::size_t i) const {
+    const std::size_t lo = i == 0 ? 0 : ends[i - 1];
+    return Polygon(vertices.begin() + static_cast<std::ptrdiff_t>(lo), vertices.begin() + static_cast<std::ptrdiff_t>(ends[i]));
+  }
+};
+
+struct SceneParts {
+  std::string root_error;  ///< the root is not an object: its description
+  bool has_robot = false, has_obstacles = false, has_start = false, has_goal = false, has_boundary = false;
+  std::string robot_error, obstacles_error, boundary_error;  ///< the key's value is not an array
+  RawPolygons robot, obstacles, boundary;  ///< robot and boundary: one polygon each, when arrays
+  std::optional<json> name, start, goal, tightfit;
+  /// name, start, goal or tightfit holding more than kMaxSmallValues values (streamed only): the key
+  /// and the description of its value ("an array of N", "an object"); it cannot be valid.
+  std::map<std::string, std::string> oversized;
+};
+
+constexpr std::size_t kMaxSmallValues = 4096;
+
+std::string not_polygons(const std::string& desc) { return "expected an array of polygons, got " + desc; }
+std::string not_vertices(const std::string& desc) { return "expected an array of [x, y] vertices, got " + desc; }
+
+/// Reads polygon `j` (at `path`) into `out`; a bad element sets out's first error.
+void read_polygon(const json& j, const std::string& path, RawPolygons& out) {
+  out.elements += j.size();
+  if (out.has_error()) return;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string vp = path + "[" + std::to_string(k) + "]";
+    const json& v = j[k];
+    try {
+      if (!v.is_array() || v.size() != 2) throw SceneError(vp + ": expected [x, y], got " + describe(v));
+      out.vertices.push_back({get_coordinate(v[0], vp + "[0]"), get_coordinate(v[1], vp + "[1]")});
+    } catch (const SceneError& e) {
+      out.first_error = e.what();
+      out.first_error_at = out.ends.size();
+      return;
+    }
+  }
+  out.ends.push_back(out.vertices.size());
+}
+
+SceneParts parts_from_json(const json& j) {
+  SceneParts p;
+  if (!j.is_object()) {
+    p.root_error = describe(j);
+    return p;
+  }
+  auto polygon_key = [&](const char* key, bool& has, std::string& error, RawPolygons& out) {
+    if (!j.contains(key)) return;
+    has = true;
+    const json& v = j.at(key);
+    if (!v.is_array()) error = describe(v);
+    else read_polygon(v, std::string("scene.") + key, out);
+  };
+  polygon_key("robot", p.has_robot, p.robot_error, p.robot);
+  polygon_key("boundary", p.has_boundary, p.boundary_error, p.boundary);
+  if (j.contains("obstacles")) {
+    p.has_obstacles = true;
+    const json& obs = j.at("obstacles");
+    if (!obs.is_array()) {
+      p.obstacles_error = describe(obs);
+    } else {
+      for (std::size_t i = 0; i < obs.size(); ++i) {
+        const std::string path = "scene.obstacles[" + std::to_string(i) + "]";
+        if (obs[i].is_array()) {
+          read_polygon(obs[i], path, p.obstacles);
+        } else if (!p.obstacles.has_error()) {
+          p.obstacles.first_error = path + ": " + not_vertices(describe(obs[i]));
+          p.obstacles.first_error_at = p.obstacles.ends.size();
+        }
+      }
+    }
+  }
+  p.has_start = j.contains("start");
+  p.has_goal = j.contains("goal");
+  if (p.has_start) p.start = j.at("start");
+  if (p.has_goal) p.goal = j.at("goal");
+  if (j.contains("name")) p.name = j.at("name");
+  if (j.contains("tightfit")) p.tightfit = j.at("tightfit");
+  return p;
+}
+
+/// The scene from its parts, with the checks in the documented order: the root, the required keys,
+/// the vertex budget, then name, robot, obstacles, start, goal, settings and boundary.
+Scene assemble(const SceneParts& p, detail::StopPoll& poll) {
+  if (!p.root_error.empty()) throw SceneError("scene: expected an object, got " + p.root_error);
+  const bool has[] = {p.has_robot, p.has_obstacles, p.has_start, p.has_goal};
+  const char* const keys[] = {"robot", "obstacles", "start", "goal"};
+  for (int k = 0; k < 4; ++k)
+    if (!has[k]) throw SceneError(std::string("scene: missing key \"") + keys[k] + "\"");
+  // total vertex budget, checked before any polygon is processed
+  const std::size_t total = p.robot.elements + p.obstacles.elements + p.boundary.elements;
+  if (total > SceneLimits::max_vertices_total)
+    throw SceneError("scene: " + std::to_string(total) + " vertices in total exceed the limit " +
+                     std::to_string(SceneLimits::max_vertices_total));
+  const auto too_long = [&p](const char* key, const std::string& expected) {
+    const auto it = p.oversized.find(key);
+    if (it == p.oversized.end()) return;
+    if (std::string(key) == "tightfit" && it->second == "an object")
+      throw SceneError("scene.tightfit: more than " + std::to_string(kMaxSmallValues) + " values");
+    throw SceneError("scene." + std::string(key) + ": expected " + expected + ", got " + it->second);
+  };
+  Scene s;
+  too_long("name", "a string");
+  if (p.name) {
+    if (!p.name->is_string()) throw SceneError("scene.name: expected a string, got " + describe(*p.name));
+    s.name = p.name->get<std::string>();
+  }
+  const auto one_polygon = [&](const char* key, const std::string& error, const RawPolygons& raw) {
+    const std::string path = std::string("scene.") + key;
+    if (!error.empty()) throw SceneError(path + ": " + not_vertices(error));
+    if (raw.has_error()) throw SceneError(raw.first_error);
+    return normalize_polygon(raw.polygon(0), path, poll);
+  };
+  s.robot = one_polygon("robot", p.robot_error, p.robot);
+  if (!p.obstacles_error.empty()) throw SceneError("scene.obstacles: " + not_polygons(p.obstacles_error));
+  s.obstacles.reserve(p.obstacles.ends.size());
+  for (std::size_t i = 0; i < p.obstacles.ends.size(); ++i) {
+    poll.now();
+    s.obstacles.push_back(normalize_polygon(p.obstacles.polygon(i), "scene.obstacles[" + std::to_string(i) + "]", poll));
+  }
+  if (p.obstacles.has_error()) throw SceneError(p.obstacles.first_error);
+  too_long("start", "[x, y, theta]");
+  s.start = parse_pose(*p.start, "scene.start");
+  too_long("goal", "[x, y, theta]");
+  s.goal = parse_pose(*p.goal, "scene.goal");
+  too_long("tightfit", "an object");
+  if (p.tightfit) {
+    if (!p.tightfit->is_object()) throw SceneError("scene.tightfit: expected an object, got " + describe(*p.tightfit));
+    s.settings = *p.tightfit;
+  }
+  if (p.has_boundary) {
+    s.boundary = one_polygon("boundary", p.boundary_error, p.boundary);
+    s.boundary_given = true;
+  } else {
+    s.boundary = default_boundary(s);
+    s.boundary_given = false;
+  }
+  return s;
+}
+
+/// A SAX reader of a scene text into SceneParts (the text passed parse_json_checked's checks first,
+/// so it is well-formed JSON without duplicate keys).  Vertices go straight into RawPolygons; the
+/// values of unknown keys are skipped; name, start, goal and tightfit are kept as a DOM of at most
+/// kMaxSmallValues values each (a longer one is replaced by an empty array or object and its
+/// description: it cannot be valid).  Memory: O(vertices + obstacles + nesting depth).
+class SceneReader : public nlohmann::json_sax<json> {
+ public:
+  SceneReader(SceneParts& parts, detail::StopPoll& poll) : p_(parts), poll_(poll) {}
+
+  bool null() override { return scalar(json(nullptr)); }
+  bool boolean(bool v) override { return scalar(json(v)); }
+  bool number_integer(number_integer_t v) override { return scalar(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return scalar(json(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return scalar(json(v)); }
+  bool string(string_t& v) override { return scalar(json(std::move(v))); }
+  bool binary(binary_t&) override { return scalar(json(nullptr)); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    if (frames_.size() == 1 && frames_.back().role == Role::root) key_ = k;
+    if (!frames_.empty() && frames_.back().role == Role::small && small_ok_) small_key_ = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    throw SceneError(std::string("scene: not JSON: ") + e.what());  // not expected after the checked pass
+  }
+
+ private:
+  enum class Role { skip, root, small, obstacles, polygon, vertex, vertex_item };
+  enum class Target { robot, boundary, obstacles };
+  struct Frame {
+    Role role;
+    bool array;
+    std::size_t count = 0;  ///< elements so far (arrays)
+    bool pushed = false;    ///< (small) its DOM container is on small_stack_
+  };
+
+  /// What a value in the innermost frame is: the role of the frame it opens (if a container) and
+  /// the bookkeeping of its parent.  `v` is the scalar, or null for a container of kind `array`.
+  Role place(const json* v, bool array) {
+    poll_.tick();
+    if (frames_.empty()) {  // the root
+      if (v != nullptr) p_.root_error = describe(*v);
+      root_array_ = v == nullptr && array;  // described when it closes, with its size
+      return v == nullptr && !array ? Role::root : Role::skip;
+    }
+    Frame& f = frames_.back();
+    const std::size_t index = f.count++;
+    switch (f.role) {
+      case Role::root: return place_in_root(v, array);
+      case Role::obstacles: {
+        const std::string path = "scene.obstacles[" + std::to_string(index) + "]";
+        if (v == nullptr && array) return begin_polygon(Target::obstacles, path);
+        if (!p_.obstacles.has_error()) {
+          p_.obstacles.first_error = path + ": " + not_vertices(v != nullptr ? describe(*v) : "an object");
+          p_.obstacles.first_error_at = p_.obstacles.ends.size();
+        }
+        return Role::skip;
+      }
+      case Role::polygon: {
+        RawPolygons& raw = target();
+        ++raw.elements;
+        if (v == nullptr && array) {
+          vertex_.clear();
+          vertex_desc_.clear();
+          return Role::vertex;
+        }
+        if (!polygon_error_) bad_vertex(index, ": expected [x, y], got " + (v != nullptr ? describe(*v) : "an object"));
+        return Role::skip;
+      }
+      case Role::vertex:
+        if (index < 2) {
+          vertex_.push_back(v != nullptr ? *v : json(nullptr));
+          vertex_desc_.push_back(v != nullptr ? std::string() : (array ? "" : "an object"));
+        }
+        return v == nullptr && array && index < 2 ? Role::vertex_item : Role::skip;
+      case Role::small: return small_value(v, array);
+      case Role::vertex_item:
+      case Role::skip: return Role::skip;
+    }
+    return Role::skip;
+  }
+
+  Role place_in_root(const json* v, bool array) {
+    const std::string& k = key_;
+    if (k == "robot" || k == "boundary") {
+      const bool robot = k == "robot";
+      (robot ? p_.has_robot : p_.has_boundary) = true;
+      if (v == nullptr && array) return begin_polygon(robot ? Target::robot : Target::boundary, "scene." + k);
+      (robot ? p_.robot_error : p_.boundary_error) = v != nullptr ? describe(*v) : "an object";
+      return Role::skip;
+    }
+    if (k == "obstacles") {
+      p_.has_obstacles = true;
+      if (v == nullptr && array) return Role::obstacles;
+      p_.obstacles_error = v != nullptr ? describe(*v) : "an object";
+      return Role::skip;
+    }
+    std::optional<json>* slot = k == "name" ? &p_.name : k == "start" ? &p_.start : k == "goal" ? &p_.goal
+                               : k == "tightfit" ? &p_.tightfit : nullptr;
+    if (k == "start") p_.has_start = true;
+    if (k == "goal") p_.has_goal = true;
+    if (slot == nullptr) return Role::skip;  // a key scenes do not use: its value is not kept
+    if (v != nullptr) {
+      *slot = *v;
+      return Role::skip;
+    }
+    *slot = array ? json::array() : json::object();
+    small_root_ = &**slot;
+    small_stack_.assign(1, small_root_);
+    small_values_ = 0;
+    small_ok_ = true;
+    return Role::small;
+  }
+
+  Role small_value(const json* v, bool array) {
+    if (!small_ok_) return Role::small;
+    if (++small_values_ > kMaxSmallValues) {
+      // Too long to be valid: only the outer value's kind and size are kept (when it closes).
+      small_ok_ = false;
+      *small_root_ = json();
+      small_stack_.clear();
+      return Role::small;
+    }
+    json* parent = small_stack_.back();
+    json value = v != nullptr ? *v : (array ? json::array() : json::object());
+    json* placed = nullptr;
+    if (parent->is_array()) {
+      parent->push_back(std::move(value));
+      placed = &parent->back();
+    } else {
+      placed = &((*parent)[small_key_] = std::move(value));
+    }
+    if (v == nullptr) small_stack_.push_back(placed);
+    return Role::small;
+  }
+
+  RawPolygons& target() {
+    return target_ == Target::robot ? p_.robot : target_ == Target::boundary ? p_.boundary : p_.obstacles;
+  }
+  Role begin_polygon(Target t, std::string path) {
+    target_ = t;
+    path_ = std::move(path);
+    polygon_error_ = target().has_error();  // obstacles after a bad one are counted, not kept
+    polygon_start_ = target().vertices.size();
+    return Role::polygon;
+  }
+  void bad_vertex(std::size_t index, const std::string& what) {
+    RawPolygons& raw = target();
+    polygon_error_ = true;
+    raw.first_error = path_ + "[" + std::to_string(index) + "]" + what;
+    raw.first_error_at = raw.ends.size();
+    raw.vertices.resize(polygon_start_);
+  }
+  void end_vertex(std::size_t count) {
+    if (polygon_error_) return;
+    const std::size_t index = frames_.back().count - 1;
+    const std::string vp = path_ + "[" + std::to_string(index) + "]";
+    if (count != 2) return bad_vertex(index, ": expected [x, y], got an array of " + std::to_string(count));
+    double xy[2];
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!vertex_desc_[i].empty()) return bad_vertex(index, "[" + std::to_string(i) + "]: expected a number, got " + vertex_desc_[i]);
+      try {
+        xy[i] = get_coordinate(vertex_[i], vp + "[" + std::to_string(i) + "]");
+      } catch (const SceneError& e) {
+        polygon_error_ = true;
+        RawPolygons& raw = target();
+        raw.first_error = e.what();
+        raw.first_error_at = raw.ends.size();
+        raw.vertices.resize(polygon_start_);
+        return;
+      }
+    }
+    RawPolygons& raw = target();
+    // Past the vertex budget the scene is refused anyway: count, do not keep.
+    if (p_.robot.elements + p_.obstacles.elements + p_.boundary.elements <= SceneLimits::max_vertices_total)
+      raw.vertices.push_back({xy[0], xy[1]});
+  }
+
+  static std::string container(bool array, std::size_t n) {
+    return array ? "an array of " + std::to_string(n) : "an object";
+  }
+
+  bool scalar(const json& v) {
+    (void)place(&v, false);
+    return true;
+  }
+  bool open(bool array) {
+    const std::size_t before = small_stack_.size();
+    const Role role = place(nullptr, array);
+    frames_.push_back(Frame{role, array, 0, role == Role::small && small_stack_.size() > before});
+    return true;
+  }
+  bool close() {
+    const Frame f = frames_.back();
+    frames_.pop_back();
+    switch (f.role) {
+      case Role::vertex: end_vertex(f.count); break;
+      case Role::vertex_item: {
+        // a container inside a vertex: end_vertex says what it was
+        Frame& vertex = frames_.back();
+        const std::size_t i = vertex.count - 1;
+        if (i < vertex_desc_.size()) vertex_desc_[i] = container(f.array, f.count);
+        break;
+      }
+      case Role::polygon:
+        if (!polygon_error_) target().ends.push_back(target().vertices.size());
+        break;
+      case Role::small:
+        if (f.pushed && !small_stack_.empty()) small_stack_.pop_back();
+        if (frames_.size() == 1 && !small_ok_) p_.oversized[key_] = container(f.array, f.count);
+        break;
+      case Role::skip:
+        if (frames_.empty() && root_array_) p_.root_error = container(true, f.count);
+        break;
+      default: break;
+    }
+    return true;
+  }
+
+  SceneParts& p_;
+  detail::StopPoll& poll_;
+  std::vector<Frame> frames_;
+  std::string key_, small_key_, path_;
+  Target target_ = Target::robot;
+  bool polygon_error_ = false, root_array_ = false, small_ok_ = true;
+  std::size_t polygon_start_ = 0, small_values_ = 0;
+  std::vector<json> vertex_;
+  std::vector<std::string> vertex_desc_;
+  json* small_root_ = nullptr;
+  std::vector<json*> small_stack_;
+};
 
 json polygon_to_json(const Polygon& p) {
   json a = json::array();
@@ -475,59 +969,24 @@ Polygon default_boundary(const Scene& scene) {
   return {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
 }
 
-Scene parse_scene(const json& j) {
-  if (!j.is_object()) throw SceneError("scene: expected an object, got " + describe(j));
-  for (const char* k : {"robot", "obstacles", "start", "goal"})
-    if (!j.contains(k)) throw SceneError(std::string("scene: missing key \"") + k + "\"");
-
-  // total vertex budget, checked before any polygon is processed
-  std::size_t total = 0;
-  auto count = [&](const json& p) {
-    if (p.is_array()) total += p.size();
-  };
-  count(j.at("robot"));
-  if (j.at("obstacles").is_array())
-    for (const json& o : j.at("obstacles")) count(o);
-  if (j.contains("boundary")) count(j.at("boundary"));
-  if (total > SceneLimits::max_vertices_total)
-    throw SceneError("scene: " + std::to_string(total) + " vertices in total exceed the limit " +
-                     std::to_string(SceneLimits::max_vertices_total));
-
-  Scene s;
-  if (j.contains("name")) {
-    const json& n = j.at("name");
-    if (!n.is_string()) throw SceneError("scene.name: expected a string, got " + describe(n));
-    s.name = n.get<std::string>();
-  }
-  s.robot = parse_polygon(j.at("robot"), "scene.robot");
-  const json& obs = j.at("obstacles");
-  if (!obs.is_array()) throw SceneError("scene.obstacles: expected an array of polygons, got " + describe(obs));
-  s.obstacles.reserve(obs.size());
-  for (std::size_t i = 0; i < obs.size(); ++i)
-    s.obstacles.push_back(parse_polygon(obs[i], "scene.obstacles[" + std::to_string(i) + "]"));
-  s.start = parse_pose(j.at("start"), "scene.start");
-  s.goal = parse_pose(j.at("goal"), "scene.goal");
-  if (j.contains("tightfit")) {
-    const json& t = j.at("tightfit");
-    if (!t.is_object()) throw SceneError("scene.tightfit: expected an object, got " + describe(t));
-    s.settings = t;
-  }
-  if (j.contains("boundary")) {
-    s.boundary = parse_polygon(j.at("boundary"), "scene.boundary");
-    s.boundary_given = true;
-  } else {
-    s.boundary = default_boundary(s);
-    s.boundary_given = false;
-  }
-  return s;
+Scene parse_scene(const json& j, const Termination& termination) {
+  detail::StopPoll poll(termination, 1024);
+  return assemble(parts_from_json(j), poll);
 }
 
-Scene parse_scene_text(std::string_view text) { return parse_scene(detail::parse_json_checked(text, "scene")); }
+Scene parse_scene_text(std::string_view text, const Termination& termination) {
+  detail::StopPoll poll(termination, 1024);
+  detail::check_json_text(text, "scene", &poll);
+  SceneParts parts;
+  SceneReader reader(parts, poll);
+  json::sax_parse(text, &reader);
+  return assemble(parts, poll);
+}
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const Termination& termination) {
   const std::string text = detail::read_text_file(path);  // its errors name the file already
   try {
-    return parse_scene_text(text);
+    return parse_scene_text(text, termination);
   } catch (const SceneError& e) {
     throw SceneError(path + ": " + e.what());
   }

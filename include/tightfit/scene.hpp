@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "tightfit/geometry.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit {
 
@@ -101,10 +102,17 @@ struct Scene {
 /// duplicate consecutive vertices, a repeated closing vertex and collinear runs removed.  Rejects
 /// (SceneError) non-finite or out-of-range numbers, fewer than three vertices, zero area and
 /// self-intersecting polygons.  Without a boundary, uses default_boundary().
-Scene parse_scene(const nlohmann::json& j);
-Scene parse_scene_text(std::string_view text);
+///
+/// Cost: O(n log n) for n vertices (the simplicity check is a Shamos-Hoey sweep).  The text forms
+/// stream the vertices without building a DOM of them and skip the values of keys a scene does not
+/// use, so that their memory stays within a multiple of the text's size (docs/limits.md states it);
+/// name, start, goal and tightfit are refused beyond 4,096 JSON values each, and any object beyond
+/// 65,536 keys.  Polls `termination` every thousand values or sweep steps: throws Stopped once it
+/// has expired (nothing is returned; a later call starts afresh).
+Scene parse_scene(const nlohmann::json& j, const Termination& termination = Termination());
+Scene parse_scene_text(std::string_view text, const Termination& termination = Termination());
 /// Reads and parses a file; the error names the file.
-Scene load_scene(const std::string& path);
+Scene load_scene(const std::string& path, const Termination& termination = Termination());
 
 /// The default boundary when the scene has none: the bounding box of the obstacles, start and goal
 /// robot placements, enlarged on every side by one robot diameter.

@@ -14,6 +14,10 @@ namespace tightfit::detail {
 std::string describe(const nlohmann::json& v);
 /// The number at `path`; SceneError naming `path` when it is not a finite number.
 double get_number(const nlohmann::json& v, const std::string& path);
+class StopPoll;
+/// The checks of parse_json_checked without building a DOM (a reader streams the text afterwards);
+/// ticks `poll` (may be null) once per value, so that a Termination bounds it.
+void check_json_text(std::string_view text, const std::string& root, StopPoll* poll);
 /// Parses `text` as JSON; SceneError "<root>: ..." with the line and column on a syntax error.
 nlohmann::json parse_json_checked(std::string_view text, const std::string& root);
 /// Checks that `file` names a readable, non-directory file within SceneLimits::max_file_bytes;
