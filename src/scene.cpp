@@ -77,11 +77,12 @@ std::string key_path(const std::string& parent, const std::string& key) {
 }
 
 /// Byte offset of the first invalid UTF-8 sequence, or npos.
-std::size_t find_invalid_utf8(std::string_view s) {
+std::size_t find_invalid_utf8(std::string_view s, StopPoll* poll) {
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   const std::size_t n = s.size();
   std::size_t i = 0;
   while (i < n) {
+    if (poll != nullptr && (i & 0xFFFF) == 0) poll->now();  // every 64 KiB (tens of microseconds)
     const unsigned c = p[i];
     if (c < 0x80) { ++i; continue; }
     std::size_t len;
@@ -236,7 +237,7 @@ void check_json_text(std::string_view text, const std::string& root, StopPoll* p
   std::size_t ws = 0;
   while (ws < text.size() && (text[ws] == ' ' || text[ws] == '\n' || text[ws] == '\r' || text[ws] == '\t')) ++ws;
   if (ws == text.size()) throw SceneError(root + ": empty");
-  if (const std::size_t bad = find_invalid_utf8(text); bad != std::string_view::npos)
+  if (const std::size_t bad = find_invalid_utf8(text, poll); bad != std::string_view::npos)
     throw SceneError(root + ": invalid UTF-8 at byte " + std::to_string(bad));
   CheckingSax sax(root, poll);
   if (!json::sax_parse(text, &sax)) throw SceneError(root + ": not JSON");
@@ -260,13 +261,17 @@ void check_input_file(const std::string& file) {
                      std::to_string(SceneLimits::max_file_bytes));
 }
 
-std::string read_text_file(const std::string& file) {
+std::string read_text_file(const std::string& file, StopPoll* poll) {
   check_input_file(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError(file + ": cannot read: " + std::strerror(errno));
   std::string text;
+  // Sized once for a regular file: grown by doubling, the text took up to twice its size.
+  struct stat st {};
+  if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    if (poll != nullptr) poll->now();  // every 64 KiB read
     text.append(buf, static_cast<std::size_t>(in.gcount()));
     if (text.size() > SceneLimits::max_file_bytes)
       throw SceneError(file + ": more than " + std::to_string(SceneLimits::max_file_bytes) +
@@ -820,6 +825,22 @@ class SceneReader : public nlohmann::json_sax<json> {
     raw.first_error_at = raw.ends.size();
     raw.vertices.resize(polygon_start_);
   }
+  void end_polygon() {
+    RawPolygons& raw = target();
+    raw.ends.push_back(raw.vertices.size());
+    // An obstacle of fewer than three vertices cannot be valid: its error is known now, and the
+    // obstacles after it need not be kept (a file of 20 million "[]" would otherwise keep 20 million
+    // ends).  The message is normalize_polygon's own.
+    if (target_ != Target::obstacles || raw.vertices.size() - polygon_start_ >= 3) return;
+    try {
+      (void)normalize_polygon(raw.polygon(raw.ends.size() - 1), path_, poll_);
+    } catch (const SceneError& e) {
+      raw.ends.pop_back();
+      raw.vertices.resize(polygon_start_);
+      raw.first_error = e.what();
+      raw.first_error_at = raw.ends.size();
+    }
+  }
   void end_vertex(std::size_t count) {
     if (polygon_error_) return;
     const std::size_t index = frames_.back().count - 1;
@@ -872,7 +893,7 @@ class SceneReader : public nlohmann::json_sax<json> {
         break;
       }
       case Role::polygon:
-        if (!polygon_error_) target().ends.push_back(target().vertices.size());
+        if (!polygon_error_) end_polygon();
         break;
       case Role::small:
         if (f.pushed && !small_stack_.empty()) small_stack_.pop_back();
@@ -984,7 +1005,8 @@ Scene parse_scene_text(std::string_view text, const Termination& termination) {
 }
 
 Scene load_scene(const std::string& path, const Termination& termination) {
-  const std::string text = detail::read_text_file(path);  // its errors name the file already
+  detail::StopPoll poll(termination);
+  const std::string text = detail::read_text_file(path, &poll);  // its errors name the file already
   try {
     return parse_scene_text(text, termination);
   } catch (const SceneError& e) {

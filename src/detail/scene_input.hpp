@@ -10,11 +10,12 @@
 
 namespace tightfit::detail {
 
+class StopPoll;  // detail/stop_poll.hpp
+
 /// One line describing a JSON value for an error message ("a string", "an array of 2", ...).
 std::string describe(const nlohmann::json& v);
 /// The number at `path`; SceneError naming `path` when it is not a finite number.
 double get_number(const nlohmann::json& v, const std::string& path);
-class StopPoll;
 /// The checks of parse_json_checked without building a DOM (a reader streams the text afterwards);
 /// ticks `poll` (may be null) once per value, so that a Termination bounds it.
 void check_json_text(std::string_view text, const std::string& root, StopPoll* poll);
@@ -24,8 +25,8 @@ nlohmann::json parse_json_checked(std::string_view text, const std::string& root
 /// SceneError "<file>: ..." otherwise.
 void check_input_file(const std::string& file);
 /// Reads a whole file after check_input_file; SceneError "<file>: ..." when it cannot be read, is too
-/// big or is empty.
-std::string read_text_file(const std::string& file);
+/// big or is empty.  Asks `poll` (may be null) every 64 KiB: throws Stopped.
+std::string read_text_file(const std::string& file, StopPoll* poll = nullptr);
 /// The shortest decimal form of v that reads back as v.
 std::string format_number(double v);
 

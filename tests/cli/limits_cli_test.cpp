@@ -7,7 +7,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -160,6 +169,232 @@ TEST_F(CliLimits, UnknownInjectedFaultAndUnwritableReproducerAreBadInput) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(r.err.starts_with("tightfit: error: --reproducer ")) << r.err;
   EXPECT_EQ(dir_.file_count(), 0u);
+}
+
+
+// ---- issue 9, item 3: limits that hold in every stage ---------------------------------------------
+
+/// The CLI started with fork/exec (so that a test can signal it), stdout and stderr to files.
+struct Spawned {
+  pid_t pid = -1;
+  /// Waits for it: the exit code (128 + signal if killed) and the peak resident memory in KiB.
+  std::pair<int, long> wait() const {
+    int status = 0;
+    struct rusage ru {};
+    ::wait4(pid, &status, 0, &ru);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), ru.ru_maxrss};
+  }
+};
+
+Spawned spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
+  std::vector<std::string> argv_s = {TIGHTFIT_CLI};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  Spawned s;
+  s.pid = ::fork();
+  if (s.pid == 0) {
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int in = ::open("/dev/null", O_RDONLY);
+    ::dup2(in, 0), ::dup2(o, 1), ::dup2(e, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return s;
+}
+
+/// A star of n vertices (radii r1, r2) as JSON vertices.
+std::string star_json(int n, double r1, double r2) {
+  std::string s = "[";
+  char buf[64];
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n, r = i % 2 == 0 ? r1 : r2;
+    std::snprintf(buf, sizeof buf, "%s[%.9g,%.9g]", i ? "," : "", r * std::cos(a), r * std::sin(a));
+    s += buf;
+  }
+  return s + "]";
+}
+
+/// A valid small scene padded to about `bytes` with `item` repeated in the key `where` (an unknown key
+/// "junk", or "obstacles").
+std::string padded_scene(std::size_t bytes, const std::string& item, const std::string& where) {
+  std::string s = R"({"robot": [[-0.5,-0.5],[0.5,-0.5],[0.5,0.5],[-0.5,0.5]], "start": [2,5,0], "goal": [8,5,0],
+    "boundary": [[0,0],[10,0],[10,10],[0,10]])";
+  if (where != "obstacles") s += R"(, "obstacles": [])";
+  s += ", \"" + where + "\": [";
+  s.reserve(bytes + 64);
+  for (bool first = true; s.size() < bytes; first = false) s += (first ? "" : ",") + item;
+  return s + "]}";
+}
+
+/// What a process that plans one node costs outside the limit (see the first test of this file).
+double overhead_of_one_node(const CliLimits& t) {
+  CliRun baseline;
+  return timed_run(t, {"plan", CliLimits::scene("infeasible"), "-o", t.path("one.json"), "--max-nodes", "1"}, baseline);
+}
+
+TEST_F(CliLimits, RobotPointsAboveTheBoundAreRefusedWithOneLine) {
+  // 10^6 points took 8.8 s and 1.6 GB at --time-limit 2: a cell costs O(points) and is built between
+  // two polls, so the count has an upper bound (PlannerOptions::max_robot_points).
+  for (const char* n : {"1000000", "100001", "2147483647"}) {
+    SCOPED_TRACE(n);
+    const CliRun r = run({"plan", scene("rail"), "-o", path("out.json"), "--robot-points", n});
+    EXPECT_EQ(r.exit_code, 2);
+    ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+    EXPECT_EQ(r.err_lines()[0], std::string("tightfit: error: --robot-points: ") + n + " is not in [0, 100000]");
+    EXPECT_FALSE(fs::exists(path("out.json")));
+  }
+  json j = read_json(scene("rail"));
+  j["tightfit"] = {{"robot_points", 1000000}};
+  const std::string file = dir_.write("many.json", j.dump());
+  const CliRun r = run({"plan", file, "-o", path("out.json")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.json")));
+}
+
+TEST_F(CliLimits, StarRobotsOfThousandsOfVerticesStopWithinTheLimit) {
+  // 4,000 vertices ran 69 s at --time-limit 1, 20,000 past 9 minutes (the cubic decomposition, then an
+  // O(n^2) pole in the pose checker).  The limit now strikes in a cell of 20,000 robot points, whose
+  // construction between two polls is the longest stretch (up to 0.2 s, docs/limits.md).
+  const double overhead = overhead_of_one_node(*this);
+  for (int n : {4000, 20000}) {
+    SCOPED_TRACE(n);
+    const std::string file = dir_.write("star.json", R"({"robot": )" + star_json(n, 1.0, 0.6) +
+                                                         R"(, "obstacles": [[[4,-1],[5,-1],[5,1],[4,1]]],
+        "boundary": [[-10,-10],[10,-10],[10,10],[-10,10]], "start": [-5,0,0], "goal": [7,0,0]})");
+    CliRun r;
+    const double wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", "1"}, r);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    const json p = read_json(path("out.json"));
+    EXPECT_EQ(p.at("status"), "limit");
+    EXPECT_TRUE(p.at("reason").get<std::string>().starts_with("time limit reached")) << p.at("reason");
+    EXPECT_LE(wall, 1.3 * 1.0 + overhead + 0.1) << "one node costs " << overhead << " s";
+  }
+}
+
+TEST_F(CliLimits, TheLimitAndSignalsHoldWhileLoadingAndTimeCountsLoading) {
+  // A 200,000-vertex obstacle took 66 s to load at --time-limit 1 while stats.time_s said 0.005.  Here
+  // a 48 MiB scene (its loading takes about a second in Release, more under a sanitizer).
+  const std::string file = dir_.write("big.json", padded_scene(48u << 20, "{}", "junk"));
+  const double overhead = overhead_of_one_node(*this);
+  {
+    CliRun r;
+    const double wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", "0.2", "--svg", path("p.svg")}, r);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+    EXPECT_TRUE(r.err_lines()[0].starts_with("tightfit: limit  time ")) << r.err;
+    EXPECT_TRUE(r.err_lines()[0].ends_with("(time limit reached while loading the scene)")) << r.err;
+    const json p = read_json(path("out.json"));
+    EXPECT_EQ(p.at("status"), "limit");
+    EXPECT_EQ(p.at("reason"), "time limit reached while loading the scene");
+    EXPECT_GE(p.at("stats").at("time_s").get<double>(), 0.2);
+    EXPECT_LE(wall, 1.1 * 0.2 + overhead + 0.1);
+    EXPECT_FALSE(fs::exists(path("p.svg")));  // no scene, no picture
+  }
+  {
+    // SIGTERM during loading: the contract's exit code for a limit and one line.
+    const Spawned s = spawn({"plan", file, "-o", path("sig.json")}, path("sig.out"), path("sig.err"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    const auto t0 = std::chrono::steady_clock::now();
+    ::kill(s.pid, SIGTERM);
+    const int code = s.wait().first;
+    const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(code, 1);
+    const std::string err = slurp(path("sig.err"));
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_TRUE(err.ends_with("(stopped on request while loading the scene)\n")) << err;
+    EXPECT_EQ(read_json(path("sig.json")).at("status"), "limit");
+    EXPECT_LE(after, 0.5);
+  }
+  {
+    // Without a limit the whole load is counted in stats.time_s: it is most of what the user waited.
+    CliRun r;
+    const double wall = timed_run(*this, {"plan", file, "-o", path("all.json"), "--max-nodes", "1"}, r);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    const double time_s = read_json(path("all.json")).at("stats").at("time_s").get<double>();
+    EXPECT_LE(time_s, wall);
+    EXPECT_GE(time_s, 0.75 * (wall - overhead)) << "wall " << wall;
+  }
+}
+
+TEST_F(CliLimits, APictureWithTheCoverIsNotRebuiltPastTheLimit) {
+  // --svg --svg-cover rebuilt the cover after the limit without one: 2.0 s at --time-limit 0.5.  The
+  // cover of 100 x 100 obstacles takes 3.3 s.
+  std::string obstacles;
+  char buf[160];
+  for (int i = 0; i < 100; ++i)
+    for (int k = 0; k < 100; ++k) {
+      const double x = 3.0 * i + 1.0 + 0.1 * ((i * 7 + k * 3) % 5), y = 3.0 * k + 1.0 + 0.1 * ((i + k * 11) % 4);
+      std::snprintf(buf, sizeof buf, "%s[[%g,%g],[%g,%g],[%g,%g],[%g,%g]]", obstacles.empty() ? "" : ",", x, y,
+                    x + 0.8, y + 0.1, x + 0.7, y + 0.9, x - 0.1, y + 0.8);
+      obstacles += buf;
+    }
+  const std::string file = dir_.write("grid.json", R"({"robot": [[-0.3,-0.2],[0.3,-0.2],[0.3,0.2],[-0.3,0.2]],
+      "obstacles": [)" + obstacles + R"(], "boundary": [[-1,-1],[302,-1],[302,302],[-1,302]],
+      "start": [0,0,0], "goal": [301,301,0]})");
+  const double overhead = overhead_of_one_node(*this);
+  // Writing the picture of 10,000 obstacles comes after the limit (the path file is written first):
+  // its cost is measured by the same picture without the cover, after a one-node limit.
+  CliRun plain;
+  const double with_picture = timed_run(*this, {"plan", file, "-o", path("plain.json"), "--time-limit", "0.5",
+                                                "--svg", path("plain.svg")}, plain);
+  const double kSvgAllowance = std::max(0.0, with_picture - 0.5);
+  CliRun r;
+  const double wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", "0.5", "--svg",
+                                        path("p.svg"), "--svg-cover"}, r);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(read_json(path("out.json")).at("reason"), "time limit reached while building the free-space cover");
+  EXPECT_LE(wall, 1.1 * 0.5 + overhead + 0.1 + kSvgAllowance) << "the same picture without the cover: " << with_picture << " s";
+  const std::string svg = slurp(path("p.svg"));
+  EXPECT_NE(svg.find("(cover not drawn: time limit)"), std::string::npos);
+}
+
+TEST_F(CliLimits, LoadingMemoryStaysWithinEightTimesTheFileSize) {
+  // A 64 MiB scene of empty objects used 2.3 GB (a DOM costs about 100 bytes per value).  The bound
+  // docs/limits.md states: peak resident memory <= 8 x the file size + 32 MiB.  Measured through
+  // `validate` with an empty path (it loads the scene, then stops).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers' shadow memory and quarantine are not the program's memory";
+#else
+  // The child's peak counts the pages it shares with this process between fork and exec: the
+  // growth over the same command on a small scene is what loading costs.
+  const std::string empty_path = dir_.write("empty_path.json", R"({"status": "solved", "path": []})");
+  const auto peak_kib = [&](const std::string& file) {
+    const auto [code, kib] = spawn({"validate", file, empty_path}, path("v.out"), path("v.err")).wait();
+    EXPECT_TRUE(code == 1 || code == 2) << slurp(path("v.err"));  // loaded (or refused); never killed
+    return kib;
+  };
+  const long base = peak_kib(scene("rail"));
+  using Make = std::string (*)();
+  const std::vector<std::pair<std::string, Make>> cases = {
+      {"objects_in_an_unknown_key", [] { return padded_scene(16u << 20, "{}", "junk"); }},
+      {"objects_as_obstacles", [] { return padded_scene(16u << 20, "{}", "obstacles"); }},
+      {"empty_obstacles", [] { return padded_scene(16u << 20, "[]", "obstacles"); }},
+      {"nested_arrays", [] { return padded_scene(16u << 20, "[[[[0]]]]", "junk"); }},
+      {"long_string", [] {
+         return R"({"robot": [[0,0],[1,0],[0,1]], "obstacles": [], "start": [0.2,0.2,0], "goal": [5,5,0], "junk": ")" +
+                std::string(16u << 20, 'a') + "\"}";
+       }},
+      {"star_of_200000_vertices", [] {
+         return R"({"robot": [[-0.5,-0.5],[0.5,-0.5],[0.5,0.5],[-0.5,0.5]], "obstacles": [)" + star_json(200000, 3.0, 2.0) +
+                R"(], "start": [-8,-8,0], "goal": [8,8,0]})";
+       }}};
+  for (const auto& [name, make] : cases) {
+    SCOPED_TRACE(name);
+    std::size_t size = 0;
+    {
+      const std::string text = make();
+      size = text.size();
+      dir_.write(name + ".json", text);
+    }  // freed before the fork
+    const long kib = peak_kib(path(name + ".json"));
+    const double grown_mib = static_cast<double>(kib - base) / 1024.0, size_mib = static_cast<double>(size) / (1 << 20);
+    EXPECT_LE(grown_mib, 8.0 * size_mib + 16.0) << "file " << size_mib << " MiB, peak " << kib / 1024.0 << " MiB";
+    fs::remove(path(name + ".json"));
+  }
+#endif
 }
 
 }  // namespace

@@ -5,7 +5,10 @@
 // docs/limits.md describes all of it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +18,7 @@
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -295,6 +299,252 @@ TEST(InternalErrors, CopiesShareTheirDataAndAreLogicErrors) {
   const std::logic_error& base = b;
   EXPECT_TRUE(std::string(base.what()).starts_with("x failed; reproducer: "));
   EXPECT_EQ(json::parse(a.reproducer().dump()).at("poses")[0][0].get<double>(), 1.0 / 3.0);
+}
+
+// ---- the termination condition itself (termination.hpp) -------------------------------------------
+
+TEST(TerminationCondition, DeadlinesStopFlagsConditionsAndTheirCompositions) {
+  const Termination never;
+  EXPECT_FALSE(never.expired());
+  EXPECT_EQ(never.deadline(), Termination::Clock::time_point::max());
+  const Termination copy = never;  // a handle: the copy shares the flag
+  copy.request_stop();
+  EXPECT_TRUE(never.expired());
+  EXPECT_TRUE(never.stop_requested());
+  EXPECT_FALSE(never.deadline_passed());
+
+  EXPECT_TRUE(Termination(Clock::now() - std::chrono::seconds(1)).expired());
+  EXPECT_FALSE(Termination(3600.0).expired());
+  EXPECT_FALSE(Termination(0.0).expired());   // <= 0: no deadline
+  EXPECT_FALSE(Termination(-1.0).expired());
+  EXPECT_FALSE(Termination(1e300).expired());  // saturates instead of overflowing the clock
+
+  // or: either part ends it; its own stop ends only it.
+  const Termination a, b(3600.0);
+  const Termination either = a || b;
+  EXPECT_FALSE(either.expired());
+  EXPECT_EQ(either.deadline(), b.deadline());
+  a.request_stop();
+  EXPECT_TRUE(either.expired());
+  EXPECT_TRUE(either.stop_requested());
+  const Termination c, d;
+  const Termination cd = c || d;
+  cd.request_stop();
+  EXPECT_TRUE(cd.expired());
+  EXPECT_FALSE(c.expired());
+  EXPECT_FALSE(d.expired());
+
+  // timed: this or a deadline, whichever first; an earlier deadline of a part wins.
+  EXPECT_TRUE(Termination().timed(-1.0).deadline() == Termination::Clock::time_point::max());
+  const Termination soon(Clock::now() - std::chrono::milliseconds(1));
+  EXPECT_TRUE(soon.timed(3600.0).expired());
+  EXPECT_LE(Termination(3600.0).timed(10.0).deadline(), Clock::now() + std::chrono::seconds(11));
+
+  // A condition function is asked on every poll.
+  int asked = 0;
+  const Termination third([&asked] { return ++asked >= 3; });
+  EXPECT_FALSE(third.expired());
+  EXPECT_FALSE(third());
+  EXPECT_TRUE(third.expired());
+  EXPECT_TRUE((Termination() || third).expired());
+  EXPECT_FALSE(Termination(std::function<bool()>()).expired());
+}
+
+TEST(TerminationCondition, AStopFromAnotherThreadIsSeenByEveryCopy) {
+  const Termination t;
+  const Termination composed = t || Termination(3600.0);
+  std::thread other([t] { t.request_stop(); });
+  other.join();
+  EXPECT_TRUE(composed.expired());
+}
+
+// ---- the robot's convex decomposition ------------------------------------------------------------
+
+/// A star of n vertices (n even), radii 1 and 0.6: n / 2 reflex vertices.
+Polygon star(int n, double r1 = 1.0, double r2 = 0.6) {
+  Polygon p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n, r = i % 2 == 0 ? r1 : r2;
+    p.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  return p;
+}
+
+void expect_convex_partition(const Polygon& poly, const std::vector<Polygon>& pieces) {
+  double area = 0.0;
+  for (const Polygon& piece : pieces) {
+    ASSERT_GE(piece.size(), 3u);
+    for (std::size_t i = 0; i < piece.size(); ++i)
+      EXPECT_GE(orient2d(piece[i], piece[(i + 1) % piece.size()], piece[(i + 2) % piece.size()]), 0);
+    area += signed_area(piece);
+  }
+  EXPECT_NEAR(area, signed_area(poly), 1e-9 * std::fabs(signed_area(poly)));
+}
+
+TEST(ConvexPieces, StarsOfEverySizeArePartitionedIntoConvexPieces) {
+  // The family of the measured case (a 4,000-vertex star ran 69 s at --time-limit 1, 20,000 ran past
+  // 9 minutes in the cubic decomposition): every star is covered by convex pieces of its area, and
+  // Hertel-Mehlhorn keeps the count within 4x the optimum (a star of n / 2 reflex vertices needs at
+  // least n / 4 + 1 pieces; each of its pieces here holds one tip).
+  for (int n : {6, 8, 10, 16, 40, 400, 4000, 20000}) {
+    SCOPED_TRACE(n);
+    const Polygon p = star(n);
+    const std::vector<Polygon> pieces = convex_pieces(p);
+    expect_convex_partition(p, pieces);
+    EXPECT_LE(pieces.size(), static_cast<std::size_t>(4 * (n / 4 + 1)));
+  }
+  // An L, a comb, a spiral-like zigzag: non-convex polygons of other shapes.
+  const Polygon l{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  expect_convex_partition(l, convex_pieces(l));
+  Polygon comb{{0, 0}};
+  for (int k = 0; k < 50; ++k) {
+    comb.push_back({2.0 * k + 1, 0});
+    comb.push_back({2.0 * k + 1, 5});
+    comb.push_back({2.0 * k + 2, 5});
+    comb.push_back({2.0 * k + 2, 0});
+  }
+  comb.push_back({101, 0});
+  comb.push_back({101, -1});
+  comb.push_back({0, -1});
+  std::reverse(comb.begin(), comb.end());  // counter-clockwise
+  expect_convex_partition(comb, convex_pieces(comb));
+}
+
+TEST(ConvexPieces, PollsItsTerminationAndThrowsStopped) {
+  const Polygon p = star(20000);
+  const Termination expired(Clock::now() - std::chrono::seconds(1));
+  EXPECT_THROW((void)convex_pieces(p, expired), Stopped);
+  long polls = 0;
+  EXPECT_THROW((void)convex_pieces(p, Termination([&polls] { return ++polls > 5; })), Stopped);
+  EXPECT_EQ(polls, 6);
+  long all = 0;
+  expect_convex_partition(p, convex_pieces(p, Termination([&all] { return ++all < 0; })));
+  EXPECT_GT(all, 5);  // polled all along, not only at the start
+}
+
+TEST(TimeLimit, AStarRobotOfTwentyThousandVerticesStopsWithinTheLimit) {
+  // The measured case in the library: 20,000 vertices, limit 1 s.  Whatever stage the limit strikes
+  // in (decomposition, cover, the first cells), solve() ends with limit near the limit.
+  Scene scene;
+  scene.robot = star(20000);
+  scene.obstacles = {{{4, -1}, {5, -1}, {5, 1}, {4, 1}}};
+  scene.boundary = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
+  scene.boundary_given = true;
+  scene.start = {-5, 0, 0};
+  scene.goal = {7, 0, 0};
+  CellPlanner planner(scene);
+  const double limit = 1.0;
+  const auto t0 = Clock::now();
+  const PlanResult r = planner.solve(Termination(limit));
+  const double wall = seconds_since(t0);
+  EXPECT_EQ(r.status, PlanStatus::limit) << r.reason;
+  EXPECT_TRUE(r.reason.starts_with("time limit reached")) << r.reason;
+  EXPECT_LE(wall, 1.25 * limit + kSanitizerFreeSlack);
+  // A stop before the start ends it in the decomposition or before, at once.
+  Termination stopped;
+  stopped.request_stop();
+  CellPlanner again(scene);
+  const PlanResult s = again.solve(stopped);
+  EXPECT_EQ(s.status, PlanStatus::limit);
+  EXPECT_TRUE(s.reason.starts_with("stopped on request while ")) << s.reason;
+}
+
+// ---- loading a scene ------------------------------------------------------------------------------
+
+/// A scene text with one star obstacle of n vertices (and, if `cross`, one vertex moved beyond the far
+/// side, so that its edges cross the star's).
+std::string star_obstacle_text(int n, bool cross) {
+  Polygon p = star(n, 3.0, 2.0);
+  if (cross) p[static_cast<std::size_t>(n / 4)] = -1.2 * p[static_cast<std::size_t>(n / 4)];  // out through the far side
+  json j;
+  j["robot"] = json::parse("[[-0.5,-0.5],[0.5,-0.5],[0.5,0.5],[-0.5,0.5]]");
+  json o = json::array();
+  for (const Vec2& v : p) o.push_back({v.x, v.y});
+  j["obstacles"] = json::array({o});
+  j["boundary"] = json::parse("[[-10,-10],[10,-10],[10,10],[-10,10]]");
+  j["start"] = {-8, -8, 0};
+  j["goal"] = {8, 8, 0};
+  return j.dump();
+}
+
+TEST(LoadLimit, A200000VertexObstacleLoadsAndIsValidatedWithoutTheQuadraticCheck) {
+  // 200,000 vertices took 66 s to load (the simplicity check compared every pair of edges whose x
+  // ranges overlap: nearly all, for a star); the sweep is O(n log n).  The bound is generous (a
+  // hang, not a speed, is what it catches): the Release build loads it in about 0.6 s.
+  const std::string text = star_obstacle_text(200000, false);
+  const Scene s = parse_scene_text(text, Termination(60.0));
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].size(), 200000u);
+  // The same with two vertices swapped: refused, naming two crossing edges.
+  try {
+    (void)parse_scene_text(star_obstacle_text(200000, true), Termination(60.0));
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(std::string(e.what()).starts_with("scene.obstacles[0]: self-intersecting (edge ")) << e.what();
+  }
+}
+
+TEST(LoadLimit, LoadingPollsItsTerminationAndThrowsStopped) {
+  const std::string text = star_obstacle_text(20000, false);
+  EXPECT_THROW((void)parse_scene_text(text, Termination(Clock::now() - std::chrono::seconds(1))), Stopped);
+  long polls = 0;
+  EXPECT_THROW((void)parse_scene_text(text, Termination([&polls] { return ++polls > 10; })), Stopped);
+  EXPECT_EQ(polls, 11);
+  long all = 0;
+  const Scene s = parse_scene_text(text, Termination([&all] { return ++all < 0; }));
+  // polled through the text (two passes over 40,000 numbers) and the sweep (40,000 events)
+  EXPECT_GT(all, 100);
+  EXPECT_EQ(s.obstacles[0].size(), 20000u);
+  // parse_scene from a DOM polls too.
+  EXPECT_THROW((void)parse_scene(json::parse(text), Termination(Clock::now() - std::chrono::seconds(1))), Stopped);
+}
+
+TEST(LoadLimit, StreamedAndDomScenesAgreeOnEveryShapeOfBadPolygon) {
+  // parse_scene_text streams the vertices (no DOM); parse_scene reads a DOM: one message for both.
+  const std::vector<std::string> bodies = {
+      R"("robot": 5)", R"("robot": {"a": 1})", R"("robot": [[0, 0], [1, 0]])", R"("robot": [[0, 0], [1, 0], 7])",
+      R"("robot": [[0, 0], [1, 0], [1]])", R"("robot": [[0, 0], [1, 0], [1, 2, 3]])",
+      R"("robot": [[0, 0], [1, 0], [[1], 2]])", R"("robot": [[0, 0], [1, 0], [{}, 2]])",
+      R"("robot": [[0, 0], [1, 0], [1, "a"]])", R"("robot": [[0, 0], [1, 0], [1, 1e7]])",
+      R"("robot": [[0, 0], [2, 2], [2, 0], [0, 2]])", R"("obstacles": 3)", R"("obstacles": [5])",
+      R"("obstacles": [[], [[0, 0]]])", R"("obstacles": [{}, []])", R"("obstacles": [[[0,0],[1,0],[0,1]], [[0,0],[1,0],[2,0]]])",
+      R"("start": [1, 2])", R"("start": {"x": 1})", R"("goal": [1, 2, [3]])", R"("name": 5)", R"("tightfit": [])",
+      R"("boundary": [[0, 0], [1, 0]])", R"("boundary": "box")"};
+  for (const std::string& body : bodies) {
+    SCOPED_TRACE(body);
+    json base = json::parse(R"({"robot": [[0, 0], [1, 0], [0, 1]], "obstacles": [], "start": [0.2, 0.2, 0], "goal": [5, 5, 0]})");
+    const json patch = json::parse("{" + body + "}");
+    for (const auto& item : patch.items()) base[item.key()] = item.value();
+    std::string streamed, dom;
+    try {
+      (void)parse_scene_text(base.dump());
+    } catch (const SceneError& e) {
+      streamed = e.what();
+    }
+    try {
+      (void)parse_scene(base);
+    } catch (const SceneError& e) {
+      dom = e.what();
+    }
+    EXPECT_FALSE(streamed.empty());
+    EXPECT_EQ(streamed, dom);
+  }
+}
+
+TEST(LoadLimit, KeysAScenesDoesNotUseAreSkippedAndSmallKeysAreBounded) {
+  std::string junk = R"({"robot": [[0, 0], [1, 0], [0, 1]], "obstacles": [], "start": [0.2, 0.2, 0], "goal": [5, 5, 0], "junk": [)";
+  for (int i = 0; i < 100000; ++i) junk += i ? ",{}" : "{}";
+  junk += "]}";
+  EXPECT_EQ(parse_scene_text(junk).robot.size(), 3u);
+  std::string long_start = R"({"robot": [[0, 0], [1, 0], [0, 1]], "obstacles": [], "goal": [5, 5, 0], "start": [)";
+  for (int i = 0; i < 5000; ++i) long_start += i ? ",0" : "0";
+  long_start += "]}";
+  try {
+    (void)parse_scene_text(long_start);
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "scene.start: expected [x, y, theta], got an array of 5000");
+  }
 }
 
 }  // namespace
