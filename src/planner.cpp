@@ -95,6 +95,13 @@ double seconds_since(Clock::time_point t0) {
 
 using detail::pose_distance;
 
+/// Samples per axis of the robot's inscribed disc: each costs O(n), so a robot of many vertices gets
+/// fewer (48 x 48 samples of a 20,000-vertex robot took 1.3 s without a poll); 48 up to 4,340 vertices.
+int disc_samples(std::size_t vertices) {
+  const double fit = std::sqrt(1e7 / static_cast<double>(std::max<std::size_t>(vertices, 1)));
+  return static_cast<int>(std::clamp(fit, 8.0, 48.0));
+}
+
 /// Throws Stopped when `termination` expires while the robot is decomposed.
 CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
                          const Termination& termination) {
@@ -159,7 +166,7 @@ class Search {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.termination = term_;
-      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot), from_, to_, fo);
+      field_.emplace(scene_, *ctx_.cover, detail::inscribed_disc(scene_.robot, disc_samples(scene_.robot.size())), from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
     try {

@@ -32,8 +32,9 @@ struct PlannerOptions {
   /// max_robot_points (the scene key, the CLI flag and the constructor refuse more).
   int robot_points = 0;
   /// Every cell costs O(points) rows and is built between two polls of the termination, so the count
-  /// bounds the longest stretch without a poll (docs/limits.md: 0.2 s per cell at this bound).
-  static constexpr int max_robot_points = 100'000;
+  /// bounds the longest stretch without a poll (docs/limits.md: about 28 ms per cell of rail.json at
+  /// this bound; at 100,000 points the first cells took over a second each).
+  static constexpr int max_robot_points = 10'000;
   /// Largest rotation of a cell, radians (section 4.6).  0 = 0.2.  The margin it costs is
   /// proportional to the rotation actually made (cell.hpp), so a large value is cheap.
   double alpha_max = 0.0;

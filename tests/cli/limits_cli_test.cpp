@@ -237,14 +237,22 @@ double overhead_of_one_node(const CliLimits& t) {
 TEST_F(CliLimits, RobotPointsAboveTheBoundAreRefusedWithOneLine) {
   // 10^6 points took 8.8 s and 1.6 GB at --time-limit 2: a cell costs O(points) and is built between
   // two polls, so the count has an upper bound (PlannerOptions::max_robot_points).
-  for (const char* n : {"1000000", "100001", "2147483647"}) {
+  for (const char* n : {"1000000", "10001", "2147483647"}) {
     SCOPED_TRACE(n);
     const CliRun r = run({"plan", scene("rail"), "-o", path("out.json"), "--robot-points", n});
     EXPECT_EQ(r.exit_code, 2);
     ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
-    EXPECT_EQ(r.err_lines()[0], std::string("tightfit: error: --robot-points: ") + n + " is not in [0, 100000]");
+    EXPECT_EQ(r.err_lines()[0], std::string("tightfit: error: --robot-points: ") + n + " is not in [0, 10000]");
     EXPECT_FALSE(fs::exists(path("out.json")));
   }
+  // At the bound a cell takes tens of milliseconds: the limit holds.
+  const double overhead = overhead_of_one_node(*this);
+  CliRun at_bound;
+  const double wall = timed_run(*this, {"plan", scene("rail"), "-o", path("bound.json"), "--robot-points", "10000", "--time-limit", "1"}, at_bound);
+  EXPECT_EQ(at_bound.exit_code, 1) << at_bound.err;
+  EXPECT_EQ(read_json(path("bound.json")).at("status"), "limit");
+  EXPECT_LE(wall, 1.1 * 1.0 + overhead + 0.1);
+  fs::remove(path("bound.json"));
   json j = read_json(scene("rail"));
   j["tightfit"] = {{"robot_points", 1000000}};
   const std::string file = dir_.write("many.json", j.dump());
