@@ -72,7 +72,9 @@ TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers
   CellPlanner warm_up(scene, o);  // first calls may allocate once for good (static locals)
   (void)warm_up.solve(Termination(60.0));
   CellPlanner first(scene, o);
-  const long total = allocations_of([&] { reference = first.solve(Termination(60.0)); });
+  // The termination is the caller's (it allocates its shared state): made before the count.
+  const Termination sixty(60.0);
+  const long total = allocations_of([&] { reference = first.solve(sixty); });
   ASSERT_EQ(reference.status, PlanStatus::solved) << reference.reason;
   ASSERT_GT(total, 100);
 
@@ -86,9 +88,10 @@ TEST(AllocationFailure, EveryFailurePointInASolveGivesLimitAndThePlannerRecovers
     SCOPED_TRACE("allocation " + std::to_string(n) + " of " + std::to_string(total) + " fails");
     CellPlanner planner(scene, o);
     PlanResult r;
+    const Termination limit(60.0);
     g_fail_after.store(n);
     try {
-      r = planner.solve(Termination(60.0));
+      r = planner.solve(limit);
     } catch (...) {
       g_fail_after.store(-1);
       ADD_FAILURE() << "solve() threw";
