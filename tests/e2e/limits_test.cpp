@@ -545,6 +545,16 @@ TEST(LoadLimit, KeysAScenesDoesNotUseAreSkippedAndSmallKeysAreBounded) {
   } catch (const SceneError& e) {
     EXPECT_STREQ(e.what(), "scene.start: expected [x, y, theta], got an array of 5000");
   }
+  // An object's keys are kept to find duplicates: at most 65,536 of them, in any object.
+  std::string keys = R"({"robot": [[0, 0], [1, 0], [0, 1]], "obstacles": [], "start": [0.2, 0.2, 0], "goal": [5, 5, 0], "junk": {)";
+  for (int i = 0; i <= 65536; ++i) keys += (i ? ",\"k" : "\"k") + std::to_string(i) + "\": 0";
+  keys += "}}";
+  try {
+    (void)parse_scene_text(keys);
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "scene.junk: more than 65536 keys");
+  }
 }
 
 }  // namespace
