@@ -13,9 +13,10 @@
 // Errors are one line on stderr: "tightfit: error: ..." or "tightfit: internal error: ...".  Outputs
 // follow output.hpp: "-" is standard output, a device or FIFO is streamed to, a symlink is written
 // through, a regular file is replaced atomically.  `plan -` reads the scene from standard input.
-// SIGINT/SIGTERM stop the search; the path file (status "limit" or whatever the planner reports) is
-// still written.  --time-limit counts from the start of `plan`,
-// so it includes loading the scene.  On an internal error, --reproducer FILE gets a scene file that
+// SIGINT/SIGTERM stop whatever stage runs (loading included); the path file (status "limit" or
+// whatever the planner reports) is still written, exit 1.  --time-limit counts from the start of
+// `plan`, so it includes loading the scene, and so does stats.time_s.  On an internal error,
+// --reproducer FILE gets a scene file that
 // replays it (docs/limits.md).  TIGHTFIT_INJECT_FAULT=certify in the environment makes the planner
 // report a certification failure (for the tests of that path only).
 #include <algorithm>
@@ -30,6 +31,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -46,6 +48,7 @@
 #include "tightfit/planner.hpp"
 #include "tightfit/render.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 #include "tightfit/validate.hpp"
 
 #ifndef TIGHTFIT_VERSION
@@ -71,10 +74,10 @@ using cli::ValidateArgs;
 /// What the command is doing, for the out-of-memory line (a literal: printing it allocates nothing).
 const char* g_stage = "starting";
 
-std::atomic<Termination*> g_termination{nullptr};
+std::atomic<const Termination*> g_termination{nullptr};
 
 extern "C" void on_signal(int) {
-  if (Termination* t = g_termination.load()) t->request_stop();
+  if (const Termination* t = g_termination.load()) t->request_stop();
 }
 
 void install_signal_handlers() {
@@ -193,11 +196,13 @@ int run_import_omplapp(const ImportArgs& a) {
   return exit_solved;
 }
 
-/// Standard input, whole, within the scene file's size limit.
-std::string read_standard_input(const std::string& name) {
+/// Standard input, whole, within the scene file's size limit.  Throws Stopped once `termination`
+/// expired (a signal interrupts a blocked read).
+std::string read_standard_input(const std::string& name, const Termination& termination) {
   std::string text;
   char buf[1 << 16];
   for (;;) {
+    if (termination.expired()) throw Stopped();
     const ssize_t n = ::read(0, buf, sizeof buf);
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -213,28 +218,27 @@ std::string read_standard_input(const std::string& name) {
   return text;
 }
 
-/// The scene named on the command line ("-": standard input), with the planner settings under its
-/// "tightfit" key checked: every error names the file (docs/bad_input.md).
-Scene load_scene_argument(const std::string& file, PlannerOptions& options) {
+/// The scene named on the command line ("-": standard input), loaded under `termination` (Stopped
+/// once it expired); every error names the file (docs/bad_input.md).
+Scene load_scene_argument(const std::string& file, const Termination& termination) {
   g_stage = "loading the scene";
-  const std::string name = file == "-" ? "standard input" : file;
-  Scene scene;
-  if (file == "-") {
-    const std::string text = read_standard_input(name);
-    try {
-      scene = parse_scene_text(text);
-    } catch (const SceneError& e) {
-      throw SceneError(name + ": " + e.what());
-    }
-  } else {
-    scene = load_scene(file);
-  }
+  if (file != "-") return load_scene(file, termination);
+  const std::string name = "standard input";
+  const std::string text = read_standard_input(name, termination);
   try {
-    options = options_from_scene(scene, options);
+    return parse_scene_text(text, termination);
   } catch (const SceneError& e) {
     throw SceneError(name + ": " + e.what());
   }
-  return scene;
+}
+
+/// The planner settings under the scene's "tightfit" key, checked; errors name the file.
+PlannerOptions scene_options(const std::string& file, const Scene& scene) {
+  try {
+    return options_from_scene(scene, PlannerOptions{});
+  } catch (const SceneError& e) {
+    throw SceneError((file == "-" ? std::string("standard input") : file) + ": " + e.what());
+  }
 }
 
 int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
@@ -243,7 +247,9 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // Flags first (cheap), then the output locations, then the scene: bad input writes nothing.
   if (*a.o_time) require_finite(a.time_limit, "--time-limit", -INFINITY, "a finite number of seconds");
   if (*a.o_nodes && a.max_nodes < 1) throw UsageError("--max-nodes: must be at least 1");
-  if (*a.o_points && a.robot_points < 0) throw UsageError("--robot-points: must be at least 0");
+  if (*a.o_points && (a.robot_points < 0 || a.robot_points > PlannerOptions::max_robot_points))
+    throw UsageError("--robot-points: " + std::to_string(a.robot_points) + " is not in [0, " +
+                     std::to_string(PlannerOptions::max_robot_points) + "]");
   // The ranges are the planner's own (CellPlanner's constructor); checked here too so that the message
   // names the flag.
   if (*a.o_alpha) {
@@ -263,8 +269,38 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   }
   // The output locations were checked with the command line (check_command_outputs).
 
-  PlannerOptions opts;
-  const Scene scene = load_scene_argument(a.scene_file, opts);
+  // One termination for every stage from here on: loading, the robot's decomposition, the cover, the
+  // search, the certification and the picture's cover.  A limit set in the scene file (time_limit_s)
+  // is composed in once the scene is read.
+  const auto deadline_in = [&started](double seconds) {
+    return Termination(started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(std::min(seconds, 1e9))));
+  };
+  const Termination stop;  // raised by SIGINT / SIGTERM
+  g_termination.store(&stop);
+  const struct Unhook {
+    ~Unhook() { g_termination.store(nullptr); }
+  } unhook;
+  install_signal_handlers();
+  // Until the scene's own time_limit_s is known, the flag's limit or the default one.
+  const double load_limit = *a.o_time ? a.time_limit : PlannerOptions{}.time_limit_s;
+  const Termination load_term = load_limit > 0.0 ? (stop || deadline_in(load_limit)) : stop;
+  std::optional<Scene> loaded;
+  try {
+    loaded.emplace(load_scene_argument(a.scene_file, load_term));
+  } catch (const Stopped&) {
+    PlanResult result;
+    result.status = PlanStatus::limit;
+    result.reason = std::string(stop.stop_requested() ? "stopped on request" : "time limit reached") +
+                    " while loading the scene";
+    result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    g_stage = "writing the outputs";
+    PendingOutput(a.output, format_path_file(path_to_json(result))).commit();
+    std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
+    return exit_not_solved;
+  }
+  const Scene& scene = *loaded;
+  PlannerOptions opts = scene_options(a.scene_file, scene);
   if (*a.o_time) opts.time_limit_s = a.time_limit;
   if (*a.o_nodes) opts.max_nodes = a.max_nodes;
   if (*a.o_points) opts.robot_points = a.robot_points;
@@ -274,11 +310,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (a.no_certify) opts.certify = false;
 
   CellPlanner planner(scene, opts);  // throws SceneError for bad options
-  const auto limit = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(opts.time_limit_s));
-  Termination term = opts.time_limit_s > 0.0 ? Termination(started + limit) : Termination();
-  g_termination.store(&term);
-  install_signal_handlers();
+  const Termination term = opts.time_limit_s > 0.0 ? (stop || deadline_in(opts.time_limit_s)) : stop;
   PlanResult result;
   g_stage = "planning";
   try {
@@ -290,7 +322,6 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     throw;  // solve() answers `limit` for its own; this one came from around it
   } catch (const std::exception& e) {
     // An internal error: the reproducer first (if asked for), then the one line, exit 3.
-    g_termination.store(nullptr);
     const auto* ie = dynamic_cast<const InternalError*>(&e);
     std::string line = "tightfit: internal error: ";
     if (!a.reproducer.empty()) {
@@ -306,18 +337,21 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     std::cerr << one_line(line) << '\n';
     return exit_internal;
   }
-  g_termination.store(nullptr);
+  // The time the user waited: from the start of `plan`, loading included.
+  result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   std::string svg;
   if (!a.svg.empty()) {
     g_stage = "drawing the picture";
-    if (a.svg_cover && planner.cover() == nullptr) planner.setup();
+    // The cover of the picture is built under the same termination: after the limit, no cover.
+    const bool cover = a.svg_cover && (planner.cover() != nullptr || planner.setup(term));
     RenderOptions ro;
-    ro.show_cover = a.svg_cover;
+    ro.show_cover = cover;
     std::string name = scene.name;
     if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
     ro.title = name + ": " + to_string(result.status);
-    svg = render_svg(scene, a.svg_cover ? planner.cover() : nullptr, result.path, ro);
+    if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
+    svg = render_svg(scene, cover ? planner.cover() : nullptr, result.path, ro);
   }
   // Both outputs complete before either is renamed into place: a failure leaves neither (a stream
   // written before the failure stays written).
@@ -345,8 +379,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
 int run_validate(const ValidateArgs& a) {
   if (!std::isfinite(a.tol) || a.tol < 0) throw UsageError("--tol: must be a finite number >= 0");
   // The scene's settings are checked as `plan` checks them: a scene plan refuses, validate refuses.
-  PlannerOptions unused;
-  const Scene scene = load_scene_argument(a.scene_file, unused);
+  const Scene scene = load_scene_argument(a.scene_file, Termination());
+  scene_options(a.scene_file, scene);  // bad settings are bad input here too
   g_stage = "loading the path";
   const std::vector<Pose> path = load_path(a.path_file);
   g_stage = "validating the path";

@@ -57,7 +57,7 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
     polled += work;
     if (polled < 4096) return false;
     polled = 0;
-    return options.should_stop && options.should_stop();
+    return options.termination.expired();
   };
 
   // 1. Obstacle pixels: those an edge touches or wholly forbidden, so that no wall, however thin, has

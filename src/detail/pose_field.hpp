@@ -25,16 +25,16 @@
 //
 // Cost: O(K (P F / 64 + N)) to build, for P pixels, a footprint of F pixels and N = K P lattice nodes
 // (bit-parallel dilation of the obstacle bitmap by each footprint, then Dial's algorithm over the
-// nodes; K = 24).  Polls `stop` every few thousand nodes.
+// nodes; K = 24).  Polls the termination every few thousand nodes.
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "tightfit/cover.hpp"
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit::detail {
 
@@ -47,8 +47,9 @@ struct PoseFieldOptions {
   double footprint_depth = 0.35;
   /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
   double rotation_weight = 1.0;
-  /// Polled every few thousand nodes; true stops the construction (the field is then unavailable).
-  std::function<bool()> should_stop = nullptr;
+  /// Polled every few thousand nodes; once expired, the construction stops (the field is then
+  /// unavailable).
+  Termination termination = Termination();
 };
 
 class PoseField {
@@ -56,7 +57,7 @@ class PoseField {
   /// Builds the field from `goal`, for pixels no smaller than `min_pixel` (the planner passes half the
   /// robot's inscribed radius).  `available()` is false when the lattice does not connect `start` to
   /// `goal` (a passage narrower than a pixel's optimism, or a goal in a pocket smaller than a pixel),
-  /// or when should_stop stopped it.
+  /// or when the termination stopped it.
   PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
             const Pose& goal, const PoseFieldOptions& options = {});
 
