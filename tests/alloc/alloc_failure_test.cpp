@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -204,6 +205,32 @@ TEST(AllocationFailure, LoadingAScenePathOrOutputWithMemoryExhaustedThrowsBadAll
   }
   std::filesystem::remove_all(dir);
   std::printf("exhausted memory: %ld scene, %ld path, %ld write allocations\n", scene_total, path_total, write_total);
+}
+
+TEST(AllocationFailure, StreamingASceneWithNestedSmallDocumentsThrowsBadAllocAndNothingElse) {
+  // The streamed loader still builds small documents (name, start, goal and the "tightfit" settings,
+  // kept verbatim); a nested one destroyed half-built by nlohmann's destructor would allocate and end
+  // the program.  Every allocation point of one parse, memory exhausted from there on.
+  const std::string text =
+      R"({"name": "nested", "robot": [[-0.5,-0.5],[0.5,-0.5],[0.5,0.5],[-0.5,0.5]], "obstacles": [[[3,3],[4,3],)"
+      R"([4,4],[3,4]]], "start": [0, 0, 0], "goal": [6, 6, 0], "tightfit": {"time_limit_s": 5, "notes": )"
+      R"({"a": [[1, 2, [3, {"b": "long enough to be allocated on the heap"}]], {"c": [4, 5]}], "d": {"e": {}}}}})";
+  const Scene reference = parse_scene_text(text);
+  ASSERT_TRUE(reference.settings.contains("notes"));
+  // The scene parsed is kept past the exhaustion: destroying its settings allocates too, and that is
+  // the caller's business, not the loader's.
+  std::optional<Scene> kept;
+  const long total = allocations_of([&] { kept.emplace(parse_scene_text(text)); });
+  kept.reset();
+  long failed = 0;
+  for (long n = 0; n < total; ++n) {
+    SCOPED_TRACE("allocations exhausted after " + std::to_string(n) + " of " + std::to_string(total));
+    failed += exhausted_after(n, [&] { kept.emplace(parse_scene_text(text)); });
+    EXPECT_FALSE(kept.has_value());
+    kept.reset();
+  }
+  EXPECT_EQ(failed, total);
+  EXPECT_EQ(parse_scene_text(text).settings, reference.settings);
 }
 
 }  // namespace
