@@ -95,7 +95,7 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
     polled += work;
     if (polled < 4096) return false;
     polled = 0;
-    return options.should_stop && options.should_stop();
+    return options.termination.expired();
   };
 
   // 1. Blocked cells: those an edge touches and those wholly forbidden (free_space_grid.hpp).

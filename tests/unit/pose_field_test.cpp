@@ -106,7 +106,7 @@ TEST(PoseField, StopsWhenAsked) {
   const Scene s = box_scene(30, 20, {}, kBar, {5, 5, 0}, {24, 14, 1.0});
   const FreeSpaceCover cover(s);
   detail::PoseFieldOptions o;
-  o.should_stop = [] { return true; };
+  o.termination.request_stop();
   const detail::PoseField f(s, cover, 0.25, s.start, s.goal, o);
   EXPECT_FALSE(f.available());
 }
