@@ -442,7 +442,10 @@ TEST(TimeLimit, AStarRobotOfTwentyThousandVerticesStopsWithinTheLimit) {
   const double wall = seconds_since(t0);
   EXPECT_EQ(r.status, PlanStatus::limit) << r.reason;
   EXPECT_TRUE(r.reason.starts_with("time limit reached")) << r.reason;
-  EXPECT_LE(wall, 1.25 * limit + kSanitizerFreeSlack);
+  // Between two polls lies at most one cell of the 20,000-point robot (about 0.2 s in Release,
+  // docs/limits.md); AddressSanitizer makes that work 3-4x slower, and CI runs this beside other jobs
+  // (1.69 s measured there under ASan), so the bound is the limit plus that gap, not a ratio.
+  EXPECT_LE(wall, limit + (kSanitizerFreeSlack > 0.0 ? 1.0 : 0.35));
   // A stop before the start ends it in the decomposition or before, at once.
   Termination stopped;
   stopped.request_stop();
