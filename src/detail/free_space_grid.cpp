@@ -7,7 +7,7 @@
 namespace tightfit::detail {
 
 std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& cover, const GridFrame& grid,
-                                      const std::function<bool(long)>& stop) {
+                                      StopPoll& poll) {
   const int nx = grid.nx, ny = grid.ny;
   const double s = grid.s;
   const Vec2 lo = grid.origin;
@@ -34,7 +34,7 @@ std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& 
         const int j0 = row(std::min(ya, yb)), j1 = row(std::max(ya, yb));
         for (int j = j0; j <= j1; ++j) cls[static_cast<std::size_t>(j) * nx + i] = CellClass::edge;
       }
-      if (stop(i1 - i0 + 1)) return false;
+      if (poll.expired_tick(static_cast<unsigned long>(i1 - i0 + 1))) return false;
     }
     return true;
   };
@@ -70,7 +70,7 @@ std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& 
     }
     if (!free)
       for (std::size_t k : component) cls[k] = CellClass::forbidden;
-    if (stop(static_cast<long>(component.size()))) return {};
+    if (poll.expired_tick(component.size())) return {};
   }
   return cls;
 }

@@ -9,9 +9,9 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
+#include "detail/stop_poll.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
@@ -33,10 +33,10 @@ struct GridFrame {
 
 enum class CellClass : std::uint8_t { free = 0, edge = 1, forbidden = 2 };
 
-/// Classifies every cell of `grid`.  `stop(work)` is called with the work done since the last call
-/// and returns true to abandon the classification; the result is then empty.  Cells outside the
+/// Classifies every cell of `grid`, ticking `poll` with the work done; once it has expired the
+/// classification is abandoned and the result is empty.  Cells outside the
 /// boundary are forbidden (the cover has no region there).
 std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& cover, const GridFrame& grid,
-                                      const std::function<bool(long)>& stop);
+                                      StopPoll& poll);
 
 }  // namespace tightfit::detail

@@ -90,17 +90,11 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
   nx_ = std::max(1, static_cast<int>(std::ceil(w / s_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(h / s_)));
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  long polled = 0;
-  auto stop = [&](long work) {
-    polled += work;
-    if (polled < 4096) return false;
-    polled = 0;
-    return options.termination.expired();
-  };
+  StopPoll poll(options.termination, 4096);
 
   // 1. Blocked cells: those an edge touches and those wholly forbidden (free_space_grid.hpp).
   const GridFrame grid{box_.lo, s_, nx_, ny_};
-  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, stop);
+  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, poll);
   if (cls.empty()) return;
   std::vector<char> blocked(n, 0);
   for (std::size_t k = 0; k < n; ++k) blocked[k] = cls[k] != CellClass::free;
@@ -124,7 +118,7 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
       distance_transform_1d(f, d, v, z);
       for (int j = 0; j < ny_; ++j) edt[static_cast<std::size_t>(j) * nx_ + i] = d[static_cast<std::size_t>(j)];
     }
-    if (stop(static_cast<long>(n))) return;
+    if (poll.expired_tick(n)) return;
   }
 
   const Vec2 goal_c = place(goal, c_);
@@ -154,7 +148,7 @@ HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, 
         --pending;
         const std::size_t k = k32;
         if (dk > dist_[k]) continue;  // improved since it was filed
-        if (stop(1)) return false;
+        if (poll.expired_tick()) return false;
         const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {

@@ -52,19 +52,13 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
   box_.hi = {b.hi.x + pad, b.hi.y + pad};
   nx_ = std::max(1, static_cast<int>(std::ceil((box_.hi.x - box_.lo.x) / s_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((box_.hi.y - box_.lo.y) / s_)));
-  long polled = 0;
-  auto stop = [&](long work) {
-    polled += work;
-    if (polled < 4096) return false;
-    polled = 0;
-    return options.termination.expired();
-  };
+  StopPoll poll(options.termination, 4096);
 
   // 1. Obstacle pixels: those an edge touches or wholly forbidden, so that no wall, however thin, has
   // a gap.  As a bitmap padded by P pixels of obstacle on every side, so that a footprint may reach
   // past the lattice.
   const GridFrame grid{box_.lo, s_, nx_, ny_};
-  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, stop);
+  const std::vector<CellClass> cls = classify_cells(scene, cover, grid, poll);
   if (cls.empty()) return;
   const int P = static_cast<int>(std::ceil(radius / s_)) + 1;
   const long row_bits = nx_ + 2L * P;
@@ -97,7 +91,7 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
           std::uint64_t* dst = blocked_row(k, j);
           for (long wd = 0; wd < node_words; ++wd) dst[wd] |= bits_at(src, wd * 64 + di + P);
         }
-        if (stop(ny_ * node_words)) return;
+        if (poll.expired_tick(static_cast<unsigned long>(ny_ * node_words))) return;
       }
   }
   auto is_blocked = [&](int i, int j, int k) {
@@ -127,7 +121,7 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
       const std::uint32_t id = bucket[idx];
       --pending;
       if (dist_[id] != current) continue;  // improved since it was filed
-      if (stop(1)) {
+      if (poll.expired_tick()) {
         dist_.clear();
         return;
       }

@@ -44,6 +44,16 @@ class StopPoll {
     }
     return expired_;
   }
+  /// As expired_tick(), counting `steps` steps of work at once.
+  bool expired_tick(unsigned long steps) {
+    if (expired_) return true;
+    count_ += steps;
+    if (count_ >= period_) {
+      count_ = 0;
+      expired_ = termination_.expired();
+    }
+    return expired_;
+  }
 
  private:
   const Termination& termination_;
