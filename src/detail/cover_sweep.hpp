@@ -419,6 +419,50 @@ inline EventLines make_event_lines(std::vector<SweepEdge>& edges, const std::vec
   return lines;
 }
 
+/// The y-intervals of each event line covered by polygon edges lying on it (edges with both ends in
+/// the line's cluster), sorted and joined.  Such an edge is a real wall even where free space lies on
+/// both sides of the line: an obstacle thinner than eps has both of its sides on one line, and without
+/// this the neighbouring trapezoids would meet across it through an "artificial" wall (a wall
+/// 10^-12 thick in a 10 x 10 box: bench/red_team.cpp's sliver family).  O(m log m).
+inline std::vector<std::vector<std::pair<double, double>>> line_walls(const std::vector<SweepEdge>& edges,
+                                                                      std::size_t line_count) {
+  std::vector<std::vector<std::pair<double, double>>> walls(line_count);
+  for (const SweepEdge& e : edges)
+    if (e.s0 == e.s1) walls[static_cast<std::size_t>(e.s0)].emplace_back(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
+  for (auto& w : walls) {
+    std::sort(w.begin(), w.end());
+    std::vector<std::pair<double, double>> joined;
+    for (const auto& iv : w) {
+      if (!joined.empty() && iv.first <= joined.back().second) joined.back().second = std::fmax(joined.back().second, iv.second);
+      else joined.push_back(iv);
+    }
+    w = std::move(joined);
+  }
+  return walls;
+}
+
+/// The part of [a, b] off `walls` (sorted, disjoint), as pieces longer than eps, appended to `out`.
+/// A wall of zero length (an edge's end point) still splits a piece: free space does not pass through
+/// a polygon's vertex on the line.  O(log w + pieces).
+inline void append_off_walls(double a, double b, const std::vector<std::pair<double, double>>& walls, double eps,
+                             std::vector<std::pair<double, double>>& out) {
+  auto it = std::lower_bound(walls.begin(), walls.end(), a,
+                             [](const std::pair<double, double>& w, double v) { return w.second < v; });
+  for (; it != walls.end() && it->first < b; ++it) {
+    if (it->first - a > eps) out.emplace_back(a, it->first);
+    a = std::fmax(a, it->second);
+  }
+  if (b - a > eps) out.emplace_back(a, b);
+}
+
+/// True when a wall of the line overlaps (lo, hi) by more than eps: a trapezoid must not continue
+/// across it.  O(log w).
+inline bool wall_across(const std::vector<std::pair<double, double>>& walls, double lo, double hi, double eps) {
+  auto it = std::lower_bound(walls.begin(), walls.end(), lo + eps,
+                             [](const std::pair<double, double>& w, double v) { return w.second < v; });
+  return it != walls.end() && it->first < hi - eps;
+}
+
 /// The vertical trapezoidal decomposition of (interior of polys[0]) minus (union of polys[1..]).
 /// eps: absolute tolerance (about 1e-12 of the scene diameter) for merging event x's, for deciding that
 /// a wall collapsed to a point and for matching walls of adjacent slabs.
@@ -441,6 +485,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   const std::vector<double>& X = lines.x;
   const std::vector<std::vector<double>>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
+  const std::vector<std::vector<std::pair<double, double>>> walls = line_walls(edges, X.size());
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
   // re-sorted), and vertical edges on it.
@@ -495,7 +540,9 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   std::vector<Range> ranges;
   std::vector<Gap> old_gaps, new_gaps;
 
-  const auto overlaps = [&](double lo, double hi, const std::vector<Gap>& other, bool use_left_end) {
+  // The artificial pieces of [lo, hi] on line k: where `other` (the gaps on the line's far side) is free,
+  // off the polygon edges lying on the line.
+  const auto overlaps = [&](int k, double lo, double hi, const std::vector<Gap>& other, bool use_left_end) {
     std::vector<std::pair<double, double>> out;
     const auto first = std::lower_bound(other.begin(), other.end(), lo, [&](const Gap& g, double v) {
       return (use_left_end ? g.iv.yt0 : g.iv.yt1) < v;
@@ -508,7 +555,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       // neighbours separated by an obstacle vertex touching the wall) stay separate segments: joined,
       // their middle could be that vertex, which is not a point of free space on the far side.
       if (b - a <= eps) continue;
-      out.emplace_back(a, b);
+      append_off_walls(a, b, walls[static_cast<std::size_t>(k)], eps, out);
     }
     return out;
   };
@@ -681,7 +728,8 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
               const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
               const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
               if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
-                  collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between) {
+                  collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between &&
+                  !wall_across(walls[ks], iv.yb0, iv.yt0, eps)) {
                 iv.trap = pv.trap;
                 continued[pp] = 1;
               }
@@ -704,13 +752,13 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
         SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(pv.trap)];
         if (continued[i]) continue;
         t.x1 = xl, t.yb1 = pv.yb1, t.yt1 = pv.yt1, t.k1 = k;
-        if (has_next && t.yt1 > t.yb1) t.right_artificial = overlaps(t.yb1, t.yt1, new_gaps, true);
+        if (has_next && t.yt1 > t.yb1) t.right_artificial = overlaps(k, t.yb1, t.yt1, new_gaps, true);
       }
       // Walls of the trapezoids opened here.
       for (const Gap& g : new_gaps) {
         SweepTrapezoid& t = result.trapezoids[static_cast<std::size_t>(g.iv.trap)];
         if (t.k0 != k) continue;
-        if (k > 0 && t.yt0 > t.yb0) t.left_artificial = overlaps(t.yb0, t.yt0, old_gaps, false);
+        if (k > 0 && t.yt0 > t.yb0) t.left_artificial = overlaps(k, t.yb0, t.yt0, old_gaps, false);
       }
     }
     // ---- the status after the line: splice the ranges, top first so positions below stay valid ----

@@ -68,6 +68,7 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
   const std::vector<double>& X = lines.x;
   const std::vector<std::vector<double>>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
+  const std::vector<std::vector<std::pair<double, double>>> walls = detail::line_walls(edges, X.size());
 
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const detail::SweepEdge& e, int k) {
@@ -136,7 +137,8 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
           const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
           const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
           if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
-              collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between) {
+              collinear(t.yb0, iv.yb0, iv.yb1) && collinear(t.yt0, iv.yt0, iv.yt1) && !vertex_between &&
+              !detail::wall_across(walls[static_cast<std::size_t>(k)], iv.yb0, iv.yt0, eps)) {
             t.x1 = xr, t.yb1 = iv.yb1, t.yt1 = iv.yt1, t.k1 = k + 1;
             iv.trap = pv.trap;
           }
@@ -157,7 +159,8 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
   // Overlaps shorter than eps are touching points, not shared wall.  Abutting overlaps (two neighbours
   // separated by an obstacle vertex touching the wall) stay separate segments: joined, their middle
   // could be that vertex, which is not a point of free space on the far side.
-  const auto overlaps = [&](double lo, double hi, const std::vector<Interval>& other, bool use_left_end) {
+  // Off the polygon edges lying on the wall's line (detail::line_walls).
+  const auto overlaps = [&](int k, double lo, double hi, const std::vector<Interval>& other, bool use_left_end) {
     std::vector<std::pair<double, double>> out;
     const auto first = std::lower_bound(other.begin(), other.end(), lo, [&](const Interval& iv, double v) {
       return (use_left_end ? iv.yt0 : iv.yt1) < v;
@@ -167,15 +170,15 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
       if (olo >= hi) break;
       const double a = std::fmax(lo, olo), b = std::fmin(hi, ohi);
       if (b - a <= eps) continue;
-      out.emplace_back(a, b);
+      detail::append_off_walls(a, b, walls[static_cast<std::size_t>(k)], eps, out);
     }
     return out;
   };
   for (detail::SweepTrapezoid& t : result.trapezoids) {
     if (t.k0 > 0 && t.yt0 > t.yb0)
-      t.left_artificial = overlaps(t.yb0, t.yt0, slab_intervals[static_cast<std::size_t>(t.k0 - 1)], false);
+      t.left_artificial = overlaps(t.k0, t.yb0, t.yt0, slab_intervals[static_cast<std::size_t>(t.k0 - 1)], false);
     if (t.k1 + 1 < K && t.yt1 > t.yb1)
-      t.right_artificial = overlaps(t.yb1, t.yt1, slab_intervals[static_cast<std::size_t>(t.k1)], true);
+      t.right_artificial = overlaps(t.k1, t.yb1, t.yt1, slab_intervals[static_cast<std::size_t>(t.k1)], true);
   }
   return result;
 }

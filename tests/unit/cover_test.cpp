@@ -3,7 +3,9 @@
 // boundaries.  The full property battery is in cover_test_support.hpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -51,6 +53,39 @@ TEST(Cover, SquareWithOneSquareObstacle) {
     std::size_t walls = 0;
     for (const auto& a : r.artificial) walls += a.size();
     EXPECT_EQ(walls, 2u);
+  }
+}
+
+// An obstacle thinner than the sweep's tolerance (10^-12 of the scene's diameter) has both of its
+// sides on one event line.  Its edges there are still walls: no region may reach across them, and
+// the regions on either side meet only where the wall has its gap.
+TEST(Cover, WallsThinnerThanTheToleranceStillSeparate) {
+  for (const double t : {1e-12, 1e-13}) {
+    const Scene s = make_scene("sliver-wall", rect(0, 0, 10, 10), {rect(5, 0, 5 + t, 4), rect(5, 6, 5 + t, 10)});
+    check_cover(s);
+    const FreeSpaceCover cover(s);
+    for (const Region& r : cover.regions()) {
+      if (!(r.box.lo.x < 5.0 - 1e-9 && r.box.hi.x > 5.0 + t + 1e-9)) continue;
+      // A region across the wall's line lies within the gap's height.
+      EXPECT_GE(r.box.lo.y, 4.0 - 1e-9) << "t=" << t;
+      EXPECT_LE(r.box.hi.y, 6.0 + 1e-9) << "t=" << t;
+    }
+    // Points on the two sides of the wall, below the gap: no region holds both.
+    std::vector<int> left, right, both;
+    cover.regions_containing({4.9, 2.0}, 0.0, left);
+    cover.regions_containing({5.1, 2.0}, 0.0, right);
+    std::set_intersection(left.begin(), left.end(), right.begin(), right.end(), std::back_inserter(both));
+    EXPECT_FALSE(left.empty());
+    EXPECT_FALSE(right.empty());
+    EXPECT_TRUE(both.empty()) << "t=" << t << ": region " << both.front() << " holds both sides";
+    // Nor does an artificial piece of a wall on the line x = 5 reach below the gap.
+    for (const Region& r : cover.regions())
+      for (const auto& pieces : r.artificial)
+        for (const auto& [p, q] : pieces) {
+          if (std::fabs(p.x - 5.0) > 1e-9 || std::fabs(q.x - 5.0) > 1e-9) continue;
+          EXPECT_GE(std::fmin(p.y, q.y), 4.0 - 1e-9) << "t=" << t;
+          EXPECT_LE(std::fmax(p.y, q.y), 6.0 + 1e-9) << "t=" << t;
+        }
   }
 }
 

@@ -81,6 +81,20 @@ inline bool closed_free(const Scene& s, Vec2 p) {
   return true;
 }
 
+/// True when the segment from p (on a region's wall) to q meets an edge of the boundary or of an
+/// obstacle, p's own included: an obstacle thinner than the nudge from p to q lies between them.
+inline bool meets_an_edge(const Scene& s, Vec2 p, Vec2 q) {
+  const auto meets = [&](const Polygon& poly) {
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      if (segments_intersect(p, q, poly[i], poly[(i + 1) % poly.size()])) return true;
+    return false;
+  };
+  if (meets(s.boundary)) return true;
+  for (const Polygon& o : s.obstacles)
+    if (meets(o)) return true;
+  return false;
+}
+
 inline double scene_diameter(const Scene& s) {
   Box b = bounding_box(s.boundary);
   for (const Polygon& o : s.obstacles)
@@ -238,7 +252,9 @@ inline void check_cover(const Scene& s, const CheckOptions& opt = {}) {
           // Off-centre on purpose: the middle of a forbidden piece can be the shared corner of two
           // stacked obstacles, and the nudged point would then lie on the seam between them.
           const Vec2 m = a + (t + 0.4321 * (t0 - t)) * (b - a);
-          EXPECT_FALSE(closed_free(s, m + nudge_for((t0 - t) * len) * out))
+          // Beyond it lies the forbidden set, or an obstacle thinner than the nudge (a sliver wall).
+          const Vec2 beyond = m + nudge_for((t0 - t) * len) * out;
+          EXPECT_TRUE(!closed_free(s, beyond) || meets_an_edge(s, m, beyond))
               << "region " << r << " edge " << i << ": non-artificial part opens onto free space at (" << m.x << ", "
               << m.y << ")";
         }
