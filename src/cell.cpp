@@ -223,9 +223,11 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
         const double sd = dot(table.normal[e], ro - table.anchor[e]);
         if (sd > best_sd) best_sd = sd, best = static_cast<int>(e - table.begin[j]);
       }
-      // A vertex inside a piece (within tol: touching) cannot be guarded; the base is free, so it
-      // is a vertex on the piece's boundary, in contact, and it keeps the guard it lies on.
-      if (best_sd < -ctx.tol) continue;
+      // The base is free (certified exactly), so a vertex that evaluates inside a piece is one on
+      // its boundary, in contact, seen a rounding error deep: it keeps the guard of the edge it is
+      // least inside (rows_of clamps that slack to 0).  Rounding grows with the coordinates: at
+      // 5e5 the vertex sat 1e-10 inside, past ctx.tol (1e-12 of the scene's 10 x 6 box), and a
+      // dropped guard let the robot's edge sweep over it (bench/red_team.cpp, "huge" family).
       if (best_sd > reach) continue;
       if (best_sd > 0.0 && !within_reach(ctx.pieces[j], static_cast<std::size_t>(best), ro, center, reach)) continue;
       name.guards.push_back({static_cast<int>(oi), static_cast<int>(j), best});

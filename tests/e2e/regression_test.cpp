@@ -40,14 +40,19 @@ TEST(Regression, EverySceneEndsWithItsExpectedStatus) {
     std::stringstream text;
     text << in.rdbuf();
     const json meta = json::parse(text.str()).value("regression", json::object());
-    const std::string expect = meta.value("expect", "solved");
+    // "expect": one status, or the list of honest answers (e.g. solved or no_path below the stated
+    // clearance, where only an internal error would be the bug).
+    std::vector<std::string> expect{"solved"};
+    if (meta.contains("expect")) expect = meta["expect"].is_array() ? meta["expect"].get<std::vector<std::string>>()
+                                                                 : std::vector<std::string>{meta["expect"].get<std::string>()};
     const Scene scene = load_scene(file.string());
     const PlannerOptions options = options_from_scene(scene);
     CellPlanner planner(scene, options);
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult r = planner.solve();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_EQ(to_string(r.status), expect) << r.reason;
+    EXPECT_NE(std::find(expect.begin(), expect.end(), to_string(r.status)), expect.end())
+        << to_string(r.status) << ": " << r.reason;
     if (r.status == PlanStatus::solved) {
       const Validation v = validate_path(scene, r.path);
       EXPECT_TRUE(v.valid) << v.reason;
