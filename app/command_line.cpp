@@ -151,12 +151,16 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
   plan->add_option("--reproducer", pa.reproducer,
                    "On an internal error (exit 3), write a scene file that replays it (JSON)");
+  plan->add_option("--format", pa.format,
+                   "Path file format: json (the default, with status and stats) or ompl (one state \"x y theta\" a line, "
+                   "17 significant digits, as OMPL's PathGeometric::printAsMatrix; empty unless solved)")
+      ->check(CLI::IsMember({"json", "ompl"}));
   cl->plan = plan;
 
   ValidateArgs& va = cl->validate_args;
   CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
   validate->add_option("scene", va.scene_file, "Scene file (JSON)")->required();
-  validate->add_option("path", va.path_file, "Path file (JSON)")->required();
+  validate->add_option("path", va.path_file, "Path file: JSON, or an OMPL path (one state \"x y theta\" a line), told apart by content")->required();
   validate->add_option("--tol", va.tol, "Allowed penetration (0, the default: none, decided exactly at every checked pose; the motion between them to 1e-9 * robot diameter)");
   cl->validate = validate;
 

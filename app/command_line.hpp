@@ -19,6 +19,7 @@ struct UsageError : std::runtime_error {
 
 struct PlanArgs {
   std::string scene_file, output, svg, reproducer;
+  std::string format = "json";  ///< the path file's format: "json" (the contract) or "ompl"
   bool svg_cover = false, no_certify = false;
   double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0, max_memory_mb = 0.0;
   long max_nodes = 0;

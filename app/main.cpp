@@ -3,7 +3,8 @@
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
 //                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
-//   tightfit validate SCENE.json PATH.json [--tol T]
+//                 [--format json|ompl]
+//   tightfit validate SCENE.json PATH [--tol T]      (PATH: a JSON path file or an OMPL path)
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
@@ -296,7 +297,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                     " while loading the scene";
     result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     g_stage = "writing the outputs";
-    PendingOutput(a.output, format_path_file(path_to_json(result))).commit();
+    PendingOutput(a.output, a.format == "ompl" ? format_ompl_path(result.path)
+                                               : format_path_file(path_to_json(result))).commit();
     std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
     return exit_not_solved;
   }
@@ -357,7 +359,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // Both outputs complete before either is renamed into place: a failure leaves neither (a stream
   // written before the failure stays written).
   g_stage = "writing the outputs";
-  PendingOutput path_file(a.output, format_path_file(path_to_json(result)));
+  PendingOutput path_file(a.output, a.format == "ompl" ? format_ompl_path(result.path)
+                                                       : format_path_file(path_to_json(result)));
   if (!a.svg.empty()) {
     PendingOutput picture(a.svg, svg);
     path_file.commit();
@@ -383,7 +386,9 @@ int run_validate(const ValidateArgs& a) {
   const Scene scene = load_scene_argument(a.scene_file, Termination());
   scene_options(a.scene_file, scene);  // bad settings are bad input here too
   g_stage = "loading the path";
-  const std::vector<Pose> path = load_path(a.path_file);
+  // A JSON path file or an OMPL path (printAsMatrix), told apart by the content.
+  const PathFile file = load_path_file(a.path_file);
+  const std::vector<Pose>& path = file.poses;
   g_stage = "validating the path";
   Validation v;
   if (path.empty()) {
@@ -392,11 +397,17 @@ int run_validate(const ValidateArgs& a) {
   } else {
     ValidationOptions vo;
     vo.tolerance = a.tol;
+    vo.endpoint_digits = file.digits;  // an OMPL path's ends: at the precision it was written with
     v = validate_path(scene, path, vo);
   }
   // The verdict is the command's output: a failure to write it (a full disk) is exit 4, not a silent 0.
   g_stage = "writing the verdict";
-  write_output("-", v.to_json().dump() + "\n");
+  json verdict = v.to_json();
+  if (file.ompl) {
+    verdict["format"] = "ompl";
+    verdict["digits"] = file.digits;
+  }
+  write_output("-", verdict.dump() + "\n");
   return v.valid ? exit_solved : exit_not_solved;
 }
 

@@ -42,6 +42,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -592,19 +593,234 @@ bool same_pose(const Pose& a, const Pose& b) {
   return same_value(a.x, b.x) && same_value(a.y, b.y) && same_value(a.theta, b.theta);
 }
 
+/// Whether `written` (a number printed with `digits` significant digits) is `exact` printed so: within
+/// half a unit of its last digit, with a few ulps of slack for the rounding of the difference.
+bool same_at_digits(double written, double exact, double diff, int digits) {
+  const double mag = std::max(std::fabs(written), std::fabs(exact));
+  if (mag == 0.0) return true;
+  const double unit = std::pow(10.0, std::floor(std::log10(mag)) - digits + 1);
+  const double slack = 16.0 * std::numeric_limits<double>::epsilon() * std::max(mag, 2.0 * std::numbers::pi);
+  return std::fabs(diff) <= 0.5 * unit + slack;
+}
+
+/// Path end `q` against scene pose `s` (ValidationOptions::endpoint_digits); `offset` gets q - s.
+bool same_endpoint(const Pose& q, const Pose& s, int digits, Pose& offset) {
+  offset = {q.x - s.x, q.y - s.y, q.theta - s.theta};
+  if (digits <= 0) return same_pose(q, s);
+  offset.theta = std::remainder(offset.theta, 2.0 * std::numbers::pi);
+  return same_at_digits(q.x, s.x, offset.x, digits) && same_at_digits(q.y, s.y, offset.y, digits) &&
+         same_at_digits(q.theta, s.theta, offset.theta, digits);
+}
+
 std::string fmt_pose(const Pose& q) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "(%.17g, %.17g, %.17g)", q.x, q.y, q.theta);
   return buf;
 }
 
+std::string fmt_offset(const Pose& d) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "off by (%.3g, %.3g, %.3g)", d.x, d.y, d.theta);
+  return buf;
+}
+
+/// Deepest vertex of `a` strictly inside `b` (inside = +1) or outside it (inside = -1), measured to
+/// b's boundary.
+double vertex_depth(const Polygon& a, const Polygon& b, int inside) {
+  double depth = 0.0;
+  for (const Vec2 v : a) {
+    if (point_in_polygon(b, v) != inside) continue;
+    double d = kInf;
+    for (std::size_t j = 0; j < b.size(); ++j) d = std::min(d, point_segment_distance(v, b[j], b[(j + 1) % b.size()]));
+    depth = std::max(depth, d);
+  }
+  return depth;
+}
+
+/// The outcome of certifying one segment.
+struct SegmentOutcome {
+  bool collided = false, unresolved = false;
+  double t = 0.0;  ///< where the collision was found
+  Pose pose;
+  std::string what;
+  long checks = 0;
+};
+
+/// Conservative advancement over the segment q0 -> q1 whose end poses are free with clearances d0, d1
+/// (validate.hpp); stops at the first colliding pose found.  `stop_now` is polled before each step.
+template <class StopNow>
+SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const Pose& q1, double d0, double d1,
+                               double radius, long max_checks, double& min_clearance, StopNow&& stop_now) {
+  SegmentOutcome out;
+  const double tol = checker.tolerance();
+  const double dth = q1.theta - q0.theta;
+  const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(dth);
+  if (motion == 0.0) return out;
+  struct Item {
+    double s, t, ds, dt;
+    int depth;
+  };
+  thread_local std::vector<Item> stack;
+  stack.clear();
+  stack.push_back({0.0, 1.0, d0, d1, 0});
+  while (!stack.empty() && !stop_now()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const double w = it.t - it.s;
+    const double bound = motion * w;
+    // Conservative advancement: no robot point moves farther than `bound` over the interval.
+    if (it.ds + it.dt + 2.0 * tol >= bound) continue;
+    if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
+    // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
+    // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
+    const double rho = 0.5 * radius * std::fabs(dth) * w;
+    const double dmin = std::min(it.ds, it.dt);
+    if (rho <= 2.0 * dmin + 0.5 * tol && bound > 8.0 * (it.ds + it.dt + 2.0 * tol)) {
+      ++out.checks;
+      double sweep_clear = 0.0;
+      const Pose pa = interpolate(q0, q1, it.s), pb = interpolate(q0, q1, it.t);
+      const double th_mid = q0.theta + 0.5 * (it.s + it.t) * dth;
+      if (checker.translation_free(pa, pb, th_mid, 0.5 * tol, rho + tol, sweep_clear) &&
+          rho <= sweep_clear + 0.5 * tol) {
+        continue;
+      }
+    }
+    if (it.depth >= 200 || out.checks >= max_checks) {
+      out.unresolved = true;
+      break;
+    }
+    // Split inside the part that the end distances leave uncovered.
+    const double ua = it.s + (it.ds + tol) / motion, ub = it.t - (it.dt + tol) / motion;
+    const double m = std::clamp(0.5 * (ua + ub), it.s + 0.25 * w, it.t - 0.25 * w);
+    const Pose qm = interpolate(q0, q1, m);
+    const PoseCheck pm = checker.check(qm, motion);
+    ++out.checks;
+    if (pm.collision) {
+      out.collided = true;
+      out.t = m;
+      out.pose = qm;
+      out.what = pm.what;
+      break;
+    }
+    min_clearance = std::min(min_clearance, pm.clearance);
+    stack.push_back({m, it.t, pm.clearance, it.dt, it.depth + 1});
+    stack.push_back({it.s, m, it.ds, pm.clearance, it.depth + 1});
+  }
+  return out;
+}
+
+/// The end of the certified-free prefix of q0 -> q1 (q0 free with clearance d0), given a colliding
+/// (or uncertifiable) pose at `hi`: bisected with certified sub-motions to 1e-6 of the motion, so
+/// [0, result] is certified free.
+double free_prefix(const PoseChecker& checker, const Pose& q0, const Pose& q1, double d0, double hi, double radius,
+                   long max_checks, long& checks) {
+  constexpr double eps = 1e-6;
+  double unused = kInf;
+  const auto never = [] { return false; };
+  double lo = 0.0, d_lo = d0;
+  while (hi - lo > eps) {
+    const double mid = 0.5 * (lo + hi);
+    const Pose a = interpolate(q0, q1, lo), b = interpolate(q0, q1, mid);
+    const PoseCheck pb = checker.check(b);
+    ++checks;
+    if (pb.collision) {
+      hi = mid;
+      continue;
+    }
+    const SegmentOutcome o = certify_segment(checker, a, b, d_lo, pb.clearance, radius, max_checks, unused, never);
+    checks += o.checks;
+    if (o.collided) {
+      hi = lo + (mid - lo) * o.t;
+    } else if (o.unresolved) {
+      hi = mid;  // not certified: the end may lie before mid
+    } else {
+      lo = mid;
+      d_lo = pb.clearance;
+    }
+  }
+  return lo;
+}
+
+/// Fills hit.t_enter, t_exit and the penetration for a collision found at hit.t on q0 -> q1 (q0 free).
+/// The entry is bisected with certified sub-segments (the part before it is free), the exit with pose
+/// checks; both to 1e-6 of the segment.  Only runs on a failure, so its cost does not matter much.
+void measure_stretch(const Scene& scene, const PoseChecker& checker, const Pose& q0, const Pose& q1,
+                     double radius, long max_checks, Validation::Hit& hit) {
+  constexpr double eps = 1e-6;
+  long checks = 0;
+  const double lo = free_prefix(checker, q0, q1, checker.check(q0).clearance, hit.t, radius, max_checks, checks);
+  hit.t_enter = lo;
+  // The exit: step forward to a free pose, then bisect.
+  double in = hit.t, out = 1.0;
+  for (double t = hit.t + 1.0 / 256.0; t < 1.0; t += 1.0 / 256.0) {
+    if (!checker.check(interpolate(q0, q1, t)).collision) {
+      out = t;
+      break;
+    }
+    in = t;
+  }
+  if (out < 1.0 || !checker.check(q1).collision) {
+    while (out - in > eps) {
+      const double mid = 0.5 * (in + out);
+      (checker.check(interpolate(q0, q1, mid)).collision ? in : out) = mid;
+    }
+  }
+  hit.t_exit = out;
+  hit.penetration = penetration_depth(scene, hit.pose);
+  hit.penetration_t = hit.t;
+  for (int k = 0; k <= 64; ++k) {
+    const double t = hit.t_enter + (hit.t_exit - hit.t_enter) * k / 64.0;
+    const double d = penetration_depth(scene, interpolate(q0, q1, t));
+    if (d > hit.penetration) hit.penetration = d, hit.penetration_t = t;
+  }
+}
+
 }  // namespace
+
+double penetration_depth(const Scene& scene, const Pose& q) {
+  const Polygon a = place(q, scene.robot);
+  const Box box = bounding_box(a);
+  double depth = scene.boundary.empty() ? 0.0 : vertex_depth(a, scene.boundary, -1);
+  for (const Polygon& o : scene.obstacles) {
+    if (box_gap(bounding_box(o), box) > 0.0) continue;
+    depth = std::max({depth, vertex_depth(a, o, 1), vertex_depth(o, a, 1)});
+  }
+  return depth;
+}
+
+MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free, long max_checks) {
+  MotionCheck m;
+  const double radius = checker.robot_radius();
+  const PoseCheck ca = checker.check(a);
+  ++m.checks;
+  if (ca.collision) {
+    m.t_free = 0.0;
+    return m;
+  }
+  const PoseCheck cb = checker.check(b);
+  ++m.checks;
+  double unused = kInf;
+  SegmentOutcome o;
+  if (cb.collision) {
+    o.collided = true;
+    o.t = 1.0;
+  } else {
+    o = certify_segment(checker, a, b, ca.clearance, cb.clearance, radius, max_checks, unused, [] { return false; });
+    m.checks += o.checks;
+  }
+  if (!o.collided && !o.unresolved) {
+    m.free = true;
+    return m;
+  }
+  m.t_free = need_t_free ? free_prefix(checker, a, b, ca.clearance, o.unresolved ? 1.0 : o.t, radius, max_checks, m.checks)
+                         : 0.0;
+  return m;
+}
 
 Validation validate_path(const Scene& scene, std::span<const Pose> path, const ValidationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   Validation v;
   const PoseChecker checker(scene, options.tolerance);
-  const double tol = checker.tolerance();
   const double radius = scene.robot_radius();
   auto finish = [&]() {
     v.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -615,8 +831,8 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
     return finish();
   }
   v.segments = path.size() - 1;
-  v.start_ok = same_pose(path.front(), scene.start);
-  v.goal_ok = same_pose(path.back(), scene.goal);
+  v.start_ok = same_endpoint(path.front(), scene.start, options.endpoint_digits, v.start_offset);
+  v.goal_ok = same_endpoint(path.back(), scene.goal, options.endpoint_digits, v.goal_offset);
 
   detail::StopPoll poll(options.termination, 64);
   const auto stop_now = [&] {
@@ -624,7 +840,10 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
     return v.stopped;
   };
   auto record = [&](std::size_t segment, double t, const Pose& q, const std::string& what) {
-    if (!v.first_collision) v.first_collision = Validation::Hit{segment, t, q, what};
+    if (v.first_collision) return false;
+    v.first_collision = Validation::Hit{segment, t, q, what, t, t, 0.0, t};
+    v.first_collision->penetration = penetration_depth(scene, q);
+    return true;
   };
   // The path's own poses: exact clearance (no cap), evaluated once and shared by both segments.
   std::vector<PoseCheck> ends(path.size());
@@ -640,11 +859,6 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
   std::size_t first_unresolved = 0;
   long first_unresolved_checks = 0;
 
-  struct Item {
-    double s, t, ds, dt;
-    int depth;
-  };
-  std::vector<Item> stack;
   for (std::size_t i = 0; i + 1 < path.size() && !v.stopped; ++i) {
     const Pose& q0 = path[i];
     const Pose& q1 = path[i + 1];
@@ -657,74 +871,36 @@ Validation validate_path(const Scene& scene, std::span<const Pose> path, const V
       }
       continue;
     }
-    const double dth = q1.theta - q0.theta;
-    const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(dth);
-    if (motion == 0.0) continue;
-    long seg_checks = 0;
-    bool collided = false, unresolved = false;
-    stack.clear();
-    stack.push_back({0.0, 1.0, ends[i].clearance, ends[i + 1].clearance, 0});
-    while (!stack.empty() && !stop_now()) {
-      const Item it = stack.back();
-      stack.pop_back();
-      const double w = it.t - it.s;
-      const double bound = motion * w;
-      // Conservative advancement: no robot point moves farther than `bound` over the interval.
-      if (it.ds + it.dt + 2.0 * tol >= bound) continue;
-      if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
-      // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
-      // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
-      const double rho = 0.5 * radius * std::fabs(dth) * w;
-      const double dmin = std::min(it.ds, it.dt);
-      if (rho <= 2.0 * dmin + 0.5 * tol && bound > 8.0 * (it.ds + it.dt + 2.0 * tol)) {
-        ++seg_checks;
-        double sweep_clear = 0.0;
-        const Pose pa = interpolate(q0, q1, it.s), pb = interpolate(q0, q1, it.t);
-        const double th_mid = q0.theta + 0.5 * (it.s + it.t) * dth;
-        if (checker.translation_free(pa, pb, th_mid, 0.5 * tol, rho + tol, sweep_clear) &&
-            rho <= sweep_clear + 0.5 * tol) {
-          continue;
-        }
-      }
-      if (it.depth >= 200 || seg_checks >= options.max_checks_per_segment) {
-        unresolved = true;
-        break;
-      }
-      // Split inside the part that the end distances leave uncovered.
-      const double ua = it.s + (it.ds + tol) / motion, ub = it.t - (it.dt + tol) / motion;
-      const double m = std::clamp(0.5 * (ua + ub), it.s + 0.25 * w, it.t - 0.25 * w);
-      const Pose qm = interpolate(q0, q1, m);
-      const PoseCheck pm = checker.check(qm, motion);
-      ++seg_checks;
-      if (pm.collision) {
-        collided = true;
-        record(i, m, qm, pm.what);
-        break;
-      }
-      v.min_clearance = std::min(v.min_clearance, pm.clearance);
-      stack.push_back({m, it.t, pm.clearance, it.dt, it.depth + 1});
-      stack.push_back({it.s, m, it.ds, pm.clearance, it.depth + 1});
-    }
-    v.checks += seg_checks;
-    if (collided) {
+    const SegmentOutcome o = certify_segment(checker, q0, q1, ends[i].clearance, ends[i + 1].clearance, radius,
+                                             options.max_checks_per_segment, v.min_clearance, stop_now);
+    v.checks += o.checks;
+    if (o.collided) {
       ++v.collisions;
-    } else if (unresolved) {
-      if (v.unresolved == 0) first_unresolved = i, first_unresolved_checks = seg_checks;
+      if (record(i, o.t, o.pose, o.what))
+        measure_stretch(scene, checker, q0, q1, radius, options.max_checks_per_segment, *v.first_collision);
+    } else if (o.unresolved) {
+      if (v.unresolved == 0) first_unresolved = i, first_unresolved_checks = o.checks;
       ++v.unresolved;
     }
   }
   if (v.collisions > 0) v.min_clearance = 0.0;
   v.valid = v.start_ok && v.goal_ok && v.collisions == 0 && v.unresolved == 0 && !v.stopped;
+  const std::string precision =
+      options.endpoint_digits > 0 ? " (beyond the path's " + std::to_string(options.endpoint_digits) + " significant digits, theta modulo 2 pi)" : "";
   if (v.stopped) {
     v.reason = "stopped on request before the check was complete";
   } else if (!v.start_ok) {
-    v.reason = "path starts at " + fmt_pose(path.front()) + ", scene start is " + fmt_pose(scene.start);
+    v.reason = "path starts at " + fmt_pose(path.front()) + ", scene start is " + fmt_pose(scene.start) + ", " +
+               fmt_offset(v.start_offset) + precision;
   } else if (!v.goal_ok) {
-    v.reason = "path ends at " + fmt_pose(path.back()) + ", scene goal is " + fmt_pose(scene.goal);
+    v.reason = "path ends at " + fmt_pose(path.back()) + ", scene goal is " + fmt_pose(scene.goal) + ", " +
+               fmt_offset(v.goal_offset) + precision;
   } else if (v.first_collision) {
-    v.reason = std::to_string(v.collisions) + " colliding segment(s); first: segment " +
-               std::to_string(v.first_collision->segment) + " at t=" + detail::format_number(v.first_collision->t) +
-               ": " + v.first_collision->what;
+    const Validation::Hit& h = *v.first_collision;
+    v.reason = std::to_string(v.collisions) + " colliding segment(s); first: segment " + std::to_string(h.segment) +
+               " at t=" + detail::format_number(h.t) + ": " + h.what + "; it collides over t in [" +
+               detail::format_number(h.t_enter) + ", " + detail::format_number(h.t_exit) + "], penetration " +
+               detail::format_number(h.penetration) + " at t=" + detail::format_number(h.penetration_t);
   } else if (v.unresolved > 0) {
     v.reason = std::to_string(v.unresolved) + " unresolved segment(s); first: segment " +
                std::to_string(first_unresolved) + " after " + std::to_string(first_unresolved_checks) + " checks";
@@ -744,12 +920,18 @@ nlohmann::json Validation::to_json() const {
   j["min_clearance"] = std::isfinite(min_clearance) ? nlohmann::json(min_clearance) : nlohmann::json(nullptr);
   j["start_ok"] = start_ok;
   j["goal_ok"] = goal_ok;
+  j["start_offset"] = {start_offset.x, start_offset.y, start_offset.theta};
+  j["goal_offset"] = {goal_offset.x, goal_offset.y, goal_offset.theta};
   if (stopped) j["stopped"] = true;
   if (first_collision) {
     j["first_collision"] = {{"segment", first_collision->segment},
                             {"t", first_collision->t},
                             {"pose", {first_collision->pose.x, first_collision->pose.y, first_collision->pose.theta}},
-                            {"what", first_collision->what}};
+                            {"what", first_collision->what},
+                            {"t_enter", first_collision->t_enter},
+                            {"t_exit", first_collision->t_exit},
+                            {"penetration", first_collision->penetration},
+                            {"penetration_t", first_collision->penetration_t}};
   } else {
     j["first_collision"] = nullptr;
   }

@@ -73,6 +73,7 @@ class PoseChecker {
   bool translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
                         double& clearance) const;
   double tolerance() const { return tol_; }
+  double robot_radius() const { return scene_.robot_radius(); }  ///< Scene::robot_radius of its scene
   bool exact() const { return exact_; }
 
  private:
@@ -94,6 +95,11 @@ struct ValidationOptions {
   /// the result is invalid with `stopped` set (the planner passes its own, so that certifying honours
   /// the time limit).  The default never expires.
   Termination termination = Termination();
+  /// How the path's first and last poses are compared with the scene's start and goal.  0: equal
+  /// within 1e-9 relative (a path tightfit wrote).  p > 0: a path written with p significant digits
+  /// (an OMPL path file): each coordinate within half a unit of its p-th significant digit, theta
+  /// modulo 2 pi.
+  int endpoint_digits = 0;
 };
 
 struct Validation {
@@ -103,20 +109,55 @@ struct Validation {
   std::size_t unresolved = 0;        ///< segments that hit max_checks_per_segment
   long checks = 0;                   ///< pose evaluations
   double min_clearance = INFINITY;   ///< smallest distance seen at evaluated poses
-  bool start_ok = false;             ///< first pose equals the scene start (1e-9 relative)
-  bool goal_ok = false;              ///< last pose equals the scene goal (1e-9 relative)
+  bool start_ok = false;             ///< first pose equals the scene start (ValidationOptions::endpoint_digits)
+  bool goal_ok = false;              ///< last pose equals the scene goal (ValidationOptions::endpoint_digits)
+  /// Path's first (last) pose minus the scene's start (goal); theta wrapped into [-pi, pi] when the
+  /// endpoints are compared modulo 2 pi.
+  Pose start_offset{0.0, 0.0, 0.0}, goal_offset{0.0, 0.0, 0.0};
   bool stopped = false;              ///< ValidationOptions::termination ended the check early (invalid)
   struct Hit {
     std::size_t segment = 0;
     double t = 0.0;
     Pose pose;
     std::string what;
+    /// The colliding stretch of the segment around `t`: poses in (t_enter, t_exit) collide, the
+    /// segment up to t_enter is free (certified), and t_exit is the first free pose after t (to 1e-6
+    /// of the segment; 1 when it collides to its end).
+    double t_enter = 0.0, t_exit = 0.0;
+    /// The deepest penetration seen over the stretch (65 evenly spaced poses and `t`): the largest
+    /// distance of a robot vertex inside an obstacle (or outside the boundary) to its boundary, or of
+    /// an obstacle vertex inside the robot to the robot's boundary.  A lower bound of the depth.
+    double penetration = 0.0;
+    double penetration_t = 0.0;  ///< where on the segment that depth was seen
   };
   std::optional<Hit> first_collision;
   std::string reason;                ///< one line: why invalid, or "ok"
   double time_s = 0.0;
   nlohmann::json to_json() const;    ///< the one-line verdict printed by `tightfit validate`
 };
+
+/// The vertex penetration depth of the robot placed at q (Validation::Hit::penetration): 0 when no
+/// vertex lies strictly inside the other polygon.  O(n m).
+double penetration_depth(const Scene& scene, const Pose& q);
+
+/// The outcome of check_motion.
+struct MotionCheck {
+  bool free = false;   ///< the whole motion is certified free (to the checker's tolerance)
+  /// When not free: the motion over [0, t_free] is certified free and a pose within 1e-6 (of the
+  /// motion) after t_free collides (or could not be certified within the check budget).  1 when free;
+  /// 0 when the first pose itself collides.
+  double t_free = 1.0;
+  long checks = 0;     ///< pose evaluations
+};
+
+/// Certified check of the single motion a -> b (linear interpolation of x, y, theta), as
+/// validate_path certifies one segment: no pose of it penetrates deeper than the checker's tolerance.
+/// `need_t_free`: also find where the free part ends when it collides (about 20 more certified
+/// sub-motions; otherwise t_free is only a lower bound: 0).  `max_checks` as
+/// ValidationOptions::max_checks_per_segment.  Thread-safe for one checker from several threads.
+/// Cost: two exact pose checks plus O(motion / clearance) bounded ones.
+MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free = false,
+                         long max_checks = 1'000'000);
 
 /// Certified check of `path` (poses joined by linear interpolation of x, y, theta).  The path must
 /// start at scene.start and end at scene.goal.  Cost: O(n m) per evaluated pose; the number of poses
