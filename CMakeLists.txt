@@ -40,6 +40,36 @@ target_include_directories(tightfit_import SYSTEM PRIVATE ${TIGHTFIT_POLYCLIPPIN
 target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp ${TIGHTFIT_POLYCLIPPING_LIBRARY})
 target_compile_options(tightfit_import PRIVATE ${TIGHTFIT_WARNINGS})
 
+# tightfit inside OMPL (tightfit::ompl: a state validity checker, a certified motion validator, CellPlanner
+# as an ompl::base::Planner): a library of its own, built when OMPL (Debian's libompl-dev) is found, so
+# that nothing else depends on OMPL.  OMPL's (and Boost's / Eigen's) headers are SYSTEM includes so that
+# their warnings do not trip -Werror.  omplConfig.cmake lists Boost's unversioned libboost_*.so dev links
+# (and "ode"), which Debian installs only with the -dev packages; libompl.so records its own dependencies
+# (DT_NEEDED), so only the entries that exist as files are linked.
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  set(TIGHTFIT_OMPL_LIBS "")
+  foreach(lib ${OMPL_LIBRARIES})
+    if(IS_ABSOLUTE "${lib}" AND EXISTS "${lib}")
+      list(APPEND TIGHTFIT_OMPL_LIBS "${lib}")
+    endif()
+  endforeach()
+  file(GLOB TIGHTFIT_OMPL_SOURCES CONFIGURE_DEPENDS src/ompl/*.cpp)
+  add_library(tightfit_ompl STATIC ${TIGHTFIT_OMPL_SOURCES})
+  add_library(tightfit::ompl ALIAS tightfit_ompl)
+  target_include_directories(tightfit_ompl PUBLIC include PRIVATE src)
+  target_include_directories(tightfit_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(tightfit_ompl PUBLIC tightfit_lib ${TIGHTFIT_OMPL_LIBS})
+  target_compile_options(tightfit_ompl PRIVATE ${TIGHTFIT_WARNINGS})
+  add_executable(ompl_example examples/ompl_example.cpp)
+  target_link_libraries(ompl_example PRIVATE tightfit::ompl)
+  target_compile_options(ompl_example PRIVATE ${TIGHTFIT_WARNINGS})
+  target_compile_definitions(ompl_example PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
+  set_target_properties(ompl_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+else()
+  message(STATUS "OMPL not found: tightfit_ompl, ompl_example and ompl_compare are not built")
+endif()
+
 add_executable(tightfit app/main.cpp app/command_line.cpp)
 target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})

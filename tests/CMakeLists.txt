@@ -15,6 +15,8 @@ add_subdirectory(support)
 # TIGHTFIT_TEST_GLOB narrows the program to some files while one stage is being worked on.
 set(TIGHTFIT_TEST_GLOB "unit/*.cpp;property/*.cpp;e2e/*.cpp;cli/*.cpp" CACHE STRING "test sources")
 file(GLOB TIGHTFIT_TEST_SOURCES CONFIGURE_DEPENDS ${TIGHTFIT_TEST_GLOB})
+# The tests of tightfit::ompl (e2e/ompl_integration_*.cpp) are a program of their own, built when OMPL is.
+list(FILTER TIGHTFIT_TEST_SOURCES EXCLUDE REGEX "e2e/ompl_integration_[^/]*[.]cpp$")
 add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
 target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR} ${GMP_INCLUDE_DIR})
 target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_import tightfit_scene_generators GTest::gtest_main
@@ -37,3 +39,13 @@ target_link_libraries(tightfit_alloc_tests PRIVATE tightfit_lib GTest::gtest_mai
 target_compile_options(tightfit_alloc_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_alloc_tests PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
 gtest_discover_tests(tightfit_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# tightfit::ompl inside OMPL: its validity checkers, the planner adapter, ompl::tools::Benchmark.
+if(TARGET tightfit_ompl)
+  file(GLOB TIGHTFIT_OMPL_TEST_SOURCES CONFIGURE_DEPENDS e2e/ompl_integration_*.cpp)
+  add_executable(tightfit_ompl_tests ${TIGHTFIT_OMPL_TEST_SOURCES})
+  target_link_libraries(tightfit_ompl_tests PRIVATE tightfit::ompl tightfit_import GTest::gtest_main)
+  target_compile_options(tightfit_ompl_tests PRIVATE ${TIGHTFIT_WARNINGS})
+  target_compile_definitions(tightfit_ompl_tests PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
+  gtest_discover_tests(tightfit_ompl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
