@@ -31,31 +31,19 @@ if(NOT TARGET tightfit_scene_generators)
 endif()
 target_link_libraries(scale PRIVATE tightfit_scene_generators)
 target_link_libraries(table1 PRIVATE tightfit_scene_generators)  # turned_scene.hpp
+target_link_libraries(validate_cost PRIVATE tightfit_import)  # OMPL.app's problems
 if(TARGET stress)
   target_link_libraries(stress PRIVATE tightfit_scene_generators)
   target_compile_definitions(stress PRIVATE
     TIGHTFIT_ORACLE="${PROJECT_SOURCE_DIR}/tests/oracle/validate_path.py")
 endif()
 
-# ompl_compare compares tightfit with OMPL's planners: only this target links OMPL.  OMPL's (and
-# Boost's / Eigen's) headers are SYSTEM includes so that their warnings do not trip -Werror.  Without
-# OMPL the target is left out of the default build.
+# ompl_compare compares tightfit with OMPL's planners: only this bench links OMPL, through tightfit::ompl
+# (found at the top level).  Without OMPL the target is left out of the default build.
 if(TARGET ompl_compare)
-  find_package(ompl QUIET)
-  if(OMPL_FOUND)
-    target_include_directories(ompl_compare SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-    # omplConfig.cmake lists Boost's unversioned libboost_*.so dev links (and "ode"), which Debian
-    # installs only with the -dev packages; libompl.so records its own dependencies (DT_NEEDED), so
-    # link just the entries that exist as files.
-    set(TIGHTFIT_OMPL_LIBS "")
-    foreach(lib ${OMPL_LIBRARIES})
-      if(IS_ABSOLUTE "${lib}" AND EXISTS "${lib}")
-        list(APPEND TIGHTFIT_OMPL_LIBS "${lib}")
-      endif()
-    endforeach()
-    target_link_libraries(ompl_compare PRIVATE ${TIGHTFIT_OMPL_LIBS} tightfit_import)
+  if(TARGET tightfit_ompl)
+    target_link_libraries(ompl_compare PRIVATE tightfit::ompl tightfit_import)
   else()
-    message(STATUS "OMPL not found: ompl_compare is not built by default")
     set_target_properties(ompl_compare PROPERTIES EXCLUDE_FROM_ALL TRUE)
   endif()
 endif()

@@ -4,17 +4,32 @@
 // this machine by this program.
 //
 //   ompl_compare [--time-limit S] [--tightfit-time-limit S] [--seeds N] [--scenes DIR]
-//                [--omplapp DIR] [NAME...]
+//                [--omplapp DIR] [--ompl-log FILE] [NAME...]
 //
 // --time-limit: seconds per OMPL run (default 2); --tightfit-time-limit: seconds for tightfit's run
 // (default: the same); --seeds: OMPL runs per planner, seeds 1..N (default 3); --scenes: the corpus
 // folder (default the source tree's examples/scenes); --omplapp: a folder of OMPL.app problems
 // (e.g. /work/shared/omplapp/2D; none by default, their licence keeps them out of the repository);
+// --ompl-log FILE: also write the runs in OMPL's benchmark log format (Benchmark::saveResultsToStream's
+// grammar, read by OMPL's ompl_benchmark_statistics into Planner Arena's SQLite database): one
+// experiment per scene, in FILE when one scene is planned, else in FILE's stem + "." + scene + its
+// extension; planners geometric_tightfit, geometric_NAME (OMPL's discrete motion check) and, for
+// OMPL.app problems, geometric_NAME_certified (the certified motion validator);
 // NAME...: only the scenes with these names (file stems).
+//
+// Path quality: every solved OMPL path is simplified (PathSimplifier::simplify, for at most the run's
+// time limit, under the run's own motion validator) and certified again.  Lengths are in (x, y, R theta),
+// R the robot radius (Scene::robot_radius): the sum over segments of sqrt(dx^2 + dy^2 + (R dtheta)^2).
+// The second table puts tightfit's path length beside the shortest certified simplified OMPL path of
+// each planner and of all.
+//
+// OMPL.app problems both ways: each OMPL planner also runs with tightfit_ompl::CertifiedMotionValidator
+// (every motion certified continuously for the whole polygon) in place of the DiscreteMotionValidator;
+// the third table gives both.
 //
 // OMPL setup (what a user does): SE2StateSpace; bounds = the scene boundary's bounding box, or for an
 // OMPL.app problem its volume (the bounds of the reference point, as in OMPL.app).  State validity is
-// tightfit's own whole-polygon pose check (PoseChecker::check().collision == false); motions are
+// tightfit's own whole-polygon pose check (tightfit_ompl::StateValidityChecker); motions are
 // checked by OMPL's DiscreteMotionValidator at the resolution below; the goal threshold is
 // 1e-9 * robot diameter; only an exact solution counts as solved.  Planners: RRTConnect, and KPIECE1,
 // PRM, EST, LBKPIECE1 of which the best is shown (most runs solved, then the smallest median).
@@ -49,6 +64,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -56,6 +72,8 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -69,7 +87,14 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <ompl/config.h>
+#include <ompl/geometric/PathSimplifier.h>
+
 #include "tightfit/import_omplapp.hpp"
+#include "tightfit/ompl/motion_validator.hpp"
+#include "tightfit/ompl/se2.hpp"
+#include "tightfit/ompl/state_validity.hpp"
+#include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
 #include "tightfit/validate.hpp"
@@ -113,6 +138,11 @@ struct RunResult {
   double time_s = 0.0;    ///< wall time of SimpleSetup::solve (after setup)
   double resolution = 0.0;
   long states = 0;
+  int status_code = 0;    ///< ompl::base::PlannerStatus::StatusType
+  double length = NAN;    ///< of the raw path, in (x, y, R theta)
+  double simplified_length = NAN;
+  bool simplified_certified = false;
+  double simplify_s = 0.0;
   char status[48] = {};
 };
 
@@ -123,6 +153,7 @@ struct TightfitRun {
   bool certified = false;  ///< validate_path, again, on the returned path
   double time_s = 0.0;
   long opened = 0, closed = 0, steps = 0;
+  double length = NAN;  ///< in (x, y, R theta)
   char status[32] = {};
 };
 
@@ -158,15 +189,15 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
   return std::make_shared<og::LBKPIECE1>(si);
 }
 
-std::shared_ptr<ob::SE2StateSpace> make_space(const Box& b) {
-  auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, b.lo.x);
-  bounds.setHigh(0, b.hi.x);
-  bounds.setLow(1, b.lo.y);
-  bounds.setHigh(1, b.hi.y);
-  space->setBounds(bounds);
-  return space;
+using tightfit_ompl::make_space;
+
+/// Path length in (x, y, R theta): the sum over segments of sqrt(dx^2 + dy^2 + (R dtheta)^2).
+double path_length(const std::vector<Pose>& path, double radius) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    l += std::sqrt(std::pow(path[i].x - path[i - 1].x, 2) + std::pow(path[i].y - path[i - 1].y, 2) +
+                   std::pow(radius * (path[i].theta - path[i - 1].theta), 2));
+  return l;
 }
 
 /// The largest robot-point travel between two checked states at `resolution`, over a pure
@@ -199,20 +230,18 @@ double resolution_for(const Problem& p) {
 }
 
 /// One OMPL run, in this (child) process.  Everything OMPL is created after setSeed.
-RunResult run_ompl(const Problem& p, const std::string& planner, int seed, double seconds) {
+RunResult run_ompl(const Problem& p, const std::string& planner, int seed, double seconds, bool certified_motions) {
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   const Scene& scene = p.scene;
   RunResult r;
   r.resolution = resolution_for(p);
   const auto space = make_space(p.bounds);
   og::SimpleSetup ss(space);
-  const auto checker = std::make_shared<PoseChecker>(scene);
-  // cap = 0: only the collision verdict is wanted (obstacles beyond the tolerance are skipped).
-  ss.setStateValidityChecker([checker](const ob::State* st) {
-    const auto* s = st->as<ob::SE2StateSpace::StateType>();
-    return !checker->check({s->getX(), s->getY(), s->getYaw()}, 0.0).collision;
-  });
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(r.resolution);
+  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
+  const auto shared = std::make_shared<const Scene>(scene);
+  si->setStateValidityChecker(std::make_shared<tightfit_ompl::StateValidityChecker>(si, shared));
+  si->setStateValidityCheckingResolution(r.resolution);
+  if (certified_motions) si->setMotionValidator(std::make_shared<tightfit_ompl::CertifiedMotionValidator>(si, shared));
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(scene.start.x, scene.start.y);
   start->setYaw(wrap_pi(scene.start.theta));
@@ -226,13 +255,25 @@ RunResult run_ompl(const Problem& p, const std::string& planner, int seed, doubl
   const ob::PlannerStatus status = ss.solve(seconds);
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::snprintf(r.status, sizeof r.status, "%s", status.asString().c_str());
+  r.status_code = static_cast<int>(ob::PlannerStatus::StatusType(status));
   r.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (!r.solved) return r;
-  const std::vector<Pose> poses = to_poses(ss.getSolutionPath(), scene, r.turns);
-  Scene target = scene;  // the same physical goal, at the winding the path arrives with
-  target.goal.theta = scene.goal.theta + kTwoPi * r.turns;
-  r.states = static_cast<long>(poses.size());
-  r.certified = validate_path(target, poses).valid;
+  const double radius = scene.robot_radius();
+  const auto certify = [&](const og::PathGeometric& path, double& length) {
+    int turns = 0;
+    const std::vector<Pose> poses = to_poses(path, scene, turns);
+    Scene target = scene;  // the same physical goal, at the winding the path arrives with
+    target.goal.theta = scene.goal.theta + kTwoPi * turns;
+    length = path_length(poses, radius);
+    return std::pair{validate_path(target, poses).valid, static_cast<long>(poses.size())};
+  };
+  std::tie(r.certified, r.states) = certify(ss.getSolutionPath(), r.length);
+  // What an OMPL user does next: simplify (shortcutting and smoothing, under the same motion check).
+  const auto s0 = std::chrono::steady_clock::now();
+  og::PathGeometric simplified(ss.getSolutionPath());
+  og::PathSimplifier(si).simplify(simplified, seconds);
+  r.simplify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  r.simplified_certified = certify(simplified, r.simplified_length).first;
   return r;
 }
 
@@ -244,6 +285,7 @@ TightfitRun run_tightfit(const Problem& p, double seconds) {
   const PlanResult r = planner.solve();
   t.solved = r.status == PlanStatus::solved;
   t.certified = t.solved && validate_path(p.scene, r.path).valid;
+  if (t.solved) t.length = path_length(r.path, p.scene.robot_radius());
   t.time_s = r.stats.time_s;
   t.opened = r.stats.opened_nodes;
   t.closed = r.stats.closed_nodes;
@@ -362,6 +404,7 @@ struct Options {
   int seeds = 3;
   std::string scenes = TIGHTFIT_SCENES_DIR;
   std::string omplapp;
+  std::string ompl_log;  ///< --ompl-log: OMPL benchmark log(s); empty: none
   std::vector<std::string> names;
 };
 
@@ -386,6 +429,8 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.scenes = argv[++i];
     } else if (a == "--omplapp" && i + 1 < argc) {
       o.omplapp = argv[++i];
+    } else if (a == "--ompl-log" && i + 1 < argc) {
+      o.ompl_log = argv[++i];
     } else if (!a.empty() && a[0] != '-') {
       o.names.push_back(a);
     } else {
@@ -461,7 +506,150 @@ struct Row {
   double resolution = kDefaultResolution;
   TightfitRun tightfit;
   std::map<std::string, std::vector<RunResult>> runs;  ///< by planner
+  /// OMPL.app problems: the same planners under the certified motion validator.
+  std::map<std::string, std::vector<RunResult>> certified_runs;
+  double seconds = 0.0;  ///< wall time spent on the row
 };
+
+std::vector<std::string> planner_names() {
+  std::vector<std::string> planners = {kReference};
+  planners.insert(planners.end(), std::begin(kOthers), std::end(kOthers));
+  return planners;
+}
+
+std::string fmt_length(double l) {
+  if (!std::isfinite(l)) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", l);
+  return buf;
+}
+
+/// The shortest certified simplified path among `runs`; NaN when none.
+double shortest_certified(const std::vector<RunResult>& runs) {
+  double best = NAN;
+  for (const RunResult& r : runs)
+    if (r.solved && r.simplified_certified && !(r.simplified_length >= best)) best = r.simplified_length;
+  return best;
+}
+
+int simplified_certified_count(const std::vector<RunResult>& runs) {
+  return static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const RunResult& r) { return r.simplified_certified; }));
+}
+
+/// Path quality: tightfit's length beside each planner's shortest certified simplified path.
+void print_length_row(const Row& row) {
+  const Problem& p = *row.problem;
+  std::string line = "| " + p.name + " | " + fmt_length(row.tightfit.length) + " |";
+  double best = NAN;
+  std::string best_planner = "–";
+  for (const std::string& name : planner_names()) {
+    const std::vector<RunResult>& runs = row.runs.at(name);
+    const double l = shortest_certified(runs);
+    char cell[64];
+    std::snprintf(cell, sizeof cell, " %s (%d/%zu) |", fmt_length(l).c_str(), simplified_certified_count(runs), runs.size());
+    line += cell;
+    if (std::isfinite(l) && !(l >= best)) best = l, best_planner = name;
+  }
+  char tail[96] = " – |";
+  if (std::isfinite(best) && std::isfinite(row.tightfit.length)) std::snprintf(tail, sizeof tail, " %.3g |", row.tightfit.length / best);
+  std::printf("%s %s (%s) |%s\n", line.c_str(), fmt_length(best).c_str(), best_planner.c_str(), tail);
+}
+
+/// OMPL.app problems both ways: OMPL's discrete motion check beside the certified motion validator.
+void print_both_ways_row(const Row& row, const Options& o) {
+  for (const std::string& name : planner_names()) {
+    const auto& d = row.runs.at(name);
+    const auto it = row.certified_runs.find(name);
+    if (it == row.certified_runs.end()) return;
+    const auto& c = it->second;
+    std::printf("| %s | %s | %s | %s | %d/%zu | %s |\n", row.problem->name.c_str(), name.c_str(), success(d).c_str(),
+                fmt_time(censored_median(d), o.time_limit).c_str(), solved_count(c), c.size(),
+                fmt_time(censored_median(c), o.time_limit).c_str());
+  }
+}
+
+/// The file the OMPL log of `scene` goes to (--ompl-log; see the file comment).
+std::string log_file_for(const Options& o, const std::string& scene, std::size_t scenes) {
+  if (scenes == 1) return o.ompl_log;
+  const fs::path f(o.ompl_log);
+  return (f.parent_path() / (f.stem().string() + "." + scene + f.extension().string())).string();
+}
+
+std::string log_number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// One run's values, in the order of kLogProperties.
+std::string log_run(double time_s, bool solved, int status, double length, double simplified_length, bool certified,
+                    bool simplified_certified, double simplify_s, int seed) {
+  std::string out;
+  for (const std::string& v : {log_number(time_s), std::string(solved ? "1" : "0"), std::to_string(status),
+                               log_number(length), log_number(simplified_length), std::string(certified ? "1" : "0"),
+                               std::string(simplified_certified ? "1" : "0"), log_number(simplify_s), std::to_string(seed)})
+    out += v + "; ";
+  return out + "\n";
+}
+
+const char* const kLogProperties[] = {"time REAL", "solved BOOLEAN", "status ENUM", "length REAL", "simplified length REAL",
+                                      "certified BOOLEAN", "simplified certified BOOLEAN", "simplification time REAL",
+                                      "seed INTEGER"};
+
+/// The row's runs as one OMPL benchmark experiment (Benchmark::saveResultsToStream's grammar, as
+/// ompl_benchmark_statistics reads it).  Written atomically.
+void write_ompl_log(const Row& row, const Options& o, const std::string& file) {
+  const Problem& p = *row.problem;
+  // config.h's OMPL_VERSION is empty in Debian's build; the numeric parts are not.
+  std::string out = "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." +
+                    std::to_string(OMPL_PATCH_VERSION) + "\n";
+  out += "Experiment " + p.name + "\n";
+  char host[256] = "localhost";
+  gethostname(host, sizeof host - 1);
+  out += std::string("Running on ") + host + "\n";
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  out += std::string("Starting at ") + date + "\n";
+  out += "<<<|\nScene " + p.name + (p.omplapp ? " (OMPL.app)" : " (tightfit corpus)") +
+         "; tightfit ompl_compare; SE2StateSpace; state validity: tightfit_ompl::StateValidityChecker\n|>>>\n";
+  out += "<<<|\n|>>>\n";
+  out += "1 is the random seed\n";
+  out += log_number(o.time_limit) + " seconds per run\n";
+  out += "4096 MB per run\n";
+  out += std::to_string(o.seeds) + " runs per planner\n";
+  out += log_number(row.seconds) + " seconds spent to collect the data\n";
+  out += "1 enum type\nstatus";
+  for (int k = 0; k < ob::PlannerStatus::TYPE_COUNT; ++k)
+    out += "|" + ob::PlannerStatus(static_cast<ob::PlannerStatus::StatusType>(k)).asString();
+  out += "\n";
+  std::vector<std::pair<std::string, const std::vector<RunResult>*>> planners;
+  for (const std::string& name : planner_names()) planners.emplace_back("geometric_" + name, &row.runs.at(name));
+  for (const auto& [name, runs] : row.certified_runs) planners.emplace_back("geometric_" + name + "_certified", &runs);
+  out += std::to_string(planners.size() + 1) + " planners\n";
+  const auto header = [&](const std::string& name, std::size_t runs) {
+    out += name + "\n0 common properties\n" + std::to_string(std::size(kLogProperties)) + " properties for each run\n";
+    for (const char* prop : kLogProperties) out += std::string(prop) + "\n";
+    out += std::to_string(runs) + " runs\n";
+  };
+  const TightfitRun& t = row.tightfit;
+  header("geometric_tightfit", 1);
+  const int t_status = t.solved ? ob::PlannerStatus::EXACT_SOLUTION
+                       : std::string(t.status) == "limit" ? ob::PlannerStatus::TIMEOUT
+                       : t.finished ? ob::PlannerStatus::ABORT : ob::PlannerStatus::CRASH;
+  out += log_run(t.time_s, t.solved, t_status, t.length, t.length, t.certified, t.certified, 0.0, 0);
+  out += ".\n";
+  for (const auto& [name, runs] : planners) {
+    header(name, runs->size());
+    int seed = 1;
+    for (const RunResult& r : *runs)
+      out += log_run(r.time_s, r.solved, r.finished ? r.status_code : static_cast<int>(ob::PlannerStatus::CRASH),
+                     r.length, r.simplified_length, r.certified, r.simplified_certified, r.simplify_s, seed++);
+    out += ".\n";
+  }
+  write_file_atomically(file, out);
+}
 
 void print_row(const Row& row, const Options& o) {
   const Problem& p = *row.problem;
@@ -502,7 +690,7 @@ int main(int argc, char** argv) {
   if (!parse_args(argc, argv, o)) {
     std::fprintf(stderr,
                  "usage: ompl_compare [--time-limit S] [--tightfit-time-limit S] [--seeds N] [--scenes DIR] "
-                 "[--omplapp DIR] [NAME...]\n");
+                 "[--omplapp DIR] [--ompl-log FILE] [NAME...]\n");
     return 2;
   }
 #if defined(__GLIBC__)
@@ -532,17 +720,32 @@ int main(int argc, char** argv) {
     if (died) std::snprintf(row.tightfit.status, sizeof row.tightfit.status, "died (%s)", why.c_str());
     std::fprintf(stderr, "  %s tightfit: %s %.3f s, %ld closed\n", p.name.c_str(), row.tightfit.status, row.tightfit.time_s,
                  row.tightfit.closed);
-    std::vector<std::string> planners = {kReference};
-    planners.insert(planners.end(), std::begin(kOthers), std::end(kOthers));
-    for (const std::string& planner : planners) {
-      for (int seed = 1; seed <= o.seeds; ++seed) {
-        RunResult r = forked<RunResult>([&] { return run_ompl(p, planner, seed, o.time_limit); }, o.time_limit, died, why);
-        if (died) std::snprintf(r.status, sizeof r.status, "died (%s)", why.c_str());
-        if (r.finished) row.resolution = r.resolution;
-        std::fprintf(stderr, "  %s %s seed %d: %s %.3f s%s\n", p.name.c_str(), planner.c_str(), seed, r.status, r.time_s,
-                     r.solved ? (r.certified ? ", certified" : ", NOT certified") : "");
-        row.runs[planner].push_back(r);
+    const auto row_started = std::chrono::steady_clock::now();
+    for (const bool certified_motions : {false, true}) {
+      if (certified_motions && !p.omplapp) break;  // both ways: OMPL.app's problems
+      for (const std::string& planner : planner_names()) {
+        for (int seed = 1; seed <= o.seeds; ++seed) {
+          RunResult r = forked<RunResult>([&] { return run_ompl(p, planner, seed, o.time_limit, certified_motions); },
+                                          2.0 * o.time_limit, died, why);
+          if (died) std::snprintf(r.status, sizeof r.status, "died (%s)", why.c_str());
+          if (r.finished) row.resolution = r.resolution;
+          std::fprintf(stderr, "  %s %s%s seed %d: %s %.3f s%s\n", p.name.c_str(), planner.c_str(),
+                       certified_motions ? " (certified motions)" : "", seed, r.status, r.time_s,
+                       r.solved ? (r.certified ? ", certified" : ", NOT certified") : "");
+          (certified_motions ? row.certified_runs : row.runs)[planner].push_back(r);
+        }
       }
+    }
+    row.seconds = row.tightfit.time_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - row_started).count();
+    if (!o.ompl_log.empty()) {
+      const std::string file = log_file_for(o, p.name, problems.size());
+      try {
+        write_ompl_log(row, o, file);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "ompl_compare: %s\n", e.what());
+        return 1;
+      }
+      std::fprintf(stderr, "  %s: OMPL benchmark log written to %s\n", p.name.c_str(), file.c_str());
     }
     rows.push_back(std::move(row));
   }
@@ -562,6 +765,27 @@ int main(int argc, char** argv) {
               "tightfit / RRT-Connect |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) print_row(row, o);
+
+  std::printf("\n## Path length in (x, y, R theta), R the robot radius\n\n");
+  std::printf("tightfit: its certified path. Each OMPL planner: the shortest of its simplified paths "
+              "(PathSimplifier::simplify) that tightfit::validate_path certifies, and (certified/runs). "
+              "ratio: tightfit / the shortest certified OMPL path.\n\n");
+  std::string head = "| scene | tightfit |", rule = "|---|---|";
+  for (const std::string& name : planner_names()) head += " " + name + " |", rule += "---|";
+  std::printf("%s shortest certified OMPL | tightfit / shortest |\n%s---|---|\n", head.c_str(), rule.c_str());
+  for (const Row& row : rows) print_length_row(row);
+
+  bool any_omplapp = false;
+  for (const Row& row : rows) any_omplapp = any_omplapp || !row.certified_runs.empty();
+  if (any_omplapp) {
+    std::printf("\n## OMPL.app problems both ways: OMPL's discrete motion check and the certified motion validator\n\n");
+    std::printf("discrete: DiscreteMotionValidator at the resolution of the first table; solved (cert.): exact "
+                "solutions, and how many validate_path certifies. certified: tightfit_ompl::CertifiedMotionValidator "
+                "(every motion certified continuously: every path it returns is certified). Medians as above.\n\n");
+    std::printf("| problem | planner | discrete solved (cert.) | discrete median s | certified solved | certified median s |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+    for (const Row& row : rows) print_both_ways_row(row, o);
+  }
   std::fprintf(stderr, "ompl_compare: %.0f s in all\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return 0;

@@ -49,3 +49,14 @@ if(TARGET tightfit_ompl)
   target_compile_definitions(tightfit_ompl_tests PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
   gtest_discover_tests(tightfit_ompl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# ompl_compare --ompl-log read by OMPL's own ompl_benchmark_statistics (Debian's ompl-demos) into Planner
+# Arena's database (tests/e2e/ompl_log_test.py).
+find_program(TIGHTFIT_OMPL_STATISTICS ompl_benchmark_statistics)
+# (bench/ is added after tests/: its targets are known by name here only through TIGHTFIT_BUILD_BENCH.)
+if(TIGHTFIT_BUILD_BENCH AND TARGET tightfit_ompl AND TIGHTFIT_OMPL_STATISTICS)
+  add_test(NAME OmplLog.BenchmarkLogReadByOmplIntoItsDatabase
+           COMMAND ${TIGHTFIT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ompl_log_test.py
+                   $<TARGET_FILE:ompl_compare> ${TIGHTFIT_OMPL_STATISTICS})
+  set_tests_properties(OmplLog.BenchmarkLogReadByOmplIntoItsDatabase PROPERTIES TIMEOUT 600)
+endif()
