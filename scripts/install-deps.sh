@@ -10,6 +10,8 @@ packages=(
   libglpk-dev libgmp-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
   python3 python3-shapely python3-numpy
   clang-14 libclang-rt-14-dev
+  # OMPL's benchmark log reader (ompl_benchmark_statistics, the OMPL log test) and the README's plot of its database
+  ompl-demos python3-matplotlib sqlite3
 )
 
 missing=()
