@@ -202,6 +202,7 @@ TEST_F(OmplIntegration, AdapterSolvesAClearanceFamilyAtHalfAPercentInsideBenchma
   ::ompl::tools::Benchmark::Request req(120.0, 4096.0, 1);
   req.displayProgress = false;
   req.simplify = false;
+  req.saveConsoleOutput = false;  // no ompl_HOST_DATE.console file in the working folder
   b.benchmark(req);
   const auto& exp = b.getRecordedExperimentData();
   ASSERT_EQ(exp.planners.size(), 1u);
