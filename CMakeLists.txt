@@ -26,6 +26,8 @@ target_include_directories(tightfit_lib PUBLIC include PRIVATE src)
 target_link_libraries(tightfit_lib PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(tightfit_lib PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit_lib PROPERTIES OUTPUT_NAME tightfit)
+# Position-independent, so that the static library links into a shared object (the Python module).
+set_target_properties(tightfit_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The OMPL.app importer (`tightfit import omplapp`): a library of its own, so that tightfit_lib does not
 # depend on assimp (the mesh reader OMPL.app uses) or Clipper (Debian's libpolyclipping, the exact
@@ -57,4 +59,21 @@ if(TIGHTFIT_BUILD_TESTS)
 endif()
 if(TIGHTFIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# The Python module `tightfit` (python/): on by default in a top-level build that finds pybind11 and
+# Python 3's headers; the sanitizer presets turn it off (python3 cannot load an instrumented module).
+# Debian's python3 (the one with numpy, and the one the tests run) before whatever comes first on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+set(TIGHTFIT_PYTHON_DEFAULT OFF)
+if(PROJECT_IS_TOP_LEVEL AND Python3_FOUND AND pybind11_FOUND)
+  set(TIGHTFIT_PYTHON_DEFAULT ON)
+endif()
+option(TIGHTFIT_BUILD_PYTHON "Build the Python module (pybind11)" ${TIGHTFIT_PYTHON_DEFAULT})
+if(TIGHTFIT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
