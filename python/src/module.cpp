@@ -98,16 +98,30 @@ std::vector<Pose> poses_from(const py::handle& obj, const char* what) {
 
 /// A Python dict (or any value json.dumps takes) as scene text, then parsed with every check a scene
 /// file gets; messages as for a file, without a file name ("scene.robot[2]: ...").
+/// The scene's "tightfit" settings are checked with it, as `tightfit plan` and `validate` check them:
+/// a Scene the module hands out is one the CLI would plan.  `where` prefixes the message (a file name).
+Scene checked(Scene scene, const std::string& where) {
+  try {
+    tightfit::options_from_scene(scene);
+  } catch (const tightfit::SceneError& e) {
+    throw tightfit::SceneError(where.empty() ? std::string(e.what()) : where + ": " + e.what());
+  }
+  return scene;
+}
+
+Scene scene_from_text(const std::string& text) {
+  py::gil_scoped_release release;
+  return checked(tightfit::parse_scene_text(text), "");
+}
+
 Scene scene_from_dict(const py::object& d) {
   if (!py::isinstance<py::dict>(d)) throw tightfit::SceneError("scene: not a JSON object (a dict)");
-  const std::string text = py::module_::import("json").attr("dumps")(d).cast<std::string>();
-  py::gil_scoped_release release;
-  return tightfit::parse_scene_text(text);
+  return scene_from_text(py::module_::import("json").attr("dumps")(d).cast<std::string>());
 }
 
 Scene load_scene_file(const std::string& path) {
   py::gil_scoped_release release;
-  return tightfit::load_scene(path);
+  return checked(tightfit::load_scene(path), path);
 }
 
 /// The keyword settings of plan(): None keeps the scene's own (its "tightfit" key) or the default.
@@ -328,10 +342,7 @@ PYBIND11_MODULE(_tightfit, m) {
         "Reads and validates a scene file; SceneError (a ValueError) names the file and the field at fault");
   m.def(
       "scene_from_json",
-      [](const std::string& text) {
-        py::gil_scoped_release release;
-        return tightfit::parse_scene_text(text);
-      },
+      &scene_from_text,
       py::arg("text"), "Validates scene-file text (the checks a file gets); SceneError names the field at fault");
   m.def("scene_from_dict", &scene_from_dict, py::arg("scene"),
         "Validates a scene given as a dict in the scene-file format; SceneError names the field at fault");

@@ -118,3 +118,8 @@ class Environment:
 
 
 from ._batch import batch  # noqa: E402  (uses plan, defined above)
+
+# The exceptions and the scene read as tightfit.X in messages and reprs, not tightfit._tightfit.X.
+for _cls in (InternalError, OutputError, Scene, SceneError):
+    _cls.__module__ = "tightfit"
+del _cls
