@@ -42,7 +42,7 @@ target_include_directories(tightfit_import SYSTEM PRIVATE ${TIGHTFIT_POLYCLIPPIN
 target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp ${TIGHTFIT_POLYCLIPPING_LIBRARY})
 target_compile_options(tightfit_import PRIVATE ${TIGHTFIT_WARNINGS})
 
-add_executable(tightfit app/main.cpp app/command_line.cpp)
+add_executable(tightfit app/main.cpp app/command_line.cpp app/batch.cpp)
 target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

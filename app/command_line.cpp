@@ -125,6 +125,8 @@ void check_command_outputs(const CommandLine& cl) {
     check_outputs({{"scene", a.scene_file}}, outputs);
   } else if (cl.omplapp->parsed()) {
     check_outputs({{"config", cl.import_args.cfg}}, {{"-o", cl.import_args.output}});
+  } else if (cl.batch->parsed()) {
+    check_outputs({{"list", cl.batch_args.list}}, {{"-o", cl.batch_args.output}});
   }
 }
 
@@ -168,6 +170,18 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   omplapp->add_option("cfg", ia.cfg, "OMPL.app problem config (.cfg)")->required();
   omplapp->add_option("-o,--output", ia.output, "Scene file to write (JSON)")->required();
   cl->omplapp = omplapp;
+
+  BatchArgs& ba = cl->batch_args;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Plan every scene of a list, one JSON line of results per scene; resumes an interrupted run");
+  batch->add_option("list", ba.list, "One scene file per line, or one scene JSON object per line (JSONL)")->required();
+  batch->add_option("-o,--output", ba.output,
+                    "Results file (JSON lines), appended to; the scenes it already has are not planned again")->required();
+  batch->add_option("--paths-dir", ba.paths_dir, "Folder of the path files (default: paths/ beside the results file)");
+  batch->add_option("--jobs", ba.jobs, "Scenes planned at once, one thread each")->check(CLI::Range(1, 256));
+  ba.o_time = batch->add_option("--time-limit", ba.time_limit, "Wall-clock limit per scene in seconds (<= 0: none; default: the scene's, else 60)");
+  ba.o_nodes = batch->add_option("--max-nodes", ba.max_nodes, "Limit on opened search nodes per scene");
+  cl->batch = batch;
   return cl;
 }
 

@@ -36,6 +36,15 @@ struct ImportArgs {
   std::string cfg, output;
 };
 
+/// `tightfit batch LIST -o RESULTS.jsonl` (app/batch.hpp runs it).
+struct BatchArgs {
+  std::string list, output, paths_dir;
+  int jobs = 1;
+  double time_limit = 0.0;
+  long max_nodes = 0;
+  CLI::Option *o_time = nullptr, *o_nodes = nullptr;
+};
+
 /// The parser and the variables it fills.  CLI11 keeps references to the variables and pointers to
 /// its options, so a CommandLine stays where make_command_line() put it.
 struct CommandLine {
@@ -43,6 +52,8 @@ struct CommandLine {
   PlanArgs plan_args;
   ValidateArgs validate_args;
   ImportArgs import_args;
+  BatchArgs batch_args;
+  CLI::App* batch = nullptr;
   CLI::App* plan = nullptr;
   CLI::App* validate = nullptr;
   CLI::App* omplapp = nullptr;

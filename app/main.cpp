@@ -5,6 +5,8 @@
 //                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
 //   tightfit validate SCENE.json PATH.json [--tol T]
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
+//   tightfit batch LIST -o RESULTS.jsonl [--jobs N] [--paths-dir DIR] [--time-limit S] [--max-nodes N]
+//     (batch.hpp: its own exit statuses, 0 when every scene has its results line)
 //
 // Exit status: 0 solved / valid, 1 any other planning outcome / invalid path, 2 bad input (flags,
 // scene or path file, an output that names an input or another output; nothing is written and an
@@ -40,6 +42,7 @@
 #include <malloc.h>
 #endif
 
+#include "batch.hpp"
 #include "command_line.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/import_omplapp.hpp"
@@ -412,6 +415,7 @@ int run(int argc, char** argv) {
   cli::check_command_outputs(*cl);  // before any work: nothing is read or written yet
   if (cl->plan->parsed()) return run_plan(cl->plan_args, std::vector<std::string>(argv, argv + argc));
   if (cl->omplapp->parsed()) return run_import_omplapp(cl->import_args);
+  if (cl->batch->parsed()) return cli::run_batch(cl->batch_args);
   return run_validate(cl->validate_args);
 }
 
