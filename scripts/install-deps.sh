@@ -10,6 +10,8 @@ packages=(
   libglpk-dev libgmp-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
   python3 python3-shapely python3-numpy
   clang-14 libclang-rt-14-dev
+  # The Python module (python/) and its tests: pybind11, Python's headers, pytest, Dask distributed.
+  pybind11-dev python3-dev python3-pytest python3-distributed
 )
 
 missing=()
