@@ -85,10 +85,6 @@ std::map<long, std::string> read_finished(const std::string& results) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   const std::size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-  if (complete < text.size()) {
-    if (::truncate(results.c_str(), static_cast<off_t>(complete)) != 0)
-      throw OutputError("cannot write " + results + ": cutting its torn last line: " + std::strerror(errno));
-  }
   std::istringstream lines(text.substr(0, complete));
   std::string l;
   for (long n = 1; std::getline(lines, l); ++n) {
@@ -99,6 +95,9 @@ std::map<long, std::string> read_finished(const std::string& results) {
       throw UsageError(results + ":" + std::to_string(n) + ": not a result line of tightfit batch");
     done[j["line"].get<long>()] = j["scene"].get<std::string>();
   }
+  // Only once the file is known to be ours: cut the torn line, so that the next line starts clean.
+  if (complete < text.size() && ::truncate(results.c_str(), static_cast<off_t>(complete)) != 0)
+    throw OutputError("cannot write " + results + ": cutting its torn last line: " + std::strerror(errno));
   return done;
 }
 

@@ -198,11 +198,12 @@ TEST(BatchCli, BadUsageIsExitTwoWithOneLine) {
   EXPECT_EQ(no_list.exit_code, 2);
   ASSERT_EQ(no_list.err_lines().size(), 1u) << no_list.err;
   EXPECT_NE(no_list.err.find("no_list.txt: cannot read"), std::string::npos) << no_list.err;
-  const std::string garbage = dir.write("garbage.jsonl", "not a result\n{\"line\": 1}\n");
+  const std::string foreign = "not a result\n{\"line\": 1}\nno newline at the end";
+  const std::string garbage = dir.write("garbage.jsonl", foreign);
   const CliRun bad_results = dir.run({"batch", list, "-o", garbage});
   EXPECT_EQ(bad_results.exit_code, 2);
   EXPECT_NE(bad_results.err.find("garbage.jsonl:1: not a result line"), std::string::npos) << bad_results.err;
-  EXPECT_EQ(slurp(garbage), "not a result\n{\"line\": 1}\n");
+  EXPECT_EQ(slurp(garbage), foreign);  // a file that is not ours is left as it was
   EXPECT_EQ(dir.run({"batch", list, "-o", dir.path("r.jsonl"), "--jobs", "0"}).exit_code, 2);
   EXPECT_EQ(dir.run({"batch", list, "-o", "-"}).exit_code, 2);
   EXPECT_EQ(dir.run({"batch", list, "-o", list}).exit_code, 2);
