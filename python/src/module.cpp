@@ -96,8 +96,6 @@ std::vector<Pose> poses_from(const py::handle& obj, const char* what) {
   return out;
 }
 
-/// A Python dict (or any value json.dumps takes) as scene text, then parsed with every check a scene
-/// file gets; messages as for a file, without a file name ("scene.robot[2]: ...").
 /// The scene's "tightfit" settings are checked with it, as `tightfit plan` and `validate` check them:
 /// a Scene the module hands out is one the CLI would plan.  `where` prefixes the message (a file name).
 Scene checked(Scene scene, const std::string& where) {
@@ -109,14 +107,11 @@ Scene checked(Scene scene, const std::string& where) {
   return scene;
 }
 
+/// Scene text parsed with every check a scene file gets; messages as for a file, without a file name
+/// ("scene.robot[2]: ...").  tightfit.scene_from_dict serializes a dict to such text first.
 Scene scene_from_text(const std::string& text) {
   py::gil_scoped_release release;
   return checked(tightfit::parse_scene_text(text), "");
-}
-
-Scene scene_from_dict(const py::object& d) {
-  if (!py::isinstance<py::dict>(d)) throw tightfit::SceneError("scene: not a JSON object (a dict)");
-  return scene_from_text(py::module_::import("json").attr("dumps")(d).cast<std::string>());
 }
 
 Scene load_scene_file(const std::string& path) {
@@ -344,9 +339,6 @@ PYBIND11_MODULE(_tightfit, m) {
       "scene_from_json",
       &scene_from_text,
       py::arg("text"), "Validates scene-file text (the checks a file gets); SceneError names the field at fault");
-  m.def("scene_from_dict", &scene_from_dict, py::arg("scene"),
-        "Validates a scene given as a dict in the scene-file format; SceneError names the field at fault");
-
   m.def(
       "_plan",
       [](const Scene& scene, std::optional<double> time_limit, std::optional<long> max_nodes,

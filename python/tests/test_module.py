@@ -50,6 +50,10 @@ def test_scene_from_dict_equals_the_file(scenes_dir):
     # to_dict reads back to the same scene, and a Scene pickles as its JSON.
     assert tightfit.scene_from_dict(from_file.to_dict()).to_dict() == from_file.to_dict()
     assert pickle.loads(pickle.dumps(from_file)).to_dict() == from_file.to_dict()
+    # numpy arrays in the dict (the Scene's own properties) are lists to it.
+    arrays = {"robot": from_file.robot, "obstacles": from_file.obstacles, "boundary": from_file.boundary,
+              "start": from_file.start, "goal": from_file.goal, "name": "fish", "tightfit": from_file.settings}
+    assert tightfit.scene_from_dict(arrays).to_dict() == from_file.to_dict()
     text = (scenes_dir / "fish.json").read_text(encoding="utf-8")
     assert tightfit.scene_from_json(text).to_dict() == from_file.to_dict()
 

@@ -15,12 +15,13 @@ be written.  Planning, validating and rendering release the GIL, so threads plan
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 from typing import Any, Optional, Union
 
 import numpy as np
 
-from ._tightfit import InternalError, OutputError, Scene, SceneError, load_scene, render_svg, scene_from_dict
+from ._tightfit import InternalError, OutputError, Scene, SceneError, load_scene, render_svg
 from ._tightfit import scene_from_json
 from ._tightfit import _Environment, _plan
 from ._tightfit import validate as _validate
@@ -64,6 +65,22 @@ class PlanResult:
 def _result(raw: tuple) -> PlanResult:
     status, reason, path, stats = raw
     return PlanResult(status=status, reason=reason, path=path, stats=stats)
+
+
+def _plain(value: Any) -> Any:
+    """numpy arrays and scalars (Scene.robot, Scene.start, ...) as the lists and numbers JSON has."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        return value.tolist()
+    raise TypeError(f"scene: a {type(value).__name__} is not a JSON value")
+
+
+def scene_from_dict(scene: dict) -> Scene:
+    """A Scene from a dict in the scene-file format (numpy arrays allowed for the lists), checked as
+    a scene file is: it is serialized with json.dumps and parsed with every check a file gets, so a
+    SceneError names the field at fault ("scene.robot[2]: ...") and NaN, which is not JSON, is refused."""
+    if not isinstance(scene, dict):
+        raise SceneError("scene: not a JSON object (a dict)")
+    return scene_from_json(json.dumps(scene, default=_plain))
 
 
 def as_scene(scene: SceneLike) -> Scene:
