@@ -12,6 +12,8 @@ packages=(
   clang-14 libclang-rt-14-dev
   # OMPL's benchmark log reader (ompl_benchmark_statistics, the OMPL log test) and the README's plot of its database
   ompl-demos python3-matplotlib sqlite3
+  # The Python module (python/) and its tests: pybind11, Python's headers, pytest, Dask distributed.
+  pybind11-dev python3-dev python3-pytest python3-distributed
 )
 
 missing=()
