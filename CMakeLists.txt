@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(tightfit VERSION 0.1.0 LANGUAGES CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -7,8 +8,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TIGHTFIT_WERROR "Treat warnings as errors" OFF)
-option(TIGHTFIT_BUILD_TESTS "Build the tests" ON)
-option(TIGHTFIT_BUILD_BENCH "Build the benchmarks" ON)
+# Built as a dependency (add_subdirectory, FetchContent), tightfit builds the library and the CLI
+# only: no tests, benchmarks or examples, and so needs none of their packages (docs/library.md).
+option(TIGHTFIT_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(TIGHTFIT_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(TIGHTFIT_BUILD_EXAMPLES "Build the library examples" ${PROJECT_IS_TOP_LEVEL})
+option(TIGHTFIT_INSTALL "Install the library, the headers, the CLI and the CMake and pkg-config packages" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -21,11 +26,22 @@ endif()
 # The library: one source file per pipeline stage (scene -> cover -> cell -> lp -> search -> path ->
 # validate -> render).  Globbed so that adding a stage does not touch this file.
 file(GLOB TIGHTFIT_SOURCES CONFIGURE_DEPENDS src/*.cpp src/detail/*.cpp)
-add_library(tightfit_lib STATIC ${TIGHTFIT_SOURCES})
-target_include_directories(tightfit_lib PUBLIC include PRIVATE src)
+# Static or shared as BUILD_SHARED_LIBS says; position-independent either way, so that the static
+# library links into shared objects (a Python module, a plugin).  The version has one source,
+# project(VERSION): the generated header include/tightfit/version.hpp carries it to the code.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/tightfit/version.hpp @ONLY)
+add_library(tightfit_lib ${TIGHTFIT_SOURCES})
+add_library(tightfit::tightfit ALIAS tightfit_lib)
+target_include_directories(tightfit_lib
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
 target_link_libraries(tightfit_lib PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(tightfit_lib PRIVATE ${TIGHTFIT_WARNINGS})
-set_target_properties(tightfit_lib PROPERTIES OUTPUT_NAME tightfit)
+set_target_properties(tightfit_lib PROPERTIES OUTPUT_NAME tightfit EXPORT_NAME tightfit POSITION_INDEPENDENT_CODE ON
+                                              VERSION ${PROJECT_VERSION}
+                                              SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_compile_features(tightfit_lib PUBLIC cxx_std_20)
 
 # The OMPL.app importer (`tightfit import omplapp`): a library of its own, so that tightfit_lib does not
 # depend on assimp (the mesh reader OMPL.app uses) or Clipper (Debian's libpolyclipping, the exact
@@ -35,6 +51,7 @@ find_library(TIGHTFIT_POLYCLIPPING_LIBRARY polyclipping REQUIRED)
 find_path(TIGHTFIT_POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp REQUIRED)
 file(GLOB TIGHTFIT_IMPORT_SOURCES CONFIGURE_DEPENDS src/import/*.cpp)
 add_library(tightfit_import STATIC ${TIGHTFIT_IMPORT_SOURCES})
+set_target_properties(tightfit_import PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(tightfit_import PUBLIC include PRIVATE src)
 target_include_directories(tightfit_import SYSTEM PRIVATE ${TIGHTFIT_POLYCLIPPING_INCLUDE_DIR})
 target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp ${TIGHTFIT_POLYCLIPPING_LIBRARY})
@@ -46,10 +63,20 @@ target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The library example the README quotes; built by default so that it keeps compiling.
-add_executable(plan_example examples/plan_example.cpp)
-target_link_libraries(plan_example PRIVATE tightfit_lib)
-target_compile_options(plan_example PRIVATE ${TIGHTFIT_WARNINGS})
-set_target_properties(plan_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(TIGHTFIT_BUILD_EXAMPLES OR TIGHTFIT_BUILD_TESTS)
+  add_executable(plan_example examples/plan_example.cpp)
+  target_link_libraries(plan_example PRIVATE tightfit_lib)
+  target_compile_options(plan_example PRIVATE ${TIGHTFIT_WARNINGS})
+  set_target_properties(plan_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+# Installation: the library with its headers and generated version header, the CLI, the CMake
+# package (tightfit::tightfit) and tightfit.pc.  tightfit_import is not installed: only the CLI uses
+# it, and its dependencies (assimp, Debian's polyclipping, which has no CMake package) would become
+# every consumer's (docs/library.md).
+if(TIGHTFIT_INSTALL)
+  include(cmake/install.cmake)
+endif()
 
 if(TIGHTFIT_BUILD_TESTS)
   enable_testing()

@@ -50,10 +50,8 @@
 #include "tightfit/scene.hpp"
 #include "tightfit/termination.hpp"
 #include "tightfit/validate.hpp"
+#include "tightfit/version.hpp"
 
-#ifndef TIGHTFIT_VERSION
-#define TIGHTFIT_VERSION "0.1.0"
-#endif
 
 namespace {
 

@@ -45,7 +45,9 @@
 #include "detail/scene_input.hpp"
 #include "detail/search_budget.hpp"
 #include "tightfit/cell.hpp"
+#include "detail/environment_state.hpp"
 #include "tightfit/cover.hpp"
+#include "tightfit/environment.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -132,30 +134,6 @@ double seconds_since(Clock::time_point t0) {
 
 using detail::pose_distance;
 
-/// Samples per axis of the robot's inscribed disc: each costs O(n), so a robot of many vertices gets
-/// fewer (48 x 48 samples of a 20,000-vertex robot took 1.3 s without a poll); 48 up to 4,340 vertices.
-int disc_samples(std::size_t vertices) {
-  const double fit = std::sqrt(1e7 / static_cast<double>(std::max<std::size_t>(vertices, 1)));
-  return static_cast<int>(std::clamp(fit, 8.0, 48.0));
-}
-
-/// Throws Stopped when `termination` expires while the robot is decomposed.
-CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const PlannerOptions& opt,
-                         const Termination& termination) {
-  CellContext ctx;
-  ctx.scene = &scene;
-  ctx.cover = &cover;
-  ctx.points = robot_points(scene.robot, opt.robot_points);
-  ctx.pieces = convex_pieces(scene.robot, termination);
-  ctx.radius = scene.robot_radius();
-  ctx.alpha_max = opt.alpha_max > 0.0 ? opt.alpha_max : 0.2;
-  ctx.step = opt.step > 0.0 ? opt.step : ctx.radius;
-  const Box b = bounding_box(scene.boundary);
-  ctx.tol = 1e-12 * std::max({1.0, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
-  ctx.locate_tol = 1e-9 * scene.robot_diameter();
-  return ctx;
-}
-
 struct Node {
   Pose pose;
   CellName name;  ///< moved into the cell index when the node is expanded
@@ -173,26 +151,27 @@ struct Node {
 /// move generation and the budget -- each in its own unit under src/detail/.
 class Search {
  public:
-  /// Plans from `from` to `to`: the scene's start and goal, or the other way round (see solve()).
-  /// `ctx` is make_context()'s for this scene (built once per solve: the robot's convex pieces cost
-  /// O(n^3)).
-  Search(const Scene& scene, CellContext ctx, const PlannerOptions& opt, const Termination& term,
-         const Pose& from, const Pose& to)
-      : scene_(scene), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term), checker_(scene),
-        ctx_(std::move(ctx)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
+  /// Plans `query` from `from` to `to`: its start and goal, or the other way round (see
+  /// Environment::plan).  `env` holds the per-scene parts (the cover, the cell context, the disc and
+  /// the pose checker), shared read-only by every query.
+  Search(const Environment::Built& env, const Scene& scene, const PlannerOptions& opt, const Termination& term,
+         const Query& query, const Pose& from, const Pose& to)
+      : scene_(scene), query_(query), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term),
+        checker_(*env.checker), ctx_(env.context), disc_(env.disc),
+        index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.
-    theta_lo_ = std::min(scene.start.theta, scene.goal.theta) - M_PI;
-    theta_hi_ = std::max(scene.start.theta, scene.goal.theta) + M_PI;
+    theta_lo_ = std::min(query.start.theta, query.goal.theta) - M_PI;
+    theta_hi_ = std::max(query.start.theta, query.goal.theta) + M_PI;
   }
 
   PlanResult run() {
     PlanResult res;
     res.stats.robot_points = static_cast<long>(ctx_.points.size());
     res.stats.alpha_max = ctx_.alpha_max;
-    if (!admit(scene_.start, PlanStatus::invalid_start, "start", res)) return res;
-    if (!admit(scene_.goal, PlanStatus::invalid_goal, "goal", res)) return res;
+    if (!admit(query_.start, PlanStatus::invalid_start, "start", res)) return res;
+    if (!admit(query_.goal, PlanStatus::invalid_goal, "goal", res)) return res;
     if (from_ == to_) {
       res.status = PlanStatus::solved;
       res.reason = "start equals goal";
@@ -210,7 +189,6 @@ class Search {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.termination = term_;
-      disc_ = detail::inscribed_disc(scene_.robot, disc_samples(scene_.robot.size()));
       field_.emplace(scene_, *ctx_.cover, disc_, from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
@@ -471,16 +449,17 @@ class Search {
   };
 
   const Scene& scene_;
+  const Query query_;
   const Pose from_, to_;
   const PlannerOptions& opt_;
   const Termination& term_;
   detail::SearchBudget budget_;
-  PoseChecker checker_;
+  const PoseChecker& checker_;
   CellContext ctx_;
+  const detail::InscribedDisc disc_;
   std::optional<detail::HeuristicField> field_;
   std::optional<LinearizedCell> target_cell_;  ///< the cell about to_ (run()), if not empty
   std::optional<detail::PoseField> pose_field_;
-  detail::InscribedDisc disc_;
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /
   /// 458 / 474 / 510.  After 64 the searches that need no help (bend, peg_slot, OMPL.app's Maze and
@@ -501,43 +480,34 @@ class Search {
 
 }  // namespace
 
-CellPlanner::CellPlanner(const Scene& scene, PlannerOptions options)
-    : scene_(scene), options_(options) {
-  if (options_.robot_points < 0 || options_.robot_points > PlannerOptions::max_robot_points)
-    throw SceneError("robot_points: must be in [0, " + std::to_string(PlannerOptions::max_robot_points) + "]");
-  for (const auto& [key, value] : {std::pair<std::string, double>{"alpha_max", options_.alpha_max},
-                                   std::pair<std::string, double>{"step", options_.step}})
-    if (const std::string e = setting_range_error(scene, key, value); !e.empty()) throw SceneError(key + ": " + e);
-  if (!(options_.heuristic_weight >= 1.0)) throw SceneError("heuristic_weight: must be >= 1");
-  if (options_.max_nodes < 1) throw SceneError("max_nodes: must be >= 1");
-  if (!(options_.max_memory_mb > 0.0)) throw SceneError("max_memory_mb: must be > 0");
+CellPlanner::CellPlanner(const Scene& scene, PlannerOptions options) : scene_(scene), options_(options) {
+  Environment::check_options(scene, options_);
 }
 
 CellPlanner::~CellPlanner() = default;
 
 void CellPlanner::setup() { setup(Termination()); }
 
-bool CellPlanner::setup(const Termination& termination) {
-  if (cover_) return true;
-  const auto t0 = Clock::now();
-  CoverOptions co;
-  co.termination = termination;
-  try {
-    cover_ = std::make_unique<FreeSpaceCover>(scene_, co);
-  } catch (const Stopped&) {
-    return false;
-  }
-  cover_time_s_ = seconds_since(t0);
-  return true;
+// The environment copies the scene when it is first needed, as the cover was built from the scene
+// as it was at the first setup().
+const Environment& CellPlanner::environment() {
+  if (!env_) env_ = std::make_unique<Environment>(scene_, options_);
+  return *env_;
 }
 
-// Every solve() builds its search afresh (the cover is the only state kept between queries), so there
-// is nothing to forget; clear() is kept for the OMPL-style contract.
+bool CellPlanner::setup(const Termination& termination) { return environment().setup(termination); }
+
+// Every solve() builds its search afresh (the environment's per-scene parts are the only state kept
+// between queries), so there is nothing to forget; clear() is kept for the OMPL-style contract.
 void CellPlanner::clear() {}
 
-const FreeSpaceCover* CellPlanner::cover() const { return cover_.get(); }
+const FreeSpaceCover* CellPlanner::cover() const { return env_ ? env_->cover() : nullptr; }
 
 PlanResult CellPlanner::solve() { return solve(Termination(options_.time_limit_s)); }
+
+PlanResult CellPlanner::solve(const Termination& termination) {
+  return environment().plan(Query{scene_.start, scene_.goal}, termination);
+}
 
 namespace {
 /// Volume of a bounded convex polytope (the sum of the pyramids from its vertex centroid over its
@@ -573,87 +543,99 @@ double polytope_volume(const Polytope& P) {
 /// curved_rail_10 57 -> 95.  Clearance, the first measure tried, does not separate them: the
 /// keyhole's goal in its chamber has 11 % of D, the curved rail's at 10 % has 5 %, and the keyhole
 /// from its goal takes 7,881+ cells against 568.
-bool search_from_goal(const Scene& scene, const CellContext& ctx) {
-  const PoseChecker checker(scene);
-  if (checker.check(scene.start).collision || checker.check(scene.goal).collision) return false;
-  const double at_start = polytope_volume(LinearizedCell(ctx, scene.start).polytope());
-  const double at_goal = polytope_volume(LinearizedCell(ctx, scene.goal).polytope());
+bool search_from_goal(const PoseChecker& checker, const CellContext& ctx, const Query& query) {
+  if (checker.check(query.start).collision || checker.check(query.goal).collision) return false;
+  const double at_start = polytope_volume(LinearizedCell(ctx, query.start).polytope());
+  const double at_goal = polytope_volume(LinearizedCell(ctx, query.goal).polytope());
   return at_goal > 0.0 && at_goal < 1e-3 * at_start;
 }
 
 std::string stop_reason(const Termination& t, const char* phase) {
   return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
 }
+
+/// Certifies a solved path with validate_path against the query's start and goal: a path that fails
+/// is an internal error (the cells are exact by construction), thrown with a reproducer; a
+/// certification cut short by the termination drops the path and gives `limit`.
+void certify(const Scene& scene, const Query& query, const Termination& termination, PlanResult& res) {
+  // validate_path checks the ends against the scene's own start and goal.
+  std::optional<Scene> own;
+  if (!(scene.start == query.start && scene.goal == query.goal)) {
+    own.emplace(scene);
+    own->start = query.start;
+    own->goal = query.goal;
+    own->queries.clear();
+  }
+  const Scene& problem = own ? *own : scene;
+  const auto tv = Clock::now();
+  ValidationOptions vo;
+  vo.termination = termination;
+  const Validation v = validate_path(problem, res.path, vo);
+  res.stats.validate_time_s = seconds_since(tv);
+  if (v.stopped) {
+    // Not certified, so not solved: the path is dropped with the rest of the search.
+    res.status = PlanStatus::limit;
+    res.reason = stop_reason(termination, "certifying the path");
+    res.path.clear();
+  } else if (!v.valid || inject_certification_failure.load()) {
+    InternalError::Data data;
+    data.scene = scene_to_json(problem);
+    if (v.first_collision) data.poses.push_back(v.first_collision->pose);
+    nlohmann::json path = nlohmann::json::array();
+    for (const Pose& q : res.path) path.push_back({q.x, q.y, q.theta});
+    data.detail = {{"check", "certification"},
+                   {"validation", v.to_json()},
+                   {"injected", v.valid},
+                   {"path", std::move(path)}};
+    throw InternalError("planned path failed certification (" +
+                            (v.valid ? std::string("injected fault: TIGHTFIT_INJECT_FAULT=certify") : v.reason) + ")",
+                        std::move(data));
+  }
+}
 }  // namespace
 
-PlanResult CellPlanner::solve(const Termination& termination) {
+PlanResult Environment::plan(const Query& query) const { return plan(query, Termination(options().time_limit_s)); }
+
+PlanResult Environment::plan(const Query& query, const Termination& termination) const {
   const auto t0 = Clock::now();
+  const Scene& scene = state_->scene;
+  const PlannerOptions& options = state_->options;
   PlanResult res;
+  const Built* env = nullptr;
   try {
-    if (!setup(termination)) {
+    const State::Progress built = state_->build(termination);
+    if (built.outcome != State::Outcome::ready) {
       res.status = PlanStatus::limit;
-      res.reason = stop_reason(termination, "building the free-space cover");
+      res.reason = stop_reason(termination, built.outcome == State::Outcome::stopped_in_cover
+                                                ? "building the free-space cover"
+                                                : "decomposing the robot into convex pieces");
+      res.stats.cover_regions = built.cover_regions;
+      res.stats.cover_time_s = built.cover_time_s;
       res.stats.time_s = seconds_since(t0);
       return res;
     }
+    env = state_->built.get();
     {
-      CellContext ctx;
-      try {
-        ctx = make_context(scene_, *cover_, options_, termination);
-      } catch (const Stopped&) {
-        res.status = PlanStatus::limit;
-        res.reason = stop_reason(termination, "decomposing the robot into convex pieces");
-        res.stats.cover_regions = static_cast<long>(cover_->regions().size());
-        res.stats.cover_time_s = cover_time_s_;
-        res.stats.time_s = seconds_since(t0);
-        return res;
-      }
-      const bool from_goal = search_from_goal(scene_, ctx);
-      Search search(scene_, std::move(ctx), options_, termination, from_goal ? scene_.goal : scene_.start,
-                    from_goal ? scene_.start : scene_.goal);
+      const bool from_goal = search_from_goal(*env->checker, env->context, query);
+      Search search(*env, scene, options, termination, query, from_goal ? query.goal : query.start,
+                    from_goal ? query.start : query.goal);
       res = search.run();
       if (from_goal) std::reverse(res.path.begin(), res.path.end());
       res.stats.searched_from_goal = from_goal;
     }  // the search's memory goes before the certification
     // Said in the path file too: a reader of "solved" must be able to tell it was not checked.
-    if (res.status == PlanStatus::solved && !options_.certify) res.reason += " (not certified: certify is off)";
-    if (res.status == PlanStatus::solved && options_.certify) {
-      const auto tv = Clock::now();
-      ValidationOptions vo;
-      vo.termination = termination;
-      const Validation v = validate_path(scene_, res.path, vo);
-      res.stats.validate_time_s = seconds_since(tv);
-      if (v.stopped) {
-        // Not certified, so not solved: the path is dropped with the rest of the search.
-        res.status = PlanStatus::limit;
-        res.reason = stop_reason(termination, "certifying the path");
-        res.path.clear();
-      } else if (!v.valid || inject_certification_failure.load()) {
-        // The cells are exact by construction, so this is an internal failure: say so with a reproducer.
-        InternalError::Data data;
-        data.scene = scene_to_json(scene_);
-        if (v.first_collision) data.poses.push_back(v.first_collision->pose);
-        nlohmann::json path = nlohmann::json::array();
-        for (const Pose& q : res.path) path.push_back({q.x, q.y, q.theta});
-        data.detail = {{"check", "certification"},
-                       {"validation", v.to_json()},
-                       {"injected", v.valid},
-                       {"path", std::move(path)}};
-        throw InternalError("planned path failed certification (" +
-                                (v.valid ? std::string("injected fault: TIGHTFIT_INJECT_FAULT=certify") : v.reason) + ")",
-                            std::move(data));
-      }
-    }
+    if (res.status == PlanStatus::solved && !options.certify) res.reason += " (not certified: certify is off)";
+    if (res.status == PlanStatus::solved && options.certify) certify(scene, query, termination, res);
   } catch (const std::bad_alloc&) {
     // Out of memory outside the search's own handler (the cover, the certification): still a limit,
-    // and the planner is usable afterwards (a half-built cover is not kept).
+    // and the environment is usable afterwards (a half-built cover is not kept).
     res.status = PlanStatus::limit;
     res.path.clear();
     res.reason = "out of memory (std::bad_alloc)";
   }
   res.stats.steps = res.path.empty() ? 0 : static_cast<long>(res.path.size()) - 1;
-  res.stats.cover_regions = cover_ ? static_cast<long>(cover_->regions().size()) : 0;
-  res.stats.cover_time_s = cover_time_s_;
+  res.stats.cover_regions = env ? static_cast<long>(env->cover->regions().size()) : 0;
+  res.stats.cover_time_s = env ? env->cover_time_s : 0.0;
   res.stats.time_s = seconds_since(t0);
   return res;
 }

@@ -602,20 +602,22 @@ struct SceneParts {
   bool has_robot = false, has_obstacles = false, has_start = false, has_goal = false, has_boundary = false;
   std::string robot_error, obstacles_error, boundary_error;  ///< the key's value is not an array
   RawPolygons robot, obstacles, boundary;  ///< robot and boundary: one polygon each, when arrays
-  std::optional<json> name, start, goal, tightfit;
-  /// name, start, goal or tightfit holding more than kMaxSmallValues values (streamed only): the key
+  std::optional<json> name, start, goal, tightfit, queries;
+  /// name, start, goal, tightfit or queries holding more than kMaxSmallValues values (streamed only): the key
   /// and the description of its value ("an array of N", "an object"); it cannot be valid.
   std::map<std::string, std::string> oversized;
 };
 
 constexpr std::size_t kMaxSmallValues = 4096;
+/// "queries" holds up to SceneLimits::max_queries pairs of three numbers: 9 values each, plus itself.
+constexpr std::size_t kMaxQueryValues = 9 * SceneLimits::max_queries + 1;
 
 /// Dismantles the parts' documents on scope exit (detail::dismantle): out of memory while reading or
 /// assembling, destroying a partial "tightfit" object would otherwise allocate and end the program.
 struct PartsDismantler {
   SceneParts& parts;
   ~PartsDismantler() {
-    for (std::optional<json>* v : {&parts.name, &parts.start, &parts.goal, &parts.tightfit})
+    for (std::optional<json>* v : {&parts.name, &parts.start, &parts.goal, &parts.tightfit, &parts.queries})
       if (*v) detail::dismantle(**v);
   }
 };
@@ -680,11 +682,29 @@ SceneParts parts_from_json(const json& j) {
   if (p.has_goal) p.goal = j.at("goal");
   if (j.contains("name")) p.name = j.at("name");
   if (j.contains("tightfit")) p.tightfit = j.at("tightfit");
+  if (j.contains("queries")) p.queries = j.at("queries");
   return p;
 }
 
+/// The "queries" key: a non-empty array of at most SceneLimits::max_queries [start, goal] pairs.
+std::vector<Query> parse_queries(const json& j) {
+  if (!j.is_array()) throw SceneError("scene.queries: expected an array of [start, goal] pairs, got " + describe(j));
+  if (j.empty()) throw SceneError("scene.queries: expected at least one [start, goal] pair, got an empty array");
+  if (j.size() > SceneLimits::max_queries)
+    throw SceneError("scene.queries: more than " + std::to_string(SceneLimits::max_queries) + " queries");
+  std::vector<Query> queries;
+  queries.reserve(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string path = "scene.queries[" + std::to_string(i) + "]";
+    if (!j[i].is_array() || j[i].size() != 2)
+      throw SceneError(path + ": expected [[x, y, theta], [x, y, theta]] (start, goal), got " + describe(j[i]));
+    queries.push_back({parse_pose(j[i][0], path + "[0]"), parse_pose(j[i][1], path + "[1]")});
+  }
+  return queries;
+}
+
 /// The scene from its parts, with the checks in the documented order: the root, the required keys,
-/// the vertex budget, then name, robot, obstacles, start, goal, settings and boundary.
+/// the vertex budget, then name, robot, obstacles, start, goal, queries, settings and boundary.
 Scene assemble(SceneParts& p, detail::StopPoll& poll) {
   if (!p.root_error.empty()) throw SceneError("scene: expected an object, got " + p.root_error);
   const bool has[] = {p.has_robot, p.has_obstacles, p.has_start, p.has_goal};
@@ -727,6 +747,9 @@ Scene assemble(SceneParts& p, detail::StopPoll& poll) {
   s.start = parse_pose(*p.start, "scene.start");
   too_long("goal", "[x, y, theta]");
   s.goal = parse_pose(*p.goal, "scene.goal");
+  if (p.oversized.contains("queries"))
+    throw SceneError("scene.queries: more than " + std::to_string(SceneLimits::max_queries) + " queries");
+  if (p.queries) s.queries = parse_queries(*p.queries);
   too_long("tightfit", "an object");
   if (p.tightfit) {
     if (!p.tightfit->is_object()) throw SceneError("scene.tightfit: expected an object, got " + describe(*p.tightfit));
@@ -845,7 +868,7 @@ class SceneReader : public nlohmann::json_sax<json> {
       return Role::skip;
     }
     std::optional<json>* slot = k == "name" ? &p_.name : k == "start" ? &p_.start : k == "goal" ? &p_.goal
-                               : k == "tightfit" ? &p_.tightfit : nullptr;
+                               : k == "tightfit" ? &p_.tightfit : k == "queries" ? &p_.queries : nullptr;
     if (k == "start") p_.has_start = true;
     if (k == "goal") p_.has_goal = true;
     if (slot == nullptr) return Role::skip;  // a key scenes do not use: its value is not kept
@@ -857,13 +880,14 @@ class SceneReader : public nlohmann::json_sax<json> {
     small_root_ = &**slot;
     small_stack_.assign(1, small_root_);
     small_values_ = 0;
+    small_limit_ = k == "queries" ? kMaxQueryValues : kMaxSmallValues;
     small_ok_ = true;
     return Role::small;
   }
 
   Role small_value(const json* v, bool array) {
     if (!small_ok_) return Role::small;
-    if (++small_values_ > kMaxSmallValues) {
+    if (++small_values_ > small_limit_) {
       // Too long to be valid: only the outer value's kind and size are kept (when it closes).
       small_ok_ = false;
       detail::dismantle(*small_root_);  // assigning over a non-empty document would allocate
@@ -989,7 +1013,7 @@ class SceneReader : public nlohmann::json_sax<json> {
   std::string key_, small_key_, path_;
   Target target_ = Target::robot;
   bool polygon_error_ = false, root_array_ = false, small_ok_ = true;
-  std::size_t polygon_start_ = 0, small_values_ = 0;
+  std::size_t polygon_start_ = 0, small_values_ = 0, small_limit_ = kMaxSmallValues;
   std::vector<json> vertex_;
   std::vector<std::string> vertex_desc_;
   json* small_root_ = nullptr;
@@ -1105,7 +1129,17 @@ json scene_to_json(const Scene& scene) {
   j["goal"] = pose_to_json(scene.goal);
   if (!scene.settings.is_null() && !(scene.settings.is_object() && scene.settings.empty()))
     j["tightfit"] = scene.settings;
+  if (!scene.queries.empty()) {
+    json queries = json::array();
+    for (const Query& q : scene.queries) queries.push_back({pose_to_json(q.start), pose_to_json(q.goal)});
+    j["queries"] = std::move(queries);
+  }
   return j;
+}
+
+std::vector<Query> scene_queries(const Scene& scene) {
+  if (!scene.queries.empty()) return scene.queries;
+  return {Query{scene.start, scene.goal}};
 }
 
 }  // namespace tightfit

@@ -18,6 +18,7 @@
 namespace tightfit {
 
 class FreeSpaceCover;
+class Environment;
 
 enum class PlanStatus { solved, no_path, limit, invalid_start, invalid_goal };
 /// "solved", "no_path", "limit", "invalid_start", "invalid_goal" -- the path file's status strings.
@@ -110,6 +111,10 @@ struct PlanResult {
 /// The CLI sets it when the environment has TIGHTFIT_INJECT_FAULT=certify (docs/limits.md).
 extern std::atomic<bool> inject_certification_failure;
 
+/// One scene's one query (scene.start to scene.goal): a thin wrapper over an Environment
+/// (environment.hpp) built from the scene at the first setup() or solve(), and one query planned
+/// in it per solve().  For many queries of one scene, or queries from several threads, use an
+/// Environment directly.  Not thread-safe itself (one planner per thread, or one Environment).
 class CellPlanner {
  public:
   /// The planner keeps a reference: `scene` must outlive it.  Throws SceneError for bad options.
@@ -118,14 +123,16 @@ class CellPlanner {
   CellPlanner(const CellPlanner&) = delete;
   CellPlanner& operator=(const CellPlanner&) = delete;
 
-  /// Builds the free-space cover (once; solve() calls it if needed).
+  /// Builds the free-space cover and the environment's other per-scene parts (once; solve() calls it
+  /// if needed).
   void setup();
-  /// The same, polling `termination`: false when it expired first (no cover is kept; a later call
-  /// starts afresh).  The CLI builds the cover of a picture this way after a solve that did not.
+  /// The same, polling `termination`: false when it expired first (nothing is kept but a complete
+  /// cover; a later call resumes from there).  The CLI builds the cover of a picture this way after
+  /// a solve that did not.
   bool setup(const Termination& termination);
   /// Forgets the last search; the cover is kept.
   void clear();
-  /// Plans from scene.start to scene.goal.  Never throws for a planning outcome: the termination's
+  /// Plans from scene.start to scene.goal (Environment::plan).  Never throws for a planning outcome: the termination's
   /// deadline or stop request, max_nodes, max_memory_mb and std::bad_alloc give `limit` with the
   /// statistics so far, and the planner stays usable.  Builds the cover first if setup() was not called,
   /// polling the termination meanwhile.  Throws InternalError (a std::logic_error) on an internal
@@ -137,10 +144,10 @@ class CellPlanner {
   const PlannerOptions& options() const { return options_; }
 
  private:
+  const Environment& environment();  ///< made from scene_ on first use
   const Scene& scene_;
   PlannerOptions options_;
-  std::unique_ptr<FreeSpaceCover> cover_;
-  double cover_time_s_ = 0.0;
+  std::unique_ptr<Environment> env_;
 };
 
 }  // namespace tightfit

@@ -6,6 +6,8 @@
 //     "obstacles": [[[x, y], ...], ...], simple polygons; may overlap (their union is forbidden)
 //     "boundary": [[x, y], ...],         optional simple polygon the robot must stay inside
 //     "start": [x, y, theta], "goal": [x, y, theta],
+//     "queries": [[[x, y, theta], [x, y, theta]], ...]   optional (start, goal) pairs planned in one
+//                                        environment (environment.hpp); start and goal stay required
 //     "tightfit": { ... }                optional planner settings, see PlannerOptions }
 // Only interiors are forbidden: touching is allowed.
 #pragma once
@@ -80,6 +82,14 @@ struct SceneLimits {
   static constexpr double max_abs_theta = 1e3;  ///< radians
   static constexpr std::size_t max_vertices_total = 1'000'000;
   static constexpr std::size_t max_file_bytes = 64u << 20;
+  static constexpr std::size_t max_queries = 100'000;  ///< entries of the "queries" key
+};
+
+/// One planning problem in a scene's environment: a start and a goal pose.
+struct Query {
+  Pose start;
+  Pose goal;
+  friend bool operator==(const Query&, const Query&) = default;
 };
 
 struct Scene {
@@ -91,12 +101,17 @@ struct Scene {
   Pose start;
   Pose goal;
   nlohmann::json settings = nlohmann::json::object();  ///< the scene's "tightfit" key, verbatim
+  std::vector<Query> queries;      ///< the "queries" key; empty when absent (see scene_queries)
 
   /// Largest distance of a robot vertex from the robot-frame origin (the paper's rotation lever R).
   double robot_radius() const;
   /// Largest distance between two robot vertices.
   double robot_diameter() const;
 };
+
+/// The queries to plan in the scene: its "queries" when given, else the one query (start, goal).
+/// Never empty.  O(queries).
+std::vector<Query> scene_queries(const Scene& scene);
 
 /// Parses and validates a scene.  Polygons are normalized: orientation made counter-clockwise,
 /// duplicate consecutive vertices, a repeated closing vertex and collinear runs removed.  Rejects
