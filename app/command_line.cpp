@@ -116,11 +116,25 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& input
   }
 }
 
+std::string expand_query_pattern(const std::string& pattern, std::size_t index) {
+  std::string out;
+  const std::string key = kQueryPattern, number = std::to_string(index);
+  for (std::size_t at = 0;;) {
+    const std::size_t next = pattern.find(key, at);
+    if (next == std::string::npos) return out + pattern.substr(at);
+    out += pattern.substr(at, next - at) + number;
+    at = next + key.size();
+  }
+}
+
+bool has_query_pattern(const std::string& file) { return file.find(kQueryPattern) != std::string::npos; }
+
 void check_command_outputs(const CommandLine& cl) {
   if (cl.plan->parsed()) {
     const PlanArgs& a = cl.plan_args;
-    std::vector<std::pair<std::string, std::string>> outputs = {{"-o", a.output}};
-    if (!a.svg.empty()) outputs.emplace_back("--svg", a.svg);
+    // A pattern is checked as the first query's file here, and every query's once the scene is read.
+    std::vector<std::pair<std::string, std::string>> outputs = {{"-o", expand_query_pattern(a.output, 0)}};
+    if (!a.svg.empty()) outputs.emplace_back("--svg", expand_query_pattern(a.svg, 0));
     if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
     check_outputs({{"scene", a.scene_file}}, outputs);
   } else if (cl.omplapp->parsed()) {
@@ -138,7 +152,7 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   CLI::App* plan = app.add_subcommand("plan", "Plan a path for the scene's robot from start to goal");
   plan->add_option("scene", pa.scene_file, "Scene file (JSON; - reads standard input)")->required();
   plan->add_option("-o,--output", pa.output,
-                   "Path file to write (JSON; written whatever the outcome; - writes standard output)")->required();
+                   "Path file to write (JSON; written whatever the outcome; - writes standard output); with several queries a pattern, {i} the query's index")->required();
   plan->add_option("--svg", pa.svg, "Also write a picture of the scene and the path");
   plan->add_flag("--svg-cover", pa.svg_cover, "Draw the free-space cover's regions in the picture (with --svg)");
   pa.o_time = plan->add_option("--time-limit", pa.time_limit, "Wall-clock limit in seconds (<= 0: none)");
@@ -151,6 +165,11 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
   plan->add_option("--reproducer", pa.reproducer,
                    "On an internal error (exit 3), write a scene file that replays it (JSON)");
+  // Queries: one environment, one path file per query (-o out_{i}.json).
+  plan->add_option("--start", pa.start,
+                   "Start pose x,y,theta (replaces the scene's start, and its \"queries\" by one query)");
+  plan->add_option("--goal", pa.goal,
+                   "Goal pose x,y,theta (replaces the scene's goal, and its \"queries\" by one query)");
   cl->plan = plan;
 
   ValidateArgs& va = cl->validate_args;

@@ -25,7 +25,17 @@ struct PlanArgs {
   int robot_points = 0;
   CLI::Option *o_time = nullptr, *o_nodes = nullptr, *o_points = nullptr, *o_alpha = nullptr,
               *o_weight = nullptr, *o_memory = nullptr;
+  // Queries (docs/library.md): --start / --goal replace the scene's queries by one; `output` and
+  // `svg` may hold the pattern {i}, the query's index.
+  std::string start, goal;
 };
+
+/// The pattern {i} of -o and --svg: one file per query.
+inline constexpr const char* kQueryPattern = "{i}";
+/// `pattern` with every {i} replaced by `index`.  O(pattern length).
+std::string expand_query_pattern(const std::string& pattern, std::size_t index);
+/// Whether `file` holds the pattern {i}.
+bool has_query_pattern(const std::string& file);
 
 struct ValidateArgs {
   std::string scene_file, path_file;

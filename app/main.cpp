@@ -3,6 +3,7 @@
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
 //                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
+//                 [--start X,Y,THETA] [--goal X,Y,THETA]   (-o OUT_{i}.json for a scene's "queries")
 //   tightfit validate SCENE.json PATH.json [--tol T]
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
@@ -42,6 +43,7 @@
 
 #include "command_line.hpp"
 #include "tightfit/cover.hpp"
+#include "tightfit/environment.hpp"
 #include "tightfit/import_omplapp.hpp"
 #include "tightfit/output.hpp"
 #include "tightfit/path.hpp"
@@ -239,6 +241,77 @@ PlannerOptions scene_options(const std::string& file, const Scene& scene) {
   }
 }
 
+/// A pose flag's value "x,y,theta": three finite numbers within the scene's limits, else UsageError
+/// naming the flag.
+Pose parse_pose_flag(const std::string& flag, const std::string& text) {
+  const std::string what = flag + ": expected x,y,theta (three numbers separated by commas), got \"" + text + "\"";
+  double v[3];
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',', at) : text.size();
+    if (end == std::string::npos) throw UsageError(what);
+    const std::string part = text.substr(at, end - at);
+    const char* first = part.c_str();
+    char* last = nullptr;
+    errno = 0;
+    v[k] = std::strtod(first, &last);
+    if (part.empty() || std::isspace(static_cast<unsigned char>(part[0])) || last != first + part.size() || errno == ERANGE ||
+        !std::isfinite(v[k]))
+      throw UsageError(what);
+    at = end + 1;
+  }
+  if (text.find(',', text.rfind(',') + 1) != std::string::npos) throw UsageError(what);
+  const char* const names[] = {"x", "y", "theta"};
+  for (int k = 0; k < 3; ++k) {
+    const double limit = k < 2 ? SceneLimits::max_abs_coordinate : SceneLimits::max_abs_theta;
+    if (std::fabs(v[k]) > limit) {
+      char line[128];
+      std::snprintf(line, sizeof line, ": %s = %.17g exceeds the %s limit %g", names[k], v[k],
+                    k < 2 ? "coordinate" : "theta", limit);
+      throw UsageError(flag + line);
+    }
+  }
+  return {v[0], v[1], v[2]};
+}
+
+/// The queries `plan` runs: --start / --goal (either may be left to the scene's) as the one query,
+/// else the scene's (scene_queries).
+std::vector<Query> plan_queries(const PlanArgs& a, const Scene& scene) {
+  if (a.start.empty() && a.goal.empty()) return scene_queries(scene);
+  Query q{scene.start, scene.goal};
+  if (!a.start.empty()) q.start = parse_pose_flag("--start", a.start);
+  if (!a.goal.empty()) q.goal = parse_pose_flag("--goal", a.goal);
+  return {q};
+}
+
+/// Several queries need the pattern {i} in -o (and --svg): refused otherwise before anything is
+/// planned.  Each query's file is then checked as check_command_outputs checks one.
+void check_query_outputs(const PlanArgs& a, std::size_t queries) {
+  if (queries > 1) {
+    if (!cli::has_query_pattern(a.output))
+      throw UsageError("-o " + a.output + ": the scene has " + std::to_string(queries) +
+                       " queries: give a pattern with {i}, the query's index, e.g. -o out_{i}.json");
+    if (!a.svg.empty() && !cli::has_query_pattern(a.svg))
+      throw UsageError("--svg " + a.svg + ": the scene has " + std::to_string(queries) +
+                       " queries: give a pattern with {i}, the query's index, e.g. --svg out_{i}.svg");
+  }
+  for (std::size_t i = 1; i < queries; ++i) {
+    std::vector<std::pair<std::string, std::string>> outputs = {{"-o", cli::expand_query_pattern(a.output, i)}};
+    if (!a.svg.empty()) outputs.emplace_back("--svg", cli::expand_query_pattern(a.svg, i));
+    if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
+    cli::check_outputs({{"scene", a.scene_file}}, outputs);
+  }
+}
+
+/// The scene with the query's start and goal (for the picture and the reproducer).
+Scene query_scene(const Scene& scene, const Query& q) {
+  Scene s = scene;
+  s.start = q.start;
+  s.goal = q.goal;
+  s.queries.clear();
+  return s;
+}
+
 int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // The time limit counts from here: loading a large scene takes a noticeable part of it.
   const auto started = std::chrono::steady_clock::now();
@@ -260,6 +333,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     require_finite(a.max_memory_mb, "--max-memory-mb", 1.0, "a finite number of MiB >= 1");
     if (a.max_memory_mb > 1e9) throw UsageError("--max-memory-mb: must be at most 1e9");
   }
+  if (!a.start.empty()) parse_pose_flag("--start", a.start);
+  if (!a.goal.empty()) parse_pose_flag("--goal", a.goal);
   bool inject = false;
   if (const char* f = std::getenv("TIGHTFIT_INJECT_FAULT"); f != nullptr && *f != '\0') {
     if (std::string(f) != "certify")
@@ -308,71 +383,90 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
 
-  CellPlanner planner(scene, opts);  // throws SceneError for bad options
-  const Termination term = opts.time_limit_s > 0.0 ? (stop || deadline_in(opts.time_limit_s)) : stop;
-  PlanResult result;
-  g_stage = "planning";
-  try {
-    inject_certification_failure.store(inject);
-    result = planner.solve(term);
-  } catch (const SceneError&) {
-    throw;
-  } catch (const std::bad_alloc&) {
-    throw;  // solve() answers `limit` for its own; this one came from around it
-  } catch (const std::exception& e) {
-    // An internal error: the reproducer first (if asked for), then the one line, exit 3.
-    const auto* ie = dynamic_cast<const InternalError*>(&e);
-    std::string line = "tightfit: internal error: ";
-    if (!a.reproducer.empty()) {
-      try {
-        write_output(a.reproducer, reproducer_text(scene, opts, e, command));
-        line += (ie != nullptr ? ie->summary() : std::string(e.what())) + " (reproducer written to " + a.reproducer + ")";
-      } catch (const std::exception& w) {
-        line += std::string(e.what()) + " (and the reproducer could not be written: " + w.what() + ")";
+  const std::vector<Query> queries = plan_queries(a, scene);
+  check_query_outputs(a, queries.size());
+
+  const Environment env(scene, opts);  // throws SceneError for bad options
+  // Each query has a limit of its own: the first counted from the start of `plan` (loading and the
+  // environment's setup are part of it), each later one from its own start.
+  const auto query_term = [&](std::size_t i) {
+    if (opts.time_limit_s <= 0.0) return stop;
+    return i == 0 ? (stop || deadline_in(opts.time_limit_s)) : (stop || Termination(opts.time_limit_s));
+  };
+  std::vector<std::string> path_texts, svg_texts;
+  int exit_code = exit_solved;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Termination term = query_term(i);
+    const auto query_started = std::chrono::steady_clock::now();
+    PlanResult result;
+    g_stage = "planning";
+    try {
+      inject_certification_failure.store(inject);
+      result = env.plan(queries[i], term);
+    } catch (const SceneError&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;  // plan() answers `limit` for its own; this one came from around it
+    } catch (const std::exception& e) {
+      // An internal error: the reproducer first (if asked for), then the one line, exit 3; no path file.
+      const auto* ie = dynamic_cast<const InternalError*>(&e);
+      std::string line = "tightfit: internal error: ";
+      if (queries.size() > 1) line += "query " + std::to_string(i) + ": ";
+      if (!a.reproducer.empty()) {
+        try {
+          write_output(a.reproducer, reproducer_text(query_scene(scene, queries[i]), opts, e, command));
+          line += (ie != nullptr ? ie->summary() : std::string(e.what())) + " (reproducer written to " + a.reproducer + ")";
+        } catch (const std::exception& w) {
+          line += std::string(e.what()) + " (and the reproducer could not be written: " + w.what() + ")";
+        }
+      } else {
+        line += e.what();
       }
-    } else {
-      line += e.what();
+      std::cerr << one_line(line) << '\n';
+      return exit_internal;
     }
-    std::cerr << one_line(line) << '\n';
-    return exit_internal;
-  }
-  // The time the user waited: from the start of `plan`, loading included.
-  result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    // The time the user waited: from the start of `plan` for the first query (loading included),
+    // from the query's own start for the others.
+    result.stats.time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - (i == 0 ? started : query_started)).count();
 
-  std::string svg;
-  if (!a.svg.empty()) {
-    g_stage = "drawing the picture";
-    // The cover of the picture is built under the same termination: after the limit, no cover.
-    const bool cover = a.svg_cover && (planner.cover() != nullptr || planner.setup(term));
-    RenderOptions ro;
-    ro.show_cover = cover;
-    std::string name = scene.name;
-    if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
-    ro.title = name + ": " + to_string(result.status);
-    if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
-    svg = render_svg(scene, cover ? planner.cover() : nullptr, result.path, ro);
+    if (!a.svg.empty()) {
+      g_stage = "drawing the picture";
+      // The cover of the picture is built under the same termination: after the limit, no cover.
+      const bool cover = a.svg_cover && (env.cover() != nullptr || env.setup(term));
+      RenderOptions ro;
+      ro.show_cover = cover;
+      std::string name = scene.name;
+      if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
+      if (queries.size() > 1) name += " query " + std::to_string(i);
+      ro.title = name + ": " + to_string(result.status);
+      if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
+      svg_texts.push_back(render_svg(query_scene(scene, queries[i]), cover ? env.cover() : nullptr, result.path, ro));
+    }
+    path_texts.push_back(format_path_file(path_to_json(result)));
+
+    const PlanStats& s = result.stats;
+    char summary[512];
+    std::snprintf(summary, sizeof summary,
+                  "tightfit: %s%s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld  time %.3f s",
+                  queries.size() > 1 ? ("query " + std::to_string(i) + ": ").c_str() : "", to_string(result.status),
+                  s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
+    std::string line = summary;
+    if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
+    std::cerr << line << '\n';
+    if (result.status != PlanStatus::solved) exit_code = exit_not_solved;
   }
-  // Both outputs complete before either is renamed into place: a failure leaves neither (a stream
-  // written before the failure stays written).
+  // Every output complete before any is renamed into place: a failure leaves none (a stream written
+  // before the failure stays written).
   g_stage = "writing the outputs";
-  PendingOutput path_file(a.output, format_path_file(path_to_json(result)));
-  if (!a.svg.empty()) {
-    PendingOutput picture(a.svg, svg);
-    path_file.commit();
-    picture.commit();
-  } else {
-    path_file.commit();
+  std::vector<PendingOutput> pending;
+  pending.reserve(path_texts.size() + svg_texts.size());
+  for (std::size_t i = 0; i < path_texts.size(); ++i) {
+    pending.emplace_back(cli::expand_query_pattern(a.output, i), path_texts[i]);
+    if (!a.svg.empty()) pending.emplace_back(cli::expand_query_pattern(a.svg, i), svg_texts[i]);
   }
-
-  const PlanStats& s = result.stats;
-  char summary[512];
-  std::snprintf(summary, sizeof summary,
-                "tightfit: %s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld  time %.3f s",
-                to_string(result.status), s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
-  std::string line = summary;
-  if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
-  std::cerr << line << '\n';
-  return result.status == PlanStatus::solved ? exit_solved : exit_not_solved;
+  for (PendingOutput& p : pending) p.commit();
+  return exit_code;
 }
 
 int run_validate(const ValidateArgs& a) {

@@ -31,6 +31,7 @@ if(NOT TARGET tightfit_scene_generators)
 endif()
 target_link_libraries(scale PRIVATE tightfit_scene_generators)
 target_link_libraries(table1 PRIVATE tightfit_scene_generators)  # turned_scene.hpp
+target_link_libraries(queries PRIVATE tightfit_scene_generators)  # random_queries.hpp
 if(TARGET stress)
   target_link_libraries(stress PRIVATE tightfit_scene_generators)
   target_compile_definitions(stress PRIVATE

@@ -37,3 +37,16 @@ target_link_libraries(tightfit_alloc_tests PRIVATE tightfit_lib GTest::gtest_mai
 target_compile_options(tightfit_alloc_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_alloc_tests PRIVATE TIGHTFIT_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
 gtest_discover_tests(tightfit_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Installing and consuming (docs/library.md): an outside project built against the installed prefix
+# (find_package, pkg-config) and against the source folder (add_subdirectory, FetchContent).  Each
+# runs tests/consumer/run_consumer.cmake in a folder of its own under the build tree.
+foreach(mode install subdirectory fetchcontent)
+  add_test(NAME Consumer.${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode} -DCXX=${CMAKE_CXX_COMPILER}
+            "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+            -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/queries.json
+            -DEXPECT=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(Consumer.${mode} PROPERTIES TIMEOUT 1200)
+endforeach()
