@@ -580,6 +580,7 @@ void certify(const Scene& scene, const Query& query, const Termination& terminat
   } else if (!v.valid || inject_certification_failure.load()) {
     InternalError::Data data;
     data.scene = scene_to_json(problem);
+    data.scene.erase("queries");  // the reproducer replays this query alone
     if (v.first_collision) data.poses.push_back(v.first_collision->pose);
     nlohmann::json path = nlohmann::json::array();
     for (const Pose& q : res.path) path.push_back({q.x, q.y, q.theta});
