@@ -10,6 +10,7 @@ packages=(
   libglpk-dev libgmp-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
   python3 python3-shapely python3-numpy
   clang-14 libclang-rt-14-dev
+  pkg-config  # the consumer test builds against the installed tightfit.pc (tests/consumer)
 )
 
 missing=()

@@ -157,7 +157,7 @@ class Search {
   Search(const Environment::Built& env, const Scene& scene, const PlannerOptions& opt, const Termination& term,
          const Query& query, const Pose& from, const Pose& to)
       : scene_(scene), query_(query), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term),
-        checker_(*env.checker), ctx_(env.context), disc_(env.disc),
+        env_(env), checker_(*env.checker), ctx_(env.context), disc_(env.disc),
         index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
@@ -189,7 +189,16 @@ class Search {
       const auto t0 = Clock::now();
       detail::HeuristicFieldOptions fo;
       fo.termination = term_;
-      field_.emplace(scene_, *ctx_.cover, disc_, from_, to_, fo);
+      // The grid is the scene's (shared); a grid the termination stopped gives no field, as before.
+      const detail::HeuristicGrid* grid = env_.heuristic_grid.get(term_, [&](const Termination& t) {
+        detail::HeuristicFieldOptions go = fo;
+        go.termination = t;
+        auto g = std::make_unique<detail::HeuristicGrid>(detail::build_heuristic_grid(scene_, *ctx_.cover, disc_, go));
+        if (!g->complete) g.reset();
+        return std::unique_ptr<const detail::HeuristicGrid>(std::move(g));
+      });
+      static const detail::HeuristicGrid kNoGrid;  // incomplete: the field is not available
+      field_.emplace(grid != nullptr ? *grid : kNoGrid, disc_, from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
     }
     try {
@@ -348,7 +357,16 @@ class Search {
     detail::PoseFieldOptions po;
     po.rotation_weight = ctx_.radius;
     po.termination = term_;
-    pose_field_.emplace(scene_, *ctx_.cover, disc_.radius / 2, from_, to_, po);
+    // The lattice is the scene's (shared); one the termination stopped gives no field, as before.
+    const detail::PoseLattice* lattice = env_.pose_lattice.get(term_, [&](const Termination& t) {
+      detail::PoseFieldOptions lo = po;
+      lo.termination = t;
+      auto l = std::make_unique<detail::PoseLattice>(detail::build_pose_lattice(scene_, *ctx_.cover, disc_.radius / 2, lo));
+      if (!l->complete) l.reset();
+      return std::unique_ptr<const detail::PoseLattice>(std::move(l));
+    });
+    static const detail::PoseLattice kNoLattice;  // incomplete: the field is not available
+    pose_field_.emplace(lattice != nullptr ? *lattice : kNoLattice, from_, to_, po);
     res.stats.field_time_s += seconds_since(t0);
     if (!pose_field_->available()) return;
     open_ = {};
@@ -454,6 +472,7 @@ class Search {
   const PlannerOptions& opt_;
   const Termination& term_;
   detail::SearchBudget budget_;
+  const Environment::Built& env_;  ///< the per-scene parts, shared with other queries
   const PoseChecker& checker_;
   CellContext ctx_;
   const detail::InscribedDisc disc_;

@@ -9,6 +9,8 @@
 #include <optional>
 
 #include "detail/heuristic_field.hpp"
+#include "detail/pose_field.hpp"
+#include "detail/shared_once.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/environment.hpp"
@@ -23,6 +25,10 @@ struct Environment::Built {
   detail::InscribedDisc disc;    ///< the heuristic field's robot point and erosion
   std::optional<PoseChecker> checker;
   double cover_time_s = 0.0;
+  /// The query-independent parts of the search's two fields, built by the first query that needs
+  /// each (the pose lattice only once a search has closed 64 cells), under its termination.
+  mutable detail::SharedOnce<detail::HeuristicGrid> heuristic_grid;
+  mutable detail::SharedOnce<detail::PoseLattice> pose_lattice;
 };
 
 struct Environment::State {

@@ -81,45 +81,65 @@ InscribedDisc inscribed_disc(const Polygon& polygon, int samples) {
   return best;
 }
 
-HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
-                               const Pose& start, const Pose& goal, const HeuristicFieldOptions& options)
-    : c_(disc.centre) {
-  box_ = bounding_box(scene.boundary);
-  const double w = box_.hi.x - box_.lo.x, h = box_.hi.y - box_.lo.y;
-  s_ = std::max(std::sqrt(w * h / static_cast<double>(std::max(options.max_cells, 16L))), disc.radius / 4.0);
-  nx_ = std::max(1, static_cast<int>(std::ceil(w / s_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil(h / s_)));
-  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+HeuristicGrid build_heuristic_grid(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
+                                   const HeuristicFieldOptions& options) {
+  HeuristicGrid g;
+  g.box = bounding_box(scene.boundary);
+  const double w = g.box.hi.x - g.box.lo.x, h = g.box.hi.y - g.box.lo.y;
+  g.s = std::max(std::sqrt(w * h / static_cast<double>(std::max(options.max_cells, 16L))), disc.radius / 4.0);
+  g.nx = std::max(1, static_cast<int>(std::ceil(w / g.s)));
+  g.ny = std::max(1, static_cast<int>(std::ceil(h / g.s)));
+  const int nx = g.nx, ny = g.ny;
+  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   StopPoll poll(options.termination, 4096);
 
   // 1. Blocked cells: those an edge touches and those wholly forbidden (free_space_grid.hpp).
-  const GridFrame grid{box_.lo, s_, nx_, ny_};
+  const GridFrame grid{g.box.lo, g.s, nx, ny};
   const std::vector<CellClass> cls = classify_cells(scene, cover, grid, poll);
-  if (cls.empty()) return;
-  std::vector<char> blocked(n, 0);
+  if (cls.empty()) return g;
+  std::vector<char>& blocked = g.blocked;
+  blocked.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k) blocked[k] = cls[k] != CellClass::free;
 
   // 2. Squared distance (in cells) from each centre to the nearest blocked centre, where erosion is
   // possible at all.
-  const double erosion = disc.radius - 1.5 * s_;
-  std::vector<double> edt(n, INFINITY);
-  if (erosion > 0.0) {
+  g.erosion = disc.radius - 1.5 * g.s;
+  std::vector<double>& edt = g.edt;
+  edt.assign(n, INFINITY);
+  if (g.erosion > 0.0) {
     std::vector<double> f, d, z;
     std::vector<int> v;
-    for (int j = 0; j < ny_; ++j) {
-      f.assign(static_cast<std::size_t>(nx_), 0.0);
-      for (int i = 0; i < nx_; ++i) f[static_cast<std::size_t>(i)] = blocked[static_cast<std::size_t>(j) * nx_ + i] ? 0.0 : INFINITY;
+    for (int j = 0; j < ny; ++j) {
+      f.assign(static_cast<std::size_t>(nx), 0.0);
+      for (int i = 0; i < nx; ++i) f[static_cast<std::size_t>(i)] = blocked[static_cast<std::size_t>(j) * nx + i] ? 0.0 : INFINITY;
       distance_transform_1d(f, d, v, z);
-      for (int i = 0; i < nx_; ++i) edt[static_cast<std::size_t>(j) * nx_ + i] = d[static_cast<std::size_t>(i)];
+      for (int i = 0; i < nx; ++i) edt[static_cast<std::size_t>(j) * nx + i] = d[static_cast<std::size_t>(i)];
     }
-    for (int i = 0; i < nx_; ++i) {
-      f.assign(static_cast<std::size_t>(ny_), 0.0);
-      for (int j = 0; j < ny_; ++j) f[static_cast<std::size_t>(j)] = edt[static_cast<std::size_t>(j) * nx_ + i];
+    for (int i = 0; i < nx; ++i) {
+      f.assign(static_cast<std::size_t>(ny), 0.0);
+      for (int j = 0; j < ny; ++j) f[static_cast<std::size_t>(j)] = edt[static_cast<std::size_t>(j) * nx + i];
       distance_transform_1d(f, d, v, z);
-      for (int j = 0; j < ny_; ++j) edt[static_cast<std::size_t>(j) * nx_ + i] = d[static_cast<std::size_t>(j)];
+      for (int j = 0; j < ny; ++j) edt[static_cast<std::size_t>(j) * nx + i] = d[static_cast<std::size_t>(j)];
     }
-    if (poll.expired_tick(n)) return;
+    if (poll.expired_tick(n)) return g;
   }
+  g.complete = true;
+  return g;
+}
+
+HeuristicField::HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
+                               const Pose& start, const Pose& goal, const HeuristicFieldOptions& options)
+    : HeuristicField(build_heuristic_grid(scene, cover, disc, options), disc, start, goal, options) {}
+
+HeuristicField::HeuristicField(const HeuristicGrid& grid, const InscribedDisc& disc, const Pose& start,
+                               const Pose& goal, const HeuristicFieldOptions& options)
+    : c_(disc.centre), box_(grid.box), s_(grid.s), nx_(grid.nx), ny_(grid.ny) {
+  if (!grid.complete) return;
+  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  const std::vector<char>& blocked = grid.blocked;
+  const std::vector<double>& edt = grid.edt;
+  const double erosion = grid.erosion;
+  StopPoll poll(options.termination, 4096);
 
   const Vec2 goal_c = place(goal, c_);
   goal_c_ = goal_c;

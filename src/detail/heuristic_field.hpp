@@ -51,6 +51,22 @@ struct HeuristicFieldOptions {
   Termination termination = Termination();
 };
 
+/// The part of a field that does not depend on the query: the grid (the field's cell size s is the
+/// larger of extent / sqrt(max_cells) and rho / 4), its blocked cells and each centre's squared
+/// distance in cells to the nearest blocked centre.  Built once per scene (environment.hpp) and
+/// shared, read-only, by the fields of every query.  O(N + m (L / s + 1)).
+struct HeuristicGrid {
+  Box box;
+  double s = 1.0;
+  int nx = 0, ny = 0;
+  std::vector<char> blocked;
+  std::vector<double> edt;  ///< +inf everywhere when erosion <= 0 (not computed)
+  double erosion = 0.0;     ///< rho - 1.5 s
+  bool complete = false;    ///< false when options.termination stopped the construction
+};
+HeuristicGrid build_heuristic_grid(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc,
+                                   const HeuristicFieldOptions& options = {});
+
 class HeuristicField {
  public:
   /// Builds the field from `goal` for the robot point `disc.centre` (robot frame) with erosion
@@ -60,6 +76,10 @@ class HeuristicField {
   /// the termination stopped it.
   HeuristicField(const Scene& scene, const FreeSpaceCover& cover, const InscribedDisc& disc, const Pose& start,
                  const Pose& goal, const HeuristicFieldOptions& options = {});
+  /// The same on a grid built already (build_heuristic_grid with the same disc and options); the
+  /// field is not available when the grid is not complete.  O(N) (Dial's algorithm).
+  HeuristicField(const HeuristicGrid& grid, const InscribedDisc& disc, const Pose& start, const Pose& goal,
+                 const HeuristicFieldOptions& options = {});
 
   bool available() const { return available_; }
   bool eroded() const { return eroded_; }  ///< the field is in free space eroded by the disc

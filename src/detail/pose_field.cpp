@@ -36,38 +36,44 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 }  // namespace
 
-PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
-                     const Pose& goal, const PoseFieldOptions& options)
-    : rotation_weight_(options.rotation_weight), goal_(goal) {
-  nk_ = std::max(4, options.orientations);
-  dtheta_ = 2.0 * M_PI / nk_;
+bool PoseLattice::is_blocked(int i, int j, int k) const {
+  return (blocked[(static_cast<std::size_t>(k) * ny + j) * static_cast<std::size_t>(node_words) + (i >> 6)] >> (i & 63)) & 1u;
+}
+
+PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseFieldOptions& options) {
+  PoseLattice L;
+  L.nk = std::max(4, options.orientations);
+  L.dtheta = 2.0 * M_PI / L.nk;
   const Box b = bounding_box(scene.boundary);
   const double radius = scene.robot_radius();
   const double w = b.hi.x - b.lo.x, h = b.hi.y - b.lo.y;
-  s_ = std::max(min_pixel, std::sqrt((w + 2 * radius) * (h + 2 * radius) /
-                                     static_cast<double>(std::max(options.max_pixels, 16L))));
+  const double s = std::max(min_pixel, std::sqrt((w + 2 * radius) * (h + 2 * radius) /
+                                                 static_cast<double>(std::max(options.max_pixels, 16L))));
+  L.s = s;
   // Pad the boundary's box by the robot's radius: a pose near the boundary has its footprint in it.
-  const double pad = radius + s_;
-  box_.lo = {b.lo.x - pad, b.lo.y - pad};
-  box_.hi = {b.hi.x + pad, b.hi.y + pad};
-  nx_ = std::max(1, static_cast<int>(std::ceil((box_.hi.x - box_.lo.x) / s_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil((box_.hi.y - box_.lo.y) / s_)));
+  const double pad = radius + s;
+  L.box.lo = {b.lo.x - pad, b.lo.y - pad};
+  L.box.hi = {b.hi.x + pad, b.hi.y + pad};
+  L.nx = std::max(1, static_cast<int>(std::ceil((L.box.hi.x - L.box.lo.x) / s)));
+  L.ny = std::max(1, static_cast<int>(std::ceil((L.box.hi.y - L.box.lo.y) / s)));
+  const int nx = L.nx, ny = L.ny, nk = L.nk;
   StopPoll poll(options.termination, 4096);
 
   // 1. Obstacle pixels: those an edge touches or wholly forbidden, so that no wall, however thin, has
   // a gap.  As a bitmap padded by P pixels of obstacle on every side, so that a footprint may reach
   // past the lattice.
-  const GridFrame grid{box_.lo, s_, nx_, ny_};
+  const GridFrame grid{L.box.lo, s, nx, ny};
   const std::vector<CellClass> cls = classify_cells(scene, cover, grid, poll);
-  if (cls.empty()) return;
-  const int P = static_cast<int>(std::ceil(radius / s_)) + 1;
-  const long row_bits = nx_ + 2L * P;
+  if (cls.empty()) return L;
+  const int P = static_cast<int>(std::ceil(radius / s)) + 1;
+  const long row_bits = nx + 2L * P;
   const long words = (row_bits + 63) / 64 + 1;  // + the spare word bits_at reads
-  const int rows = ny_ + 2 * P;
+  const int rows = ny + 2 * P;
   std::vector<std::uint64_t> solid(static_cast<std::size_t>(rows * words), ~std::uint64_t{0});
-  for (int j = 0; j < ny_; ++j)
-    for (int i = 0; i < nx_; ++i)
-      if (cls[static_cast<std::size_t>(j) * nx_ + i] == CellClass::free) {
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      if (cls[static_cast<std::size_t>(j) * nx + i] == CellClass::free) {
         const long bit = i + P;
         solid[static_cast<std::size_t>((j + P) * words + (bit >> 6))] &= ~(std::uint64_t{1} << (bit & 63));
       }
@@ -75,28 +81,41 @@ PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min
   // 2. Blocked nodes, per orientation: the obstacle bitmap dilated by the footprint, the pixels whose
   // centres lie at least footprint_depth pixels deep inside the robot turned by theta_k about a pixel
   // centre.
-  const long node_words = (nx_ + 63) / 64;
-  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk_) * ny_ * node_words, 0);
-  auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny_ + j) * node_words]; };
-  for (int k = 0; k < nk_; ++k) {
-    const Pose q{0.0, 0.0, k * dtheta_};
+  const long node_words = (nx + 63) / 64;
+  L.node_words = node_words;
+  std::vector<std::uint64_t>& blocked = L.blocked;
+  blocked.assign(static_cast<std::size_t>(nk) * ny * node_words, 0);
+  auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
+  for (int k = 0; k < nk; ++k) {
+    const Pose q{0.0, 0.0, k * L.dtheta};
     const Polygon placed = place(q, scene.robot);
-    const double depth = options.footprint_depth * s_;
+    const double depth = options.footprint_depth * s;
     for (int dj = -P; dj <= P; ++dj)
       for (int di = -P; di <= P; ++di) {
-        const Vec2 c{di * s_, dj * s_};
+        const Vec2 c{di * s, dj * s};
         if (point_in_polygon(placed, c) <= 0 || boundary_distance(placed, c) < depth) continue;
-        for (int j = 0; j < ny_; ++j) {
+        for (int j = 0; j < ny; ++j) {
           const std::uint64_t* src = &solid[static_cast<std::size_t>((j + dj + P) * words)];
           std::uint64_t* dst = blocked_row(k, j);
           for (long wd = 0; wd < node_words; ++wd) dst[wd] |= bits_at(src, wd * 64 + di + P);
         }
-        if (poll.expired_tick(static_cast<unsigned long>(ny_ * node_words))) return;
+        if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
       }
   }
-  auto is_blocked = [&](int i, int j, int k) {
-    return (blocked_row(k, j)[i >> 6] >> (i & 63)) & 1u;
-  };
+  L.complete = true;
+  return L;
+}
+
+PoseField::PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
+                     const Pose& goal, const PoseFieldOptions& options)
+    : PoseField(build_pose_lattice(scene, cover, min_pixel, options), start, goal, options) {}
+
+PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& goal, const PoseFieldOptions& options)
+    : box_(lattice.box), s_(lattice.s), dtheta_(lattice.dtheta), rotation_weight_(options.rotation_weight),
+      nx_(lattice.nx), ny_(lattice.ny), nk_(lattice.nk), goal_(goal) {
+  if (!lattice.complete) return;
+  StopPoll poll(options.termination, 4096);
+  auto is_blocked = [&lattice](int i, int j, int k) { return lattice.is_blocked(i, j, k); };
 
   // 3. Dial's algorithm from the goal's node over the free nodes: 8 translations in the plane, a turn
   // by one step either way.  Costs are small integers, so a ring of max-cost + 1 buckets holds every

@@ -52,6 +52,23 @@ struct PoseFieldOptions {
   Termination termination = Termination();
 };
 
+/// The part of a PoseField that does not depend on the query: the lattice (pixel size, extent,
+/// orientations) and its blocked nodes, the obstacle bitmap dilated by the robot's footprint at each
+/// orientation.  Built once per scene (environment.hpp) and shared, read-only, by the fields of every
+/// query.  O(K P F / 64).
+struct PoseLattice {
+  Box box;
+  double s = 1.0;
+  double dtheta = 0.0;
+  int nx = 0, ny = 0, nk = 0;
+  long node_words = 0;               ///< 64-bit words per lattice row
+  std::vector<std::uint64_t> blocked;  ///< bit i of row (k, j): node (i, j, k) is blocked
+  bool complete = false;             ///< false when options.termination stopped the construction
+  bool is_blocked(int i, int j, int k) const;
+};
+PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseFieldOptions& options = {});
+
 class PoseField {
  public:
   /// Builds the field from `goal`, for pixels no smaller than `min_pixel` (the planner passes half the
@@ -60,6 +77,9 @@ class PoseField {
   /// or when the termination stopped it.
   PoseField(const Scene& scene, const FreeSpaceCover& cover, double min_pixel, const Pose& start,
             const Pose& goal, const PoseFieldOptions& options = {});
+  /// The same on a lattice built already (build_pose_lattice with the same min_pixel and options);
+  /// not available when the lattice is not complete.  O(N) (Dial's algorithm).
+  PoseField(const PoseLattice& lattice, const Pose& start, const Pose& goal, const PoseFieldOptions& options = {});
 
   bool available() const { return available_; }
   double pixel_size() const { return s_; }

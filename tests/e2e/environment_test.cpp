@@ -241,7 +241,7 @@ TEST(SceneQueries, BadQueriesNameTheEntry) {
       {"[]", "scene.queries: expected at least one [start, goal] pair, got an empty array"},
       {"[[[2, 5, 0], [8, 5, 0]], [[2, 5, 0]]]", "scene.queries[1]: expected [[x, y, theta], [x, y, theta]] (start, goal), got an array of 1"},
       {"[[[2, 5, 0], [8, 5]]]", "scene.queries[0][1]: expected [x, y, theta], got an array of 2"},
-      {"[[[2, 5, 0], [8, \"a\", 0]]]", "scene.queries[0][1][1]: expected a number, got a string"},
+      {"[[[2, 5, 0], [8, \"a\", 0]]]", "scene.queries[0][1][1]: expected a number, got \"a\""},
       {"[[[2e7, 5, 0], [8, 5, 0]]]", "scene.queries[0][0][0]: |2e+07| exceeds the coordinate limit 1e+06"},
   };
   for (const auto& [queries, message] : cases) {
