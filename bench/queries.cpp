@@ -1,9 +1,10 @@
 // Many queries in one environment (environment.hpp): the cost of the first query, which builds the
 // per-scene structures (the cover, the robot's decomposition), beside the cost of the later ones,
 // and beside a fresh CellPlanner per query (what each query cost before environments).
-// Run: build/bench/queries [QUERIES] [SCENE...]   (defaults: 20 queries; open_room wrench maze
-// feeder bend_2 rail).  Queries are random free start and goal poses (seed 1,
-// tests/support/random_queries.hpp), each limited to 10 s and 20,000 nodes.
+// Run: build/bench/queries [QUERIES] [SCENE...]   (defaults: 20 random queries; open_room wrench
+// maze feeder bend_2 rail).  Query 0 is the scene's own; the others are random free start and goal
+// poses (seed 1, tests/support/random_queries.hpp), each limited to 3,000 nodes, so that both runs
+// stop at the same cell and their results can be compared exactly.
 // Prints a markdown table; every figure is measured on this machine by this program.
 #include <algorithm>
 #include <chrono>
@@ -38,6 +39,35 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+/// One query's wall time and result.
+struct Timed {
+  PlanResult result;
+  double ms = 0.0;
+};
+
+Timed timed_plan(const Environment& env, const Query& q) {
+  const auto t0 = Clock::now();
+  Timed t{env.plan(q), 0.0};
+  t.ms = ms_since(t0);
+  return t;
+}
+
+Timed timed_fresh(const Scene& scene, const PlannerOptions& o, const Query& q) {
+  Scene alone = scene;
+  alone.start = q.start;
+  alone.goal = q.goal;
+  CellPlanner planner(alone, o);
+  const auto t0 = Clock::now();
+  Timed t{planner.solve(), 0.0};
+  t.ms = ms_since(t0);
+  return t;
+}
+
+bool same(const PlanResult& a, const PlanResult& b) {
+  return a.status == b.status && a.path == b.path && a.stats.closed_nodes == b.stats.closed_nodes &&
+         a.stats.opened_nodes == b.stats.opened_nodes;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,52 +78,39 @@ int main(int argc, char** argv) {
     else names.push_back(argv[i]);
   }
   if (names.empty()) names = {"open_room", "wrench", "maze", "feeder", "bend_2", "rail"};
-  if (count < 2) count = 2;
 
-  std::printf("%zu random queries per scene (seed 1), 10 s and 20,000 nodes each; times in ms.\n\n", count);
-  std::printf("| scene | setup (cover + robot) | first query (with setup) | later queries, median | later, mean | "
-              "fresh planner per later query, mean | first / later median | solved | same results |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("Per scene: query 0 is the scene's own start and goal, then %zu random free start/goal pairs "
+              "(seed 1); each query limited to 3,000 nodes (and 10 s). \"env\": planned in one Environment, "
+              "in order (query 0 first, so it pays the setup); \"fresh\": a new CellPlanner per query. "
+              "Times in ms.\n\n", count);
+  std::printf("| scene | setup (cover + robot) | query 0, env (first) | query 0, fresh | later queries, env: median / mean | "
+              "later queries, fresh: median / mean | fresh / env (later, mean) | solved | env = fresh |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& name : names) {
     const Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
     PlannerOptions o = options_from_scene(scene);
     o.time_limit_s = 10.0;
-    o.max_nodes = 20'000;
-    const std::vector<Query> queries = tightfit_test::random_queries(scene, count, 1);
+    o.max_nodes = 3'000;
+    std::vector<Query> queries = tightfit_test::random_queries(scene, count, 1);
+    queries.insert(queries.begin(), Query{scene.start, scene.goal});
 
     const Environment env(scene, o);
-    std::vector<PlanResult> results;
-    auto t0 = Clock::now();
-    results.push_back(env.plan(queries[0]));
-    const double first = ms_since(t0);
-    const double setup = env.cover_time_s() * 1e3;
-    std::vector<double> later, fresh;
-    for (std::size_t i = 1; i < queries.size(); ++i) {
-      t0 = Clock::now();
-      results.push_back(env.plan(queries[i]));
-      later.push_back(ms_since(t0));
+    std::vector<Timed> in_env, fresh;
+    for (const Query& q : queries) in_env.push_back(timed_plan(env, q));
+    for (const Query& q : queries) fresh.push_back(timed_fresh(scene, o, q));
+    std::vector<double> later_env, later_fresh;
+    int solved = 0, equal = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      solved += in_env[i].result.status == PlanStatus::solved;
+      equal += same(in_env[i].result, fresh[i].result);
+      if (i == 0) continue;
+      later_env.push_back(in_env[i].ms);
+      later_fresh.push_back(fresh[i].ms);
     }
-    // The same later queries with a fresh planner each (cover and all), as before environments.
-    int same = 0, compared = 0, solved = 0;
-    for (const PlanResult& r : results) solved += r.status == PlanStatus::solved;
-    for (std::size_t i = 1; i < queries.size(); ++i) {
-      Scene alone = scene;
-      alone.start = queries[i].start;
-      alone.goal = queries[i].goal;
-      CellPlanner planner(alone, o);
-      t0 = Clock::now();
-      const PlanResult r = planner.solve();
-      fresh.push_back(ms_since(t0));
-      // Results agree unless the 10 s clock cut one run and not the other.
-      if (r.status != PlanStatus::limit && results[i].status != PlanStatus::limit) {
-        ++compared;
-        same += r.status == results[i].status && r.path == results[i].path &&
-                r.stats.closed_nodes == results[i].stats.closed_nodes;
-      }
-    }
-    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1fx | %d / %zu | %d / %d |\n", name.c_str(), setup,
-                first, median(later), mean(later), mean(fresh), first / std::max(median(later), 1e-3), solved,
-                queries.size(), same, compared);
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f / %.1f | %.1f / %.1f | %.2fx | %d / %zu | %d / %zu |\n", name.c_str(),
+                env.cover_time_s() * 1e3, in_env[0].ms, fresh[0].ms, median(later_env), mean(later_env),
+                median(later_fresh), mean(later_fresh), mean(later_fresh) / std::max(mean(later_env), 1e-6), solved,
+                queries.size(), equal, queries.size());
     std::fflush(stdout);
   }
   return 0;
