@@ -393,7 +393,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     if (opts.time_limit_s <= 0.0) return stop;
     return i == 0 ? (stop || deadline_in(opts.time_limit_s)) : (stop || Termination(opts.time_limit_s));
   };
-  std::vector<std::string> path_texts, svg_texts;
+  std::vector<std::string> path_texts, svg_texts, summaries;
   int exit_code = exit_solved;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Termination term = query_term(i);
@@ -453,7 +453,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                   s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
     std::string line = summary;
     if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
-    std::cerr << line << '\n';
+    summaries.push_back(std::move(line));
     if (result.status != PlanStatus::solved) exit_code = exit_not_solved;
   }
   // Every output complete before any is renamed into place: a failure leaves none (a stream written
@@ -466,6 +466,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     if (!a.svg.empty()) pending.emplace_back(cli::expand_query_pattern(a.svg, i), svg_texts[i]);
   }
   for (PendingOutput& p : pending) p.commit();
+  // The summaries once the outputs are written: a failed write is the one line printed.
+  for (const std::string& line : summaries) std::cerr << line << '\n';
   return exit_code;
 }
 

@@ -525,7 +525,17 @@ const FreeSpaceCover* CellPlanner::cover() const { return env_ ? env_->cover() :
 PlanResult CellPlanner::solve() { return solve(Termination(options_.time_limit_s)); }
 
 PlanResult CellPlanner::solve(const Termination& termination) {
-  return environment().plan(Query{scene_.start, scene_.goal}, termination);
+  const Environment* env = nullptr;
+  try {
+    env = &environment();
+  } catch (const std::bad_alloc&) {
+    // Copying the scene into the environment ran out of memory: a limit, as anywhere in solve().
+    PlanResult res;
+    res.status = PlanStatus::limit;
+    res.reason = "out of memory (std::bad_alloc)";
+    return res;
+  }
+  return env->plan(Query{scene_.start, scene_.goal}, termination);
 }
 
 namespace {
