@@ -8,6 +8,8 @@ install(TARGETS tightfit_lib EXPORT tightfitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# With a shared library the installed CLI finds it relative to itself, wherever the prefix is.
+set_target_properties(tightfit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS tightfit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # import_omplapp.hpp declares tightfit_import, which is not installed.
 install(DIRECTORY include/tightfit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
