@@ -14,6 +14,7 @@ packages=(
   ompl-demos python3-matplotlib sqlite3
   # The Python module (python/) and its tests: pybind11, Python's headers, pytest, Dask distributed.
   pybind11-dev python3-dev python3-pytest python3-distributed
+  pkg-config  # the consumer test builds against the installed tightfit.pc (tests/consumer)
 )
 
 missing=()
