@@ -149,6 +149,8 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   pa.o_alpha = plan->add_option("--alpha-max", pa.alpha_max, "Largest rotation of one cell, radians, at most 0.5 (0: the default, 0.2)");
   pa.o_weight = plan->add_option("--heuristic-weight", pa.heuristic_weight, "Heuristic weight w >= 1 in f = g + w h (default 4)");
   plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
+  plan->add_flag("--raw-path", pa.raw_path,
+                 "Write the search's raw cell steps: do not shorten and smooth the path (see docs/paths.md)");
   plan->add_option("--reproducer", pa.reproducer,
                    "On an internal error (exit 3), write a scene file that replays it (JSON)");
   cl->plan = plan;

@@ -20,6 +20,7 @@ struct UsageError : std::runtime_error {
 struct PlanArgs {
   std::string scene_file, output, svg, reproducer;
   bool svg_cover = false, no_certify = false;
+  bool raw_path = false;  ///< --raw-path: keep the search's cell steps (PlannerOptions::shorten off)
   double time_limit = 0.0, alpha_max = 0.0, heuristic_weight = 1.0, max_memory_mb = 0.0;
   long max_nodes = 0;
   int robot_points = 0;

@@ -2,7 +2,7 @@
 //
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
-//                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
+//                 [--heuristic-weight W] [--no-certify] [--raw-path] [--reproducer FILE]
 //   tightfit validate SCENE.json PATH.json [--tol T]
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
@@ -309,6 +309,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_weight) opts.heuristic_weight = a.heuristic_weight;
   if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
+  if (a.raw_path) opts.shorten = false;
 
   CellPlanner planner(scene, opts);  // throws SceneError for bad options
   const Termination term = opts.time_limit_s > 0.0 ? (stop || deadline_in(opts.time_limit_s)) : stop;
@@ -372,6 +373,11 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                 "tightfit: %s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld  time %.3f s",
                 to_string(result.status), s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
   std::string line = summary;
+  if (result.status == PlanStatus::solved) {
+    std::snprintf(summary, sizeof summary, "  length %.4g (raw %.4g)  rotation %.3g rad (raw %.3g)  poses %ld (raw %ld)",
+                  s.length, s.raw_length, s.rotation, s.raw_rotation, s.poses, s.raw_poses);
+    line += summary;
+  }
   if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
   std::cerr << line << '\n';
   return result.status == PlanStatus::solved ? exit_solved : exit_not_solved;

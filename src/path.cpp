@@ -23,6 +23,10 @@ json path_to_json(const PlanResult& result) {
       {"alpha_max", s.alpha_max},         {"cover_time_s", s.cover_time_s},
       {"validate_time_s", s.validate_time_s}, {"field_time_s", s.field_time_s},
       {"searched_from_goal", s.searched_from_goal},
+      {"length", s.length},               {"rotation", s.rotation},
+      {"poses", s.poses},                 {"raw_length", s.raw_length},
+      {"raw_rotation", s.raw_rotation},   {"raw_poses", s.raw_poses},
+      {"shorten_time_s", s.shorten_time_s},
   };
   json j = json::object();
   j["status"] = to_string(result.status);

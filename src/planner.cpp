@@ -46,6 +46,7 @@
 #include "detail/search_budget.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
+#include "tightfit/shorten.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -581,6 +582,29 @@ bool search_from_goal(const Scene& scene, const CellContext& ctx) {
   return at_goal > 0.0 && at_goal < 1e-3 * at_start;
 }
 
+/// Shortens a solved path in place (shorten.hpp) and records its measures before and after.  It gets
+/// at most half of the time left, so that certifying the result -- no more work than certifying the
+/// stretches it accepted -- keeps the other half.
+void shorten_solved_path(const Scene& scene, bool shorten, const Termination& termination, PlanResult& res) {
+  const PathMeasure raw = measure_path(scene, res.path);
+  res.stats.raw_length = raw.length;
+  res.stats.raw_rotation = raw.rotation;
+  res.stats.raw_poses = static_cast<long>(raw.poses);
+  PathMeasure now = raw;
+  if (shorten) {
+    Termination budget = termination;
+    if (const auto deadline = termination.deadline(); deadline != Termination::Clock::time_point::max())
+      budget = termination.timed(0.5 * std::chrono::duration<double>(deadline - Termination::Clock::now()).count());
+    ShortenResult s = shorten_path(scene, res.path, ShortenOptions{}, budget);
+    res.path = std::move(s.path);
+    now = s.after;
+    res.stats.shorten_time_s = s.time_s;
+  }
+  res.stats.length = now.length;
+  res.stats.rotation = now.rotation;
+  res.stats.poses = static_cast<long>(now.poses);
+}
+
 std::string stop_reason(const Termination& t, const char* phase) {
   return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
 }
@@ -615,6 +639,7 @@ PlanResult CellPlanner::solve(const Termination& termination) {
       if (from_goal) std::reverse(res.path.begin(), res.path.end());
       res.stats.searched_from_goal = from_goal;
     }  // the search's memory goes before the certification
+    if (res.status == PlanStatus::solved) shorten_solved_path(scene_, options_.shorten, termination, res);
     // Said in the path file too: a reader of "solved" must be able to tell it was not checked.
     if (res.status == PlanStatus::solved && !options_.certify) res.reason += " (not certified: certify is off)";
     if (res.status == PlanStatus::solved && options_.certify) {

@@ -602,8 +602,15 @@ std::string fmt_pose(const Pose& q) {
 
 Validation validate_path(const Scene& scene, std::span<const Pose> path, const ValidationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  Validation v = validate_path(PoseChecker(scene, options.tolerance), path, options);
+  v.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return v;
+}
+
+Validation validate_path(const PoseChecker& checker, std::span<const Pose> path, const ValidationOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
   Validation v;
-  const PoseChecker checker(scene, options.tolerance);
+  const Scene& scene = checker.scene();
   const double tol = checker.tolerance();
   const double radius = scene.robot_radius();
   auto finish = [&]() {

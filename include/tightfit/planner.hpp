@@ -56,6 +56,10 @@ struct PlannerOptions {
   /// ends it with `limit` (docs/limits.md).
   double max_memory_mb = 4096.0;
   bool certify = true;          ///< run validate_path on the result before calling it solved
+  /// Shorten and smooth a solved path before certifying it (shorten.hpp): every changed stretch is
+  /// certified on its own, within the same termination (at most half of the time left, so that the
+  /// final certification has the rest).  false keeps the search's raw cell steps (--raw-path).
+  bool shorten = true;
 };
 
 /// Reads the scene's "tightfit" settings over `base` (unknown keys are rejected with SceneError).
@@ -96,6 +100,11 @@ struct PlanStats {
   /// The search ran from the goal to the start (a tight goal, a loose start: the insertion case);
   /// the path is reported from start to goal all the same.
   bool searched_from_goal = false;
+  /// The path's length in (x, y, R theta), its total rotation |dtheta| (radians) and its pose count,
+  /// as the search returned it (raw_) and as returned (after shortening; equal when shorten is off).
+  double raw_length = 0.0, raw_rotation = 0.0, length = 0.0, rotation = 0.0;
+  long raw_poses = 0, poses = 0;
+  double shorten_time_s = 0.0;  ///< spent shortening (inside time_s)
 };
 
 struct PlanResult {

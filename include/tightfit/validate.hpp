@@ -73,6 +73,7 @@ class PoseChecker {
   bool translation_free(const Pose& a, const Pose& b, double theta, double tol, double cap,
                         double& clearance) const;
   double tolerance() const { return tol_; }
+  const Scene& scene() const { return scene_; }
   bool exact() const { return exact_; }
 
  private:
@@ -122,6 +123,12 @@ struct Validation {
 /// start at scene.start and end at scene.goal.  Cost: O(n m) per evaluated pose; the number of poses
 /// grows with length / clearance, and with length / tol where the robot slides in contact.
 Validation validate_path(const Scene& scene, std::span<const Pose> path,
+                         const ValidationOptions& options = {});
+/// validate_path with the per-scene work of `checker` done once, for many checks in one scene (the
+/// stretches path shortening tries: shorten.hpp).  The checker's scene and tolerance are used;
+/// options.tolerance is not.  The same verdict, bit for bit, as validate_path(checker.scene(), path,
+/// options) with options.tolerance = checker.tolerance().
+Validation validate_path(const PoseChecker& checker, std::span<const Pose> path,
                          const ValidationOptions& options = {});
 
 }  // namespace tightfit

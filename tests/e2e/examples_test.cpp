@@ -188,7 +188,7 @@ namespace {
 /// The path file without its timing fields, which are the only part allowed to differ between runs.
 std::string untimed(const PlanResult& r) {
   nlohmann::json j = path_to_json(r);
-  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s"}) j["stats"].erase(k);
+  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s", "shorten_time_s"}) j["stats"].erase(k);
   return j.dump();
 }
 

@@ -47,6 +47,13 @@ PlanResult awkward_result() {
   r.stats.time_s = 0.123;
   r.stats.cover_time_s = 0.01;
   r.stats.validate_time_s = 0.02;
+  r.stats.raw_length = 9.5;
+  r.stats.raw_rotation = 2.25;
+  r.stats.raw_poses = 11;
+  r.stats.length = 7.5;
+  r.stats.rotation = 0.5;
+  r.stats.poses = 6;
+  r.stats.shorten_time_s = 0.003;
   return r;
 }
 
@@ -95,6 +102,14 @@ TEST(PathJson, HasTheContractKeys) {
   EXPECT_DOUBLE_EQ(s.at("alpha_max").get<double>(), 0.05);
   EXPECT_DOUBLE_EQ(s.at("cover_time_s").get<double>(), 0.01);
   EXPECT_DOUBLE_EQ(s.at("validate_time_s").get<double>(), 0.02);
+  // The shortening's measures (added keys: the contract is extended compatibly).
+  EXPECT_DOUBLE_EQ(s.at("raw_length").get<double>(), 9.5);
+  EXPECT_DOUBLE_EQ(s.at("raw_rotation").get<double>(), 2.25);
+  EXPECT_EQ(s.at("raw_poses"), 11);
+  EXPECT_DOUBLE_EQ(s.at("length").get<double>(), 7.5);
+  EXPECT_DOUBLE_EQ(s.at("rotation").get<double>(), 0.5);
+  EXPECT_EQ(s.at("poses"), 6);
+  EXPECT_DOUBLE_EQ(s.at("shorten_time_s").get<double>(), 0.003);
 }
 
 TEST(PathJson, StatusStrings) {

@@ -1,0 +1,222 @@
+// Certified path shortening (shorten.hpp).
+//
+// Three moves, each a candidate stretch that replaces part of the current path only when
+// validate_path certifies it for the whole robot polygon and it is shorter:
+//  * reduce_vertices: from each kept pose, the farthest later pose reachable in one straight segment
+//    among the gaps n, n/2, n/4, ... (greedy, O(n log n) candidates; OMPL's reduceVertices picks pairs
+//    at random instead -- the greedy order removes the long runs of cell steps first);
+//  * random_shortcuts: two random points of the path (uniform in its length, so long stretches get
+//    more tries), joined straight (OMPL's shortcutPath).  The points may lie inside segments, which
+//    reduce_vertices cannot use: a passage's corner is cut between its two walls' contacts;
+//  * smooth: each pose pulled 1, 1/2, 1/4 ... of the way to its neighbours' midpoint.
+// The validator's verdict is the only judge, so a move cannot make a certified path invalid; the
+// metric is the planner's (detail/pose_metric.hpp), so the length that shrinks is the one the search
+// minimised.
+#include "tightfit/shorten.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "detail/pose_metric.hpp"
+#include "tightfit/validate.hpp"
+
+namespace tightfit {
+
+PathMeasure measure_path(const Scene& scene, std::span<const Pose> path) {
+  PathMeasure m;
+  m.poses = path.size();
+  const double radius = scene.robot_radius();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    m.length += detail::pose_distance(path[i], path[i + 1], radius);
+    m.rotation += std::fabs(path[i + 1].theta - path[i].theta);
+  }
+  return m;
+}
+
+namespace {
+
+class Shortener {
+ public:
+  Shortener(const Scene& scene, std::vector<Pose> path, const ShortenOptions& options, const Termination& termination)
+      : checker_(scene),
+        radius_(scene.robot_radius()),
+        options_(options),
+        termination_(termination),
+        rng_(options.seed),
+        path_(std::move(path)) {}
+
+  void run(ShortenResult& out) {
+    for (int round = 0; round < options_.max_rounds && !stopped_; ++round) {
+      const double before = length(path_);
+      reduce_vertices();
+      random_shortcuts();
+      for (int pass = 0; pass < options_.smoothing_passes && !stopped_; ++pass) smooth();
+      if (before - length(path_) < options_.min_gain * before) break;
+    }
+    reduce_vertices();  // smoothing leaves nearly collinear runs behind
+    out.path = std::move(path_);
+    out.certifications = certifications_;
+    out.accepted = accepted_;
+    out.stopped = stopped_;
+  }
+
+ private:
+  double dist(const Pose& a, const Pose& b) const { return detail::pose_distance(a, b, radius_); }
+  double length(const std::vector<Pose>& p) const {
+    double s = 0.0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) s += dist(p[i], p[i + 1]);
+    return s;
+  }
+  /// Length of path_ from pose i to pose j (i <= j).
+  double stretch(std::size_t i, std::size_t j) const {
+    double s = 0.0;
+    for (std::size_t k = i; k < j; ++k) s += dist(path_[k], path_[k + 1]);
+    return s;
+  }
+  /// A change must gain more than rounding can: 1e-12 of the whole path.
+  bool shorter(double candidate, double old) const { return candidate < old - 1e-12 * total_scale(); }
+  double total_scale() const { return std::max(scale_, 1e-300); }
+
+  /// The one gate: validate_path's verdict on the stretch (the exact policy, tolerance 0).
+  bool certified(std::span<const Pose> stretch) {
+    // validate_path polls every 64 pose checks; a short stretch may need fewer, so ask here too.
+    if (termination_.expired()) stopped_ = true;
+    if (stopped_) return false;
+    ++certifications_;
+    ValidationOptions vo;
+    vo.termination = termination_;
+    const Validation v = validate_path(checker_, stretch, vo);
+    if (v.stopped) {
+      stopped_ = true;
+      return false;
+    }
+    return v.collisions == 0 && v.unresolved == 0;
+  }
+
+  void reduce_vertices() {
+    if (path_.size() < 3 || stopped_) return;
+    scale_ = length(path_);
+    std::vector<Pose> out{path_.front()};
+    std::size_t i = 0;
+    const std::size_t last = path_.size() - 1;
+    while (i < last) {
+      std::size_t next = i + 1;
+      for (std::size_t gap = last - i; gap >= 2 && !stopped_; gap /= 2) {
+        const std::size_t j = i + gap;
+        const Pose seg[2] = {path_[i], path_[j]};
+        // A straight segment is never longer than the poses it skips (triangle inequality); equal
+        // means the skipped poses were on it, and dropping them is still worth a pose each.
+        if (dist(path_[i], path_[j]) <= stretch(i, j) && certified(seg)) {
+          next = j;
+          ++accepted_;
+          break;
+        }
+      }
+      if (stopped_) {
+        out.insert(out.end(), path_.begin() + static_cast<std::ptrdiff_t>(i) + 1, path_.end());
+        break;
+      }
+      out.push_back(path_[next]);
+      i = next;
+    }
+    path_ = std::move(out);
+  }
+
+  double uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
+  /// The segment and the fraction along it of the point at arc length s (cum: lengths up to each pose).
+  static std::pair<std::size_t, double> locate(const std::vector<double>& cum, double s) {
+    const auto it = std::upper_bound(cum.begin(), cum.end(), s);
+    std::size_t k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - cum.begin() - 1, 0));
+    k = std::min(k, cum.size() - 2);
+    const double w = cum[k + 1] - cum[k];
+    return {k, w > 0.0 ? std::clamp((s - cum[k]) / w, 0.0, 1.0) : 0.0};
+  }
+
+  void random_shortcuts() {
+    if (path_.size() < 3 || stopped_) return;
+    const long attempts = std::max<long>(32, static_cast<long>(options_.shortcuts_per_pose) *
+                                                 static_cast<long>(path_.size()));
+    std::vector<double> cum;
+    for (long a = 0; a < attempts && !stopped_; ++a) {
+      cum.assign(1, 0.0);
+      for (std::size_t k = 0; k + 1 < path_.size(); ++k) cum.push_back(cum.back() + dist(path_[k], path_[k + 1]));
+      scale_ = cum.back();
+      double s0 = uniform() * cum.back(), s1 = uniform() * cum.back();
+      if (s0 > s1) std::swap(s0, s1);
+      const auto [ia, ta] = locate(cum, s0);
+      const auto [ib, tb] = locate(cum, s1);
+      if (ib <= ia) continue;  // one segment: already straight
+      const Pose pa = interpolate(path_[ia], path_[ia + 1], ta);
+      const Pose pb = interpolate(path_[ib], path_[ib + 1], tb);
+      const double old = dist(pa, path_[ia + 1]) + stretch(ia + 1, ib) + dist(path_[ib], pb);
+      if (!shorter(dist(pa, pb), old)) continue;
+      const Pose candidate[4] = {path_[ia], pa, pb, path_[ib + 1]};
+      if (!certified(candidate)) continue;
+      ++accepted_;
+      // Poses ia+1 .. ib give way to pa, pb.
+      path_.erase(path_.begin() + static_cast<std::ptrdiff_t>(ia) + 1, path_.begin() + static_cast<std::ptrdiff_t>(ib) + 1);
+      path_.insert(path_.begin() + static_cast<std::ptrdiff_t>(ia) + 1, {pa, pb});
+    }
+  }
+
+  void smooth() {
+    if (path_.size() < 3 || stopped_) return;
+    scale_ = length(path_);
+    for (std::size_t i = 1; i + 1 < path_.size() && !stopped_; ++i) {
+      const Pose& a = path_[i - 1];
+      const Pose& b = path_[i + 1];
+      const Pose mid = interpolate(a, b, 0.5);
+      const double old = dist(a, path_[i]) + dist(path_[i], b);
+      double lambda = 1.0;
+      for (int step = 0; step < options_.smoothing_steps && !stopped_; ++step, lambda *= 0.5) {
+        const Pose q = interpolate(path_[i], mid, lambda);
+        if (!shorter(dist(a, q) + dist(q, b), old)) continue;
+        const Pose candidate[3] = {a, q, b};
+        if (!certified(candidate)) continue;
+        ++accepted_;
+        path_[i] = q;
+        break;
+      }
+    }
+  }
+
+  PoseChecker checker_;
+  double radius_;
+  ShortenOptions options_;
+  const Termination& termination_;
+  std::mt19937_64 rng_;
+  std::vector<Pose> path_;
+  double scale_ = 0.0;
+  long certifications_ = 0, accepted_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace
+
+ShortenResult shorten_path(const Scene& scene, std::span<const Pose> path, const ShortenOptions& options,
+                           const Termination& termination) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ShortenResult r;
+  r.before = measure_path(scene, path);
+  std::vector<Pose> input(path.begin(), path.end());
+  if (path.size() >= 3 && !termination.expired()) {
+    Shortener(scene, input, options, termination).run(r);
+  } else {
+    r.stopped = path.size() >= 3;
+    r.path = input;
+  }
+  r.after = measure_path(scene, r.path);
+  // Dropping poses that lie on a segment gains nothing but may cost an ulp in the sum: the guarantee
+  // "never longer" is kept exactly by falling back to the input.
+  if (r.after.length > r.before.length) {
+    r.path = std::move(input);
+    r.after = r.before;
+  }
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace tightfit

@@ -1,0 +1,86 @@
+// End to end: every feasible corpus scene (examples/scenes) planned with shortening on (the default)
+// and off.  The shortened path is solved and certified by validate_path and, as a differential
+// oracle, by the independent checker (tests/oracle/validate_batch.py); it runs from exactly the start
+// to exactly the goal and is never longer than the raw path, which is the search's path unchanged (the
+// path planned with shortening off, whose measures the shortened run reports as raw_).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "tightfit/path.hpp"
+#include "tightfit/planner.hpp"
+#include "tightfit/scene.hpp"
+#include "tightfit/shorten.hpp"
+#include "tightfit/validate.hpp"
+
+using namespace tightfit;
+
+namespace {
+
+const char* const kScenes[] = {
+    "wrench",       "feeder",       "rail",          "rail_6",          "rail_2",          "fish",
+    "peg_slot_10",  "peg_slot_5",   "peg_slot_3",    "peg_slot_2",      "peg_slot_1",      "peg_slot_0.5",
+    "bend_10",      "bend_5",       "bend_3",        "bend_2",          "bend_1",          "bend_0.5",
+    "curved_rail_10", "curved_rail_5", "curved_rail_2", "curved_rail_1", "curved_rail_0.5", "keyhole_10",
+    "keyhole_5",    "keyhole_2",    "keyhole_1",     "keyhole_0.5",     "maze",            "open_room"};
+
+PlanResult plan(const Scene& scene, bool shorten) {
+  PlannerOptions o = options_from_scene(scene);
+  o.shorten = shorten;
+  CellPlanner planner(scene, o);
+  return planner.solve(Termination(120.0));
+}
+
+TEST(ShortenCorpus, ShortenedPathsAreCertifiedByBothCheckersAndNeverLonger) {
+  const auto dir = std::filesystem::temp_directory_path() / "tightfit_shorten_e2e";
+  std::filesystem::create_directories(dir);
+  std::string batch;
+  double raw_total = 0.0, total = 0.0;
+  for (const char* name : kScenes) {
+    const std::string file = std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json";
+    const Scene scene = load_scene(file);
+    const PlanResult r = plan(scene, true);
+    const PlanResult raw = plan(scene, false);
+    ASSERT_EQ(r.status, PlanStatus::solved) << name << ": " << r.reason;
+    ASSERT_EQ(raw.status, PlanStatus::solved) << name << ": " << raw.reason;
+    EXPECT_EQ(r.path.front(), scene.start) << name;
+    EXPECT_EQ(r.path.back(), scene.goal) << name;
+    const Validation v = validate_path(scene, r.path);
+    EXPECT_TRUE(v.valid) << name << ": " << v.reason;
+    // The stats say what the paths are.
+    const PathMeasure m = measure_path(scene, r.path), mr = measure_path(scene, raw.path);
+    EXPECT_DOUBLE_EQ(r.stats.length, m.length) << name;
+    EXPECT_DOUBLE_EQ(r.stats.rotation, m.rotation) << name;
+    EXPECT_EQ(r.stats.poses, static_cast<long>(r.path.size())) << name;
+    EXPECT_EQ(r.stats.raw_poses, static_cast<long>(raw.path.size())) << name;
+    EXPECT_DOUBLE_EQ(r.stats.raw_length, mr.length) << name;
+    EXPECT_DOUBLE_EQ(r.stats.raw_rotation, mr.rotation) << name;
+    EXPECT_EQ(raw.stats.length, raw.stats.raw_length) << name;
+    EXPECT_EQ(raw.stats.shorten_time_s, 0.0) << name;
+    EXPECT_LE(m.length, mr.length) << name;
+    EXPECT_LE(r.stats.shorten_time_s, r.stats.time_s) << name;
+    raw_total += mr.length;
+    total += m.length;
+    const std::string tag = std::string(name) + ".shortened";
+    const std::string path_file = (dir / (tag + ".path.json")).string();
+    write_file_atomically(path_file, path_to_json(r).dump());
+    batch += " " + file + " " + path_file;
+  }
+  // Over the corpus the cell steps are far from straight: shortening must show (docs/paths.md has
+  // the figures per scene).
+  EXPECT_LT(total, 0.9 * raw_total);
+  const std::string oracle = std::string(TIGHTFIT_SOURCE_DIR) + "/tests/oracle/validate_batch.py";
+  const std::string out = (dir / "oracle.txt").string();
+  const int rc = std::system((std::string(TIGHTFIT_PYTHON) + " " + oracle + batch + " > " + out + " 2>&1").c_str());
+  std::ifstream in(out);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "the independent checker rejects a path:\n" << text.str();
+}
+
+}  // namespace
