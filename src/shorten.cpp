@@ -9,6 +9,9 @@
 //    more tries), joined straight (OMPL's shortcutPath).  The points may lie inside segments, which
 //    reduce_vertices cannot use: a passage's corner is cut between its two walls' contacts;
 //  * smooth: each pose pulled 1, 1/2, 1/4 ... of the way to its neighbours' midpoint.
+// The shortcuts and the pulls straighten all coordinates, or only theta, or only (x, y) (partial
+// shortcuts, Geraerts and Overmars 2007): measured on the corpus, the partial moves shorten maze from
+// 53.7 to 52.7 and keyhole_5 from 10.87 to 10.32 (docs/paths.md).
 // The validator's verdict is the only judge, so a move cannot make a certified path invalid; the
 // metric is the planner's (detail/pose_metric.hpp), so the length that shrinks is the one the search
 // minimised.
@@ -45,7 +48,9 @@ class Shortener {
         options_(options),
         termination_(termination),
         rng_(options.seed),
-        path_(std::move(path)) {}
+        path_(std::move(path)),
+        sample_spacing_(0.05 * scene.robot_diameter()),
+        sample_cap_(1e-3 * scene.robot_diameter()) {}
 
   void run(ShortenResult& out) {
     for (int round = 0; round < options_.max_rounds && !stopped_; ++round) {
@@ -79,12 +84,32 @@ class Shortener {
   bool shorter(double candidate, double old) const { return candidate < old - 1e-12 * total_scale(); }
   double total_scale() const { return std::max(scale_, 1e-300); }
 
+  /// A cheap necessary test first: a few poses of each segment, coarse to fine (t = 1/2, 1/4, 3/4,
+  /// ...), checked for collision only.  Most candidates that fail, fail here, at a few pose checks
+  /// instead of a bisection down to the contact.  It never accepts: that is validate_path's alone.
+  bool passes_samples(std::span<const Pose> stretch) const {
+    for (std::size_t i = 0; i + 1 < stretch.size(); ++i) {
+      const double motion = dist(stretch[i], stretch[i + 1]);
+      const int samples = static_cast<int>(std::clamp(std::ceil(motion / sample_spacing_), 1.0, 31.0));
+      // Bit-reversed order over the 2^k - 1 interior points of the finest level needed.
+      int levels = 1;
+      while ((1 << levels) - 1 < samples) ++levels;
+      for (int level = 1; level <= levels; ++level)
+        for (int j = 1; j < (1 << level); j += 2) {
+          const double t = static_cast<double>(j) / static_cast<double>(1 << level);
+          if (checker_.check(interpolate(stretch[i], stretch[i + 1], t), sample_cap_).collision) return false;
+        }
+    }
+    return true;
+  }
+
   /// The one gate: validate_path's verdict on the stretch (the exact policy, tolerance 0).
   bool certified(std::span<const Pose> stretch) {
     // validate_path polls every 64 pose checks; a short stretch may need fewer, so ask here too.
     if (termination_.expired()) stopped_ = true;
     if (stopped_) return false;
     ++certifications_;
+    if (!passes_samples(stretch)) return false;
     ValidationOptions vo;
     vo.termination = termination_;
     const Validation v = validate_path(checker_, stretch, vo);
@@ -135,6 +160,32 @@ class Shortener {
     return {k, w > 0.0 ? std::clamp((s - cum[k]) / w, 0.0, 1.0) : 0.0};
   }
 
+  /// Which coordinates a shortcut straightens: all of them (OMPL's shortcutPath), or only theta or
+  /// only (x, y), the others kept as the path had them (a partial shortcut, Geraerts and Overmars):
+  /// in a passage the position is forced and the turning is not, or the other way round.
+  enum class Dof { all, theta, xy };
+
+  /// The stretch from arc length s0 (segment ia, fraction ta) to s1 (ib, tb) with `dof` straightened.
+  std::vector<Pose> shortcut(const std::vector<double>& cum, double s0, double s1, Dof dof) const {
+    const auto [ia, ta] = locate(cum, s0);
+    const auto [ib, tb] = locate(cum, s1);
+    const Pose pa = interpolate(path_[ia], path_[ia + 1], ta);
+    const Pose pb = interpolate(path_[ib], path_[ib + 1], tb);
+    std::vector<Pose> out{path_[ia], pa};
+    if (dof != Dof::all) {
+      for (std::size_t k = ia + 1; k <= ib; ++k) {
+        const Pose line = interpolate(pa, pb, (cum[k] - s0) / (s1 - s0));
+        Pose q = path_[k];
+        if (dof == Dof::theta) q.theta = line.theta;
+        else q.x = line.x, q.y = line.y;
+        out.push_back(q);
+      }
+    }
+    out.push_back(pb);
+    out.push_back(path_[ib + 1]);
+    return out;
+  }
+
   void random_shortcuts() {
     if (path_.size() < 3 || stopped_) return;
     const long attempts = std::max<long>(32, static_cast<long>(options_.shortcuts_per_pose) *
@@ -146,22 +197,22 @@ class Shortener {
       scale_ = cum.back();
       double s0 = uniform() * cum.back(), s1 = uniform() * cum.back();
       if (s0 > s1) std::swap(s0, s1);
-      const auto [ia, ta] = locate(cum, s0);
-      const auto [ib, tb] = locate(cum, s1);
+      const Dof dof = static_cast<Dof>(a % 3);
+      const std::size_t ia = locate(cum, s0).first, ib = locate(cum, s1).first;
       if (ib <= ia) continue;  // one segment: already straight
-      const Pose pa = interpolate(path_[ia], path_[ia + 1], ta);
-      const Pose pb = interpolate(path_[ib], path_[ib + 1], tb);
-      const double old = dist(pa, path_[ia + 1]) + stretch(ia + 1, ib) + dist(path_[ib], pb);
-      if (!shorter(dist(pa, pb), old)) continue;
-      const Pose candidate[4] = {path_[ia], pa, pb, path_[ib + 1]};
+      const std::vector<Pose> candidate = shortcut(cum, s0, s1, dof);
+      // The stretch it replaces: from path_[ia] to path_[ib + 1].
+      const double old = cum[ib + 1] - cum[ia];
+      if (!shorter(length(candidate), old)) continue;
       if (!certified(candidate)) continue;
       ++accepted_;
-      // Poses ia+1 .. ib give way to pa, pb.
       path_.erase(path_.begin() + static_cast<std::ptrdiff_t>(ia) + 1, path_.begin() + static_cast<std::ptrdiff_t>(ib) + 1);
-      path_.insert(path_.begin() + static_cast<std::ptrdiff_t>(ia) + 1, {pa, pb});
+      path_.insert(path_.begin() + static_cast<std::ptrdiff_t>(ia) + 1, candidate.begin() + 1, candidate.end() - 1);
     }
   }
 
+  /// Pulls each interior pose towards its neighbours' midpoint: all coordinates, then only (x, y),
+  /// then only theta (the partial moves of random_shortcuts, for the same reason).
   void smooth() {
     if (path_.size() < 3 || stopped_) return;
     scale_ = length(path_);
@@ -170,15 +221,22 @@ class Shortener {
       const Pose& b = path_[i + 1];
       const Pose mid = interpolate(a, b, 0.5);
       const double old = dist(a, path_[i]) + dist(path_[i], b);
-      double lambda = 1.0;
-      for (int step = 0; step < options_.smoothing_steps && !stopped_; ++step, lambda *= 0.5) {
-        const Pose q = interpolate(path_[i], mid, lambda);
-        if (!shorter(dist(a, q) + dist(q, b), old)) continue;
-        const Pose candidate[3] = {a, q, b};
-        if (!certified(candidate)) continue;
-        ++accepted_;
-        path_[i] = q;
-        break;
+      bool moved = false;
+      for (const Dof dof : {Dof::all, Dof::xy, Dof::theta}) {
+        double lambda = 1.0;
+        for (int step = 0; step < options_.smoothing_steps && !stopped_ && !moved; ++step, lambda *= 0.5) {
+          const Pose pulled = interpolate(path_[i], mid, lambda);
+          Pose q = path_[i];
+          if (dof != Dof::xy) q.theta = pulled.theta;
+          if (dof != Dof::theta) q.x = pulled.x, q.y = pulled.y;
+          if (!shorter(dist(a, q) + dist(q, b), old)) continue;
+          const Pose candidate[3] = {a, q, b};
+          if (!certified(candidate)) continue;
+          ++accepted_;
+          path_[i] = q;
+          moved = true;
+        }
+        if (moved) break;
       }
     }
   }
@@ -189,6 +247,7 @@ class Shortener {
   const Termination& termination_;
   std::mt19937_64 rng_;
   std::vector<Pose> path_;
+  double sample_spacing_, sample_cap_;  ///< passes_samples: pose spacing, clearance not looked past
   double scale_ = 0.0;
   long certifications_ = 0, accepted_ = 0;
   bool stopped_ = false;

@@ -3,7 +3,8 @@
 // The search's path is the chain of cell steps it took: it wiggles inside passages and turns back and
 // forth.  shorten_path replaces stretches of it by shorter ones -- shortcuts between non-adjacent
 // poses (greedy, like OMPL's PathSimplifier::reduceVertices, then between random points of the path,
-// like shortcutPath), then local smoothing that pulls each pose towards its neighbours' midpoint --
+// like shortcutPath, straightening all coordinates or only theta or only x and y), then local
+// smoothing that pulls each pose towards its neighbours' midpoint --
 // and accepts a replacement only when validate_path certifies the new stretch for the whole robot
 // polygon and it is strictly shorter.  Length is the planner's metric: Euclidean in (x, y, R theta),
 // R = Scene::robot_radius(), so that turning counts as the distance a point at radius R travels.
@@ -69,8 +70,9 @@ struct ShortenResult {
 ///    expires, which only ends the work sooner (the result is then the best certified path so far; an
 ///    already expired termination returns the input unchanged).
 /// Complexity: the work is bounded by the options, not by time: per round O(n log n) greedy and
-/// shortcuts_per_pose * n random candidate stretches, plus smoothing_passes * smoothing_steps * n
-/// pulls, each a validate_path of a stretch (its cost grows with length / clearance: validate.hpp).
+/// shortcuts_per_pose * n random candidate stretches, plus at most smoothing_passes * 3 *
+/// smoothing_steps * n pulls, each a validate_path of a stretch (its cost grows with length /
+/// clearance: validate.hpp) after a few pose checks that reject most failing candidates cheaply.
 ShortenResult shorten_path(const Scene& scene, std::span<const Pose> path, const ShortenOptions& options,
                            const Termination& termination);
 

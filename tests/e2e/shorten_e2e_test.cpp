@@ -1,8 +1,8 @@
 // End to end: every feasible corpus scene (examples/scenes) planned with shortening on (the default)
 // and off.  The shortened path is solved and certified by validate_path and, as a differential
 // oracle, by the independent checker (tests/oracle/validate_batch.py); it runs from exactly the start
-// to exactly the goal and is never longer than the raw path, which is the search's path unchanged (the
-// path planned with shortening off, whose measures the shortened run reports as raw_).
+// to exactly the goal and is never longer than the raw path (the search's path, planned with
+// shortening off); the planner's default path is shorten_path of that raw path, with its measures.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -44,26 +44,46 @@ TEST(ShortenCorpus, ShortenedPathsAreCertifiedByBothCheckersAndNeverLonger) {
   for (const char* name : kScenes) {
     const std::string file = std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json";
     const Scene scene = load_scene(file);
-    const PlanResult r = plan(scene, true);
+    // Planned once, raw; the planner's default is shorten_path on that path (checked below on three
+    // scenes), so the corpus is shortened here directly instead of planned twice.
     const PlanResult raw = plan(scene, false);
-    ASSERT_EQ(r.status, PlanStatus::solved) << name << ": " << r.reason;
     ASSERT_EQ(raw.status, PlanStatus::solved) << name << ": " << raw.reason;
+    const ShortenResult sr = shorten_path(scene, raw.path, ShortenOptions{}, Termination());
+    PlanResult r = raw;
+    r.path = sr.path;
+    r.stats.length = sr.after.length;
+    r.stats.rotation = sr.after.rotation;
+    r.stats.poses = static_cast<long>(sr.after.poses);
+    r.stats.shorten_time_s = sr.time_s;
+    r.stats.time_s += sr.time_s;
+    const std::string n(name);
+    if (n == "wrench" || n == "fish" || n == "peg_slot_0.5") {
+      const PlanResult planned = plan(scene, true);
+      ASSERT_EQ(planned.status, PlanStatus::solved) << name << ": " << planned.reason;
+      EXPECT_EQ(planned.path, r.path) << name << ": the planner's path is shorten_path of its raw path";
+      EXPECT_EQ(planned.stats.raw_length, raw.stats.length) << name;
+      EXPECT_EQ(planned.stats.raw_poses, static_cast<long>(raw.path.size())) << name;
+      EXPECT_EQ(planned.stats.length, r.stats.length) << name;
+      EXPECT_GT(planned.stats.shorten_time_s, 0.0) << name;
+      EXPECT_LE(planned.stats.shorten_time_s, planned.stats.time_s) << name;
+    }
     EXPECT_EQ(r.path.front(), scene.start) << name;
     EXPECT_EQ(r.path.back(), scene.goal) << name;
     const Validation v = validate_path(scene, r.path);
     EXPECT_TRUE(v.valid) << name << ": " << v.reason;
     // The stats say what the paths are.
     const PathMeasure m = measure_path(scene, r.path), mr = measure_path(scene, raw.path);
-    EXPECT_DOUBLE_EQ(r.stats.length, m.length) << name;
-    EXPECT_DOUBLE_EQ(r.stats.rotation, m.rotation) << name;
-    EXPECT_EQ(r.stats.poses, static_cast<long>(r.path.size())) << name;
-    EXPECT_EQ(r.stats.raw_poses, static_cast<long>(raw.path.size())) << name;
-    EXPECT_DOUBLE_EQ(r.stats.raw_length, mr.length) << name;
-    EXPECT_DOUBLE_EQ(r.stats.raw_rotation, mr.rotation) << name;
+    EXPECT_DOUBLE_EQ(sr.after.length, m.length) << name;
+    EXPECT_DOUBLE_EQ(sr.after.rotation, m.rotation) << name;
+    EXPECT_DOUBLE_EQ(sr.before.length, mr.length) << name;
+    // The raw run's stats say what its path is: the raw and the returned measures agree.
+    EXPECT_EQ(raw.stats.raw_poses, static_cast<long>(raw.path.size())) << name;
+    EXPECT_EQ(raw.stats.poses, raw.stats.raw_poses) << name;
+    EXPECT_DOUBLE_EQ(raw.stats.raw_length, mr.length) << name;
+    EXPECT_DOUBLE_EQ(raw.stats.raw_rotation, mr.rotation) << name;
     EXPECT_EQ(raw.stats.length, raw.stats.raw_length) << name;
     EXPECT_EQ(raw.stats.shorten_time_s, 0.0) << name;
     EXPECT_LE(m.length, mr.length) << name;
-    EXPECT_LE(r.stats.shorten_time_s, r.stats.time_s) << name;
     raw_total += mr.length;
     total += m.length;
     const std::string tag = std::string(name) + ".shortened";
