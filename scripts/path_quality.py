@@ -3,7 +3,7 @@
 
 Usage:
     /usr/bin/python3 scripts/path_quality.py [--tightfit build/tightfit] [--omplapp DIR]
-                                             [--time-limit S] SCENE.json ...
+                                             [--time-limit S] [--bound NAME,...] SCENE.json ...
 
 For each scene, runs `tightfit plan SCENE -o ...` (shortening on, the default) and prints one
 markdown table row from the path file's stats: raw and shortened length in (x, y, R theta), their
@@ -124,7 +124,8 @@ def main(argv):
     ap.add_argument("--tightfit", default="build/tightfit")
     ap.add_argument("--omplapp", default="")
     ap.add_argument("--time-limit", type=float, default=60.0)
-    ap.add_argument("--bound", action="store_true", help="also compute the lower bound (slow on big scenes)")
+    ap.add_argument("--bound", default="", help="comma-separated scene names (file stems) to compute the lower "
+                    "bound for (a visibility graph in Python: seconds on fish, slow on scenes with many vertices)")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="tightfit-quality-") as tmp:
         scenes = list(a.scenes)
@@ -142,11 +143,11 @@ def main(argv):
             with open(sf) as f:
                 scene = json.load(f)
             p = plan(a.tightfit, sf, tmp, a.time_limit)
-            s = p["stats"]
             name = os.path.splitext(os.path.basename(sf))[0]
+            s = p["stats"]
             bound = "–"
             ratio_b = "–"
-            if a.bound:
+            if name in a.bound.split(","):
                 lb, _, _ = lower_bound(scene)
                 bound = "%.3f" % lb
                 if p["status"] == "solved" and lb > 0:
