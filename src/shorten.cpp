@@ -87,7 +87,8 @@ class Shortener {
   /// A cheap necessary test first: a few poses of each segment, coarse to fine (t = 1/2, 1/4, 3/4,
   /// ...), checked for collision only.  Most candidates that fail, fail here, at a few pose checks
   /// instead of a bisection down to the contact.  It never accepts: that is validate_path's alone.
-  bool passes_samples(std::span<const Pose> stretch) const {
+  bool passes_samples(std::span<const Pose> stretch) {
+    int polled = 0;
     for (std::size_t i = 0; i + 1 < stretch.size(); ++i) {
       const double motion = dist(stretch[i], stretch[i + 1]);
       const int samples = static_cast<int>(std::clamp(std::ceil(motion / sample_spacing_), 1.0, 31.0));
@@ -96,6 +97,12 @@ class Shortener {
       while ((1 << levels) - 1 < samples) ++levels;
       for (int level = 1; level <= levels; ++level)
         for (int j = 1; j < (1 << level); j += 2) {
+          // A pose check of a robot with thousands of vertices takes milliseconds: poll as
+          // validate_path does, in small batches.
+          if (++polled % 8 == 0 && termination_.expired()) {
+            stopped_ = true;
+            return false;
+          }
           const double t = static_cast<double>(j) / static_cast<double>(1 << level);
           if (checker_.check(interpolate(stretch[i], stretch[i + 1], t), sample_cap_).collision) return false;
         }
