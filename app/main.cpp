@@ -369,15 +369,16 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
 
   const PlanStats& s = result.stats;
   char summary[512];
-  std::snprintf(summary, sizeof summary,
-                "tightfit: %s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld  time %.3f s",
-                to_string(result.status), s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
+  std::snprintf(summary, sizeof summary, "tightfit: %s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld",
+                to_string(result.status), s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps);
   std::string line = summary;
   if (result.status == PlanStatus::solved) {
     std::snprintf(summary, sizeof summary, "  length %.4g (raw %.4g)  rotation %.3g rad (raw %.3g)  poses %ld (raw %ld)",
                   s.length, s.raw_length, s.rotation, s.raw_rotation, s.poses, s.raw_poses);
     line += summary;
   }
+  std::snprintf(summary, sizeof summary, "  time %.3f s", s.time_s);
+  line += summary;
   if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
   std::cerr << line << '\n';
   return result.status == PlanStatus::solved ? exit_solved : exit_not_solved;
