@@ -1,16 +1,12 @@
-// End to end: every feasible corpus scene (examples/scenes) planned with shortening on (the default)
-// and off.  The shortened path is solved and certified by validate_path and, as a differential
-// oracle, by the independent checker (tests/oracle/validate_batch.py); it runs from exactly the start
+// End to end: every feasible corpus scene (examples/scenes) planned with shortening off and then
+// shortened.  The shortened path is certified by validate_path; it runs from exactly the start
 // to exactly the goal and is never longer than the raw path (the search's path, planned with
 // shortening off); the planner's default path is shorten_path of that raw path, with its measures.
+// The independent checker (tests/oracle) certifies those same default paths of every corpus scene in
+// tests/e2e/examples_test.cpp (Example.SolvedAndCertified), so it is not run twice here.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
@@ -36,10 +32,7 @@ PlanResult plan(const Scene& scene, bool shorten) {
   return planner.solve(Termination(120.0));
 }
 
-TEST(ShortenCorpus, ShortenedPathsAreCertifiedByBothCheckersAndNeverLonger) {
-  const auto dir = std::filesystem::temp_directory_path() / "tightfit_shorten_e2e";
-  std::filesystem::create_directories(dir);
-  std::string batch;
+TEST(ShortenCorpus, ShortenedPathsAreCertifiedAndNeverLonger) {
   double raw_total = 0.0, total = 0.0;
   for (const char* name : kScenes) {
     const std::string file = std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json";
@@ -86,21 +79,10 @@ TEST(ShortenCorpus, ShortenedPathsAreCertifiedByBothCheckersAndNeverLonger) {
     EXPECT_LE(m.length, mr.length) << name;
     raw_total += mr.length;
     total += m.length;
-    const std::string tag = std::string(name) + ".shortened";
-    const std::string path_file = (dir / (tag + ".path.json")).string();
-    write_file_atomically(path_file, path_to_json(r).dump());
-    batch += " " + file + " " + path_file;
   }
   // Over the corpus the cell steps are far from straight: shortening must show (docs/paths.md has
   // the figures per scene).
   EXPECT_LT(total, 0.9 * raw_total);
-  const std::string oracle = std::string(TIGHTFIT_SOURCE_DIR) + "/tests/oracle/validate_batch.py";
-  const std::string out = (dir / "oracle.txt").string();
-  const int rc = std::system((std::string(TIGHTFIT_PYTHON) + " " + oracle + batch + " > " + out + " 2>&1").c_str());
-  std::ifstream in(out);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "the independent checker rejects a path:\n" << text.str();
 }
 
 }  // namespace
