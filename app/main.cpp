@@ -2,7 +2,7 @@
 //
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
-//                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
+//                 [--heuristic-weight W] [--no-certify] [--raw-path] [--reproducer FILE]
 //                 [--format json|ompl] [--start X,Y,THETA] [--goal X,Y,THETA]
 //                 (-o OUT_{i}.json for a scene's "queries")
 //   tightfit validate SCENE.json PATH [--tol T]      (PATH: a JSON path file or an OMPL path)
@@ -387,6 +387,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_weight) opts.heuristic_weight = a.heuristic_weight;
   if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
+  if (a.raw_path) opts.shorten = false;
 
   const std::vector<Query> queries = plan_queries(a, scene);
   check_query_outputs(a, queries.size());
@@ -452,11 +453,17 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
 
     const PlanStats& s = result.stats;
     char summary[512];
-    std::snprintf(summary, sizeof summary,
-                  "tightfit: %s%s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld  time %.3f s",
+    std::snprintf(summary, sizeof summary, "tightfit: %s%s  opened %ld  closed %ld  steps %ld  cells %ld  lps %ld",
                   queries.size() > 1 ? ("query " + std::to_string(i) + ": ").c_str() : "", to_string(result.status),
-                  s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
+                  s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps);
     std::string line = summary;
+    if (result.status == PlanStatus::solved) {
+      std::snprintf(summary, sizeof summary, "  length %.4g (raw %.4g)  rotation %.3g rad (raw %.3g)  poses %ld (raw %ld)",
+                    s.length, s.raw_length, s.rotation, s.raw_rotation, s.poses, s.raw_poses);
+      line += summary;
+    }
+    std::snprintf(summary, sizeof summary, "  time %.3f s", s.time_s);
+    line += summary;
     if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
     summaries.push_back(std::move(line));
     if (result.status != PlanStatus::solved) exit_code = exit_not_solved;
