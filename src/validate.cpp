@@ -828,7 +828,6 @@ Validation validate_path(const PoseChecker& checker, std::span<const Pose> path,
   const auto t0 = std::chrono::steady_clock::now();
   Validation v;
   const Scene& scene = checker.scene();
-  const double tol = checker.tolerance();
   const double radius = scene.robot_radius();
   auto finish = [&]() {
     v.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
