@@ -40,8 +40,17 @@ target_include_directories(tightfit_import SYSTEM PRIVATE ${TIGHTFIT_POLYCLIPPIN
 target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp ${TIGHTFIT_POLYCLIPPING_LIBRARY})
 target_compile_options(tightfit_import PRIVATE ${TIGHTFIT_WARNINGS})
 
+# PNG pictures (`plan --png`): the SVG rasterized by librsvg onto cairo (Debian's librsvg2-dev), a
+# library of its own so that tightfit_lib does not depend on them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TIGHTFIT_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+add_library(tightfit_raster STATIC src/raster/rasterize.cpp)
+target_include_directories(tightfit_raster PUBLIC include)
+target_link_libraries(tightfit_raster PRIVATE PkgConfig::TIGHTFIT_RSVG)
+target_compile_options(tightfit_raster PRIVATE ${TIGHTFIT_WARNINGS})
+
 add_executable(tightfit app/main.cpp app/command_line.cpp)
-target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import CLI11::CLI11)
+target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import tightfit_raster CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

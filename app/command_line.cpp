@@ -122,6 +122,8 @@ void check_command_outputs(const CommandLine& cl) {
     std::vector<std::pair<std::string, std::string>> outputs = {{"-o", a.output}};
     if (!a.svg.empty()) outputs.emplace_back("--svg", a.svg);
     if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
+    if (!a.png.empty()) outputs.emplace_back("--png", a.png);
+    if (!a.html.empty()) outputs.emplace_back("--html", a.html);
     check_outputs({{"scene", a.scene_file}}, outputs);
   } else if (cl.omplapp->parsed()) {
     check_outputs({{"config", cl.import_args.cfg}}, {{"-o", cl.import_args.output}});
@@ -151,6 +153,14 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   plan->add_flag("--no-certify", pa.no_certify, "Do not certify the path with the validator (faster; a solved path is then unchecked, and its reason says so)");
   plan->add_option("--reproducer", pa.reproducer,
                    "On an internal error (exit 3), write a scene file that replays it (JSON)");
+  // Pictures, the motion player and what is printed (docs/pictures.md).
+  plan->add_option("--png", pa.png, "Also write the picture as a PNG (the SVG rasterized by librsvg)");
+  plan->add_option("--html", pa.html, "Also write a motion player: one self-contained HTML file (no network)");
+  plan->add_option("--layers", pa.layers,
+                   "Optional layers of the pictures and the player, comma-separated: cover, swept, contacts (default none; --svg-cover adds cover)");
+  pa.o_copies = plan->add_option("--copies", pa.copies, "Robot copies drawn along the path (default: about one per robot diameter of motion, at most 60)");
+  plan->add_flag("--quiet", pa.quiet, "Print no progress line and no summary line (errors are still printed)");
+  plan->add_flag("--json", pa.json, "Print the summary as one JSON object on standard output");
   cl->plan = plan;
 
   ValidateArgs& va = cl->validate_args;

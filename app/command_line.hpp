@@ -25,6 +25,11 @@ struct PlanArgs {
   int robot_points = 0;
   CLI::Option *o_time = nullptr, *o_nodes = nullptr, *o_points = nullptr, *o_alpha = nullptr,
               *o_weight = nullptr, *o_memory = nullptr;
+  // Pictures, the motion player and what is printed (docs/pictures.md).
+  std::string png, html, layers;
+  int copies = 0;
+  bool quiet = false, json = false;
+  CLI::Option* o_copies = nullptr;
 };
 
 struct ValidateArgs {

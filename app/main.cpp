@@ -2,7 +2,8 @@
 //
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
-//                 [--heuristic-weight W] [--no-certify] [--reproducer FILE]
+//                 [--heuristic-weight W] [--no-certify] [--reproducer FILE] [--png PICTURE.png]
+//                 [--html PLAYER.html] [--layers cover,swept,contacts] [--copies N] [--quiet] [--json]
 //   tightfit validate SCENE.json PATH.json [--tol T]
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //
@@ -46,6 +47,7 @@
 #include "tightfit/output.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
+#include "tightfit/raster.hpp"
 #include "tightfit/render.hpp"
 #include "tightfit/scene.hpp"
 #include "tightfit/termination.hpp"
@@ -241,6 +243,67 @@ PlannerOptions scene_options(const std::string& file, const Scene& scene) {
   }
 }
 
+/// The picture flags' values (their files are checked with the other outputs).
+void check_picture_flags(const PlanArgs& a) {
+  RenderOptions ro;
+  if (const std::string e = set_layers(a.layers, ro); !e.empty()) throw UsageError("--layers: " + e);
+  if (*a.o_copies && (a.copies < 0 || a.copies > 10000))
+    throw UsageError("--copies: " + std::to_string(a.copies) + " is not in [0, 10000]");
+  if (a.json)
+    for (const auto& [flag, file] : {std::pair<const char*, const std::string&>{"-o", a.output}, {"--svg", a.svg},
+                                     {"--png", a.png}, {"--html", a.html}})
+      if (!file.empty() && inherited_descriptor(file) == 1)
+        throw UsageError(std::string("--json: standard output already carries ") + flag + " " + file);
+}
+
+/// `--json`: the summary line as one object -- the path file's status, reason and stats, the poses'
+/// count, and the files written.
+json summary_json(const PlanResult& result, const PlanArgs& a) {
+  json j = path_to_json(result);
+  j["poses"] = j["path"].size();
+  j.erase("path");
+  j["path_file"] = a.output;
+  json pictures = json::object();
+  if (!a.svg.empty()) pictures["svg"] = a.svg;
+  if (!a.png.empty()) pictures["png"] = a.png;
+  if (!a.html.empty()) pictures["html"] = a.html;
+  j["pictures"] = std::move(pictures);
+  return j;
+}
+
+/// The progress line on a terminal: shown once a run has taken half a second, rewritten in place
+/// (carriage return, erase to the end of the line), erased before the summary line.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::chrono::steady_clock::time_point started) : started_(started) {}
+  void show(const PlanProgress& p) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    if (elapsed < 0.5) return;
+    char line[256];
+    const std::string best = std::isfinite(p.best_remaining) ? detail_number(p.best_remaining) : std::string("-");
+    std::snprintf(line, sizeof line, "\rtightfit: searching  closed %ld cells  opened %ld  best remaining %s  elapsed %.1f s\x1b[K",
+                  p.closed_nodes, p.opened_nodes, best.c_str(), elapsed);
+    std::fputs(line, stderr);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void erase() {
+    if (!shown_) return;
+    std::fputs("\r\x1b[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  static std::string detail_number(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
+  }
+  std::chrono::steady_clock::time_point started_;
+  bool shown_ = false;
+};
+
 int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // The time limit counts from here: loading a large scene takes a noticeable part of it.
   const auto started = std::chrono::steady_clock::now();
@@ -262,6 +325,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     require_finite(a.max_memory_mb, "--max-memory-mb", 1.0, "a finite number of MiB >= 1");
     if (a.max_memory_mb > 1e9) throw UsageError("--max-memory-mb: must be at most 1e9");
   }
+  check_picture_flags(a);
   bool inject = false;
   if (const char* f = std::getenv("TIGHTFIT_INJECT_FAULT"); f != nullptr && *f != '\0') {
     if (std::string(f) != "certify")
@@ -297,7 +361,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     g_stage = "writing the outputs";
     PendingOutput(a.output, format_path_file(path_to_json(result))).commit();
-    std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
+    if (a.json) write_output("-", summary_json(result, a).dump() + "\n");
+    if (!a.quiet) std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
     return exit_not_solved;
   }
   const Scene& scene = *loaded;
@@ -309,6 +374,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_weight) opts.heuristic_weight = a.heuristic_weight;
   if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
+  ProgressLine progress_line(started);
+  if (!a.quiet && ::isatty(2) == 1) opts.progress = [&progress_line](const PlanProgress& p) { progress_line.show(p); };
 
   CellPlanner planner(scene, opts);  // throws SceneError for bad options
   const Termination term = opts.time_limit_s > 0.0 ? (stop || deadline_in(opts.time_limit_s)) : stop;
@@ -317,6 +384,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   try {
     inject_certification_failure.store(inject);
     result = planner.solve(term);
+    progress_line.erase();
   } catch (const SceneError&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -335,36 +403,49 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     } else {
       line += e.what();
     }
+    progress_line.erase();
     std::cerr << one_line(line) << '\n';
     return exit_internal;
   }
   // The time the user waited: from the start of `plan`, loading included.
   result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  std::string svg;
-  if (!a.svg.empty()) {
+  // The pictures, drawn under the same termination: after the limit, no cover and no dense layers.
+  std::string svg, png, html;
+  if (!a.svg.empty() || !a.png.empty() || !a.html.empty()) {
     g_stage = "drawing the picture";
-    // The cover of the picture is built under the same termination: after the limit, no cover.
-    const bool cover = a.svg_cover && (planner.cover() != nullptr || planner.setup(term));
     RenderOptions ro;
+    set_layers(a.layers, ro);  // checked with the flags
+    const bool want_cover = a.svg_cover || ro.show_cover;
+    const bool cover = want_cover && (planner.cover() != nullptr || planner.setup(term));
     ro.show_cover = cover;
+    ro.robot_copies = *a.o_copies ? a.copies : RenderOptions::auto_copies;
+    ro.termination = term;
     std::string name = scene.name;
     if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
     ro.title = name + ": " + to_string(result.status);
-    if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
-    svg = render_svg(scene, cover ? planner.cover() : nullptr, result.path, ro);
+    if (want_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
+    if (!a.svg.empty() || !a.png.empty()) svg = render_svg(scene, cover ? planner.cover() : nullptr, result.path, ro);
+    if (!a.png.empty()) {
+      g_stage = "rasterizing the picture";
+      png = svg_to_png(svg);
+    }
+    if (!a.html.empty()) {
+      g_stage = "writing the player";
+      html = render_html(scene, planner.cover(), result.path, ro);
+    }
   }
-  // Both outputs complete before either is renamed into place: a failure leaves neither (a stream
+  // Every output complete before any is renamed into place: a failure leaves none (a stream
   // written before the failure stays written).
   g_stage = "writing the outputs";
-  PendingOutput path_file(a.output, format_path_file(path_to_json(result)));
-  if (!a.svg.empty()) {
-    PendingOutput picture(a.svg, svg);
-    path_file.commit();
-    picture.commit();
-  } else {
-    path_file.commit();
-  }
+  std::vector<PendingOutput> outputs;
+  outputs.reserve(4);
+  outputs.emplace_back(a.output, format_path_file(path_to_json(result)));
+  if (!a.svg.empty()) outputs.emplace_back(a.svg, svg);
+  if (!a.png.empty()) outputs.emplace_back(a.png, png);
+  if (!a.html.empty()) outputs.emplace_back(a.html, html);
+  for (PendingOutput& o : outputs) o.commit();
+  if (a.json) write_output("-", summary_json(result, a).dump() + "\n");
 
   const PlanStats& s = result.stats;
   char summary[512];
@@ -373,7 +454,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                 to_string(result.status), s.opened_nodes, s.closed_nodes, s.steps, s.cells, s.lps, s.time_s);
   std::string line = summary;
   if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
-  std::cerr << line << '\n';
+  if (!a.quiet) std::cerr << line << '\n';
   return result.status == PlanStatus::solved ? exit_solved : exit_not_solved;
 }
 

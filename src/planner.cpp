@@ -223,6 +223,7 @@ class Search {
         reset(/*careful=*/true);
         search(res);
       }
+      report_progress(true);
     } catch (const std::bad_alloc&) {
       // Give the search's memory back before anything else: the reason and the caller need some.
       const long opened = opened_before_ + static_cast<long>(nodes_.size());
@@ -324,6 +325,7 @@ class Search {
   void search(PlanResult& res) {
     push(from_, 0.0, -1);
     while (!open_.empty()) {
+      report_progress(false);
       const std::size_t memory = memory_bytes();
       if (const auto cause = budget_.exceeded(memory); cause != detail::SearchBudget::Cause::none) {
         res.status = PlanStatus::limit;
@@ -337,6 +339,7 @@ class Search {
         if (index_.explores(node.pose, node.name, node.digest, node.parent, careful_)) continue;
         node.closed = true;
         ++closed_;
+        best_remaining_ = std::min(best_remaining_, pose_distance(node.pose, to_, ctx_.radius));
         if (closed_ == kPoseFieldAfter) build_pose_field(res);
         if (expand(top.id)) {
           res.status = PlanStatus::solved;
@@ -386,6 +389,22 @@ class Search {
       sort_pending(n.pending);
       open_.push({n.pending.back().first, n.g, static_cast<int>(i)});
     }
+  }
+
+  /// PlannerOptions::progress, rate-limited; `last` reports whatever the interval.  Called where the
+  /// search polls its budget, so it adds one clock read per expansion when set, nothing otherwise.
+  void report_progress(bool last) {
+    if (!opt_.progress) return;
+    const auto now = Clock::now();
+    if (!last && now < next_progress_) return;
+    next_progress_ = now + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(std::max(opt_.progress_interval_s, 0.0)));
+    PlanProgress p;
+    p.opened_nodes = opened_before_ + static_cast<long>(nodes_.size());
+    p.closed_nodes = closed_;
+    p.best_remaining = best_remaining_;
+    p.elapsed_s = std::chrono::duration<double>(now - search_started_).count();
+    opt_.progress(p);
   }
 
   /// Best (smallest f) last; ties by pose so that the order is deterministic.
@@ -497,6 +516,9 @@ class Search {
   double min_step_ = 0.0;
   long opened_before_ = 0;  ///< nodes of the first search, when the careful one runs
   bool careful_ = false;  ///< the second, careful search before saying no_path
+  double best_remaining_ = INFINITY;  ///< PlanProgress::best_remaining
+  Clock::time_point search_started_ = Clock::now();
+  Clock::time_point next_progress_ = search_started_;
 };
 
 }  // namespace

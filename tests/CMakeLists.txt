@@ -19,6 +19,11 @@ add_executable(tightfit_tests ${TIGHTFIT_TEST_SOURCES})
 target_include_directories(tightfit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${GLPK_INCLUDE_DIR} ${GMP_INCLUDE_DIR})
 target_link_libraries(tightfit_tests PRIVATE tightfit_lib tightfit_import tightfit_scene_generators GTest::gtest_main
                       Qhull::qhull_r Qhull::qhullcpp ${GLPK_LIBRARY} ${GMP_LIBRARY})
+# The pictures' tests: PNG files rasterized by tightfit_raster and the player's screenshots, decoded
+# with cairo (libpng inside), and the player run in Debian's headless chromium.
+find_program(TIGHTFIT_CHROMIUM chromium)
+target_link_libraries(tightfit_tests PRIVATE tightfit_raster PkgConfig::TIGHTFIT_RSVG)
+target_compile_definitions(tightfit_tests PRIVATE TIGHTFIT_CHROMIUM="${TIGHTFIT_CHROMIUM}")
 target_compile_options(tightfit_tests PRIVATE ${TIGHTFIT_WARNINGS})
 target_compile_definitions(tightfit_tests PRIVATE
   TIGHTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,16 @@ class FreeSpaceCover;
 enum class PlanStatus { solved, no_path, limit, invalid_start, invalid_goal };
 /// "solved", "no_path", "limit", "invalid_start", "invalid_goal" -- the path file's status strings.
 const char* to_string(PlanStatus s);
+
+/// What the search reports while it runs (PlannerOptions::progress).
+struct PlanProgress {
+  long opened_nodes = 0;  ///< cells constructed so far (both searches, when the careful one runs)
+  long closed_nodes = 0;  ///< cells expanded so far
+  /// The smallest distance (x, y and R theta) from a closed cell's pose to the search's target (the
+  /// goal, or the start when the search runs from the goal); infinite before the first cell.
+  double best_remaining = INFINITY;
+  double elapsed_s = 0.0;  ///< since the search began (the cover and the fields are built before it)
+};
 
 /// Planner settings with their defaults in place (Box2D style).  A scene's "tightfit" key may set the
 /// same fields by name (see options_from_scene).
@@ -56,6 +67,12 @@ struct PlannerOptions {
   /// ends it with `limit` (docs/limits.md).
   double max_memory_mb = 4096.0;
   bool certify = true;          ///< run validate_path on the result before calling it solved
+  /// Called from the search loop, on the thread that runs solve(), where the search polls its
+  /// termination (before each expansion), at most once per progress_interval_s and once more when
+  /// the search ends.  It must be cheap and must not call back into the planner.  Empty: not called.
+  /// Not read from a scene file.
+  std::function<void(const PlanProgress&)> progress;
+  double progress_interval_s = 0.1;  ///< the rate limit of `progress`, seconds
 };
 
 /// Reads the scene's "tightfit" settings over `base` (unknown keys are rejected with SceneError).

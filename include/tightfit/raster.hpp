@@ -1,0 +1,23 @@
+// PNG pictures: an SVG document (render.hpp's) rasterized by librsvg onto a cairo image surface.
+//
+// A library of its own (tightfit_raster), so that tightfit_lib does not depend on librsvg and cairo.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace tightfit {
+
+/// librsvg or cairo refused the document or failed to render or encode it.
+class RasterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The PNG file's bytes of `svg` rendered at its own size (the width and height attributes, in
+/// pixels, rounded up; at most 16384 a side), on white.  Throws RasterError when librsvg cannot parse
+/// the document or the size is out of range.  O(pixels + document).
+std::string svg_to_png(std::string_view svg);
+
+}  // namespace tightfit
