@@ -10,6 +10,9 @@ packages=(
   libglpk-dev libgmp-dev libqhull-dev libompl-dev libfcl-dev libassimp-dev libpolyclipping-dev
   python3 python3-shapely python3-numpy
   clang-14 libclang-rt-14-dev
+  # Pictures: --png rasterizes the SVG with librsvg onto cairo; the player test runs headless chromium
+  # and decodes its screenshots with cairo (docs/pictures.md).
+  librsvg2-dev libcairo2-dev pkg-config chromium
 )
 
 missing=()
