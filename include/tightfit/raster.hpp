@@ -16,8 +16,9 @@ class RasterError : public std::runtime_error {
 };
 
 /// The PNG file's bytes of `svg` rendered at its own size (the width and height attributes, in
-/// pixels, rounded up; at most 16384 a side), on white.  Throws RasterError when librsvg cannot parse
-/// the document or the size is out of range.  O(pixels + document).
+/// pixels, rounded up), on white; a picture larger than 16384 pixels a side (cairo's limit) is scaled
+/// down, keeping its aspect ratio, so that its longer side is 16384.  Throws RasterError when librsvg
+/// cannot parse the document or it has no area.  O(pixels + document).
 std::string svg_to_png(std::string_view svg);
 
 }  // namespace tightfit

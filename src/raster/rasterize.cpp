@@ -5,6 +5,7 @@
 #include <cairo.h>
 #include <librsvg/rsvg.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -41,10 +42,14 @@ std::string svg_to_png(std::string_view svg) {
   gdouble w = 0.0, h = 0.0;
   if (!rsvg_handle_get_intrinsic_size_in_pixels(handle.get(), &w, &h))
     throw RasterError("the picture has no size in pixels");
+  if (!(w > 0.0 && h > 0.0 && std::isfinite(w) && std::isfinite(h))) throw RasterError("the picture has no area");
+  // A scene a thousand times taller than wide gives an SVG 900 px wide and 900,000 px tall: drawn
+  // smaller, to fit cairo's image size, rather than refused.
   constexpr double kMaxSide = 16384.0;
-  if (!(w >= 1.0 && h >= 1.0 && w <= kMaxSide && h <= kMaxSide))
-    throw RasterError("the picture's size is out of range for a PNG (1 to 16384 pixels a side)");
-  const int width = static_cast<int>(std::ceil(w)), height = static_cast<int>(std::ceil(h));
+  const double scale = std::min(1.0, kMaxSide / std::max(w, h));
+  w *= scale;
+  h *= scale;
+  const int width = std::max(1, static_cast<int>(std::ceil(w))), height = std::max(1, static_cast<int>(std::ceil(h)));
   std::unique_ptr<cairo_surface_t, SurfaceDestroy> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) throw RasterError("cairo cannot make the image");
   std::unique_ptr<cairo_t, ContextDestroy> cr(cairo_create(surface.get()));

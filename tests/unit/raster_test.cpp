@@ -107,7 +107,17 @@ TEST(Raster, EveryTitleGivesADocumentLibrsvgReads) {
 TEST(Raster, NotAnSvgIsARasterError) {
   EXPECT_THROW(svg_to_png("<svg"), RasterError);
   EXPECT_THROW(svg_to_png("not a picture"), RasterError);
-  EXPECT_THROW(svg_to_png("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"100000\" height=\"10\"/>"), RasterError);
+  EXPECT_THROW(svg_to_png("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"0\" height=\"10\"/>"), RasterError);
+}
+
+TEST(Raster, APictureTooLargeForCairoIsScaledDown) {
+  const Image img = decode_png(svg_to_png(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"100000\" height=\"10\" viewBox=\"0 0 100000 10\">"
+      "<rect x=\"0\" y=\"0\" width=\"50000\" height=\"10\" fill=\"#ff0000\"/></svg>"));
+  ASSERT_EQ(img.width, 16384);
+  EXPECT_EQ(img.height, 2);  // 10 * 16384 / 100000, rounded up
+  EXPECT_EQ(img.rgb(100, 0), 0xFF0000u);
+  EXPECT_EQ(img.rgb(16000, 0), 0xFFFFFFu);
 }
 
 }  // namespace
