@@ -41,12 +41,14 @@ target_link_libraries(tightfit_import PUBLIC tightfit_lib PRIVATE assimp::assimp
 target_compile_options(tightfit_import PRIVATE ${TIGHTFIT_WARNINGS})
 
 # PNG pictures (`plan --png`): the SVG rasterized by librsvg onto cairo (Debian's librsvg2-dev), a
-# library of its own so that tightfit_lib does not depend on them.
+# library of its own so that tightfit_lib does not depend on them.  librsvg is opened with dlopen
+# when a PNG is made (src/raster/rasterize.cpp says why): only its headers are used here.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TIGHTFIT_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 add_library(tightfit_raster STATIC src/raster/rasterize.cpp)
 target_include_directories(tightfit_raster PUBLIC include)
-target_link_libraries(tightfit_raster PRIVATE PkgConfig::TIGHTFIT_RSVG)
+target_include_directories(tightfit_raster SYSTEM PRIVATE ${TIGHTFIT_RSVG_INCLUDE_DIRS})
+target_link_libraries(tightfit_raster PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(tightfit_raster PRIVATE ${TIGHTFIT_WARNINGS})
 
 add_executable(tightfit app/main.cpp app/command_line.cpp)

@@ -528,6 +528,11 @@ int main(int argc, char** argv) {
     } catch (const OutputError& e) {
       std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
       return exit_output;
+    } catch (const RasterError& e) {
+      // librsvg could not be loaded (memory, a machine without it) or refused the picture: the PNG
+      // cannot be written, and nothing is.
+      std::cerr << "tightfit: error: cannot write the PNG: " << one_line(e.what()) << '\n';
+      return exit_output;
     } catch (const SceneError& e) {
       std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
       return exit_bad_input;
