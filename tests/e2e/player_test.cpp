@@ -80,7 +80,7 @@ double attribute(const std::string& text, std::size_t from, const std::string& n
 }
 
 TEST(Player, ChromiumDrawsTheRobotAtThePoseTheFragmentNames) {
-  ASSERT_FALSE(std::string(TIGHTFIT_CHROMIUM).empty())
+  ASSERT_FALSE(std::string(TIGHTFIT_CHROMIUM).empty() || std::string(TIGHTFIT_CHROMIUM).ends_with("NOTFOUND"))
       << "chromium was not found when the tests were configured; scripts/install-deps.sh installs it";
   ASSERT_TRUE(fs::exists(TIGHTFIT_CHROMIUM)) << TIGHTFIT_CHROMIUM << " does not exist";
   TempDir dir("player");
