@@ -318,7 +318,7 @@ std::string svg_document(const Scene& scene, const FreeSpaceCover* cover, std::s
     if (extras.all_layers) legend.push_back({swatch_fill("#1f4fff", "1", "#0a2a99"), "robot now (player)"});
   }
   const auto [legend_svg, legend_rows_n] = legend_rows(legend, lay.width_px);
-  lay.header = 36.0 * lay.k;
+  lay.header = 36.0 * lay.k;  // the title band, band_px below
   lay.footer = legend_rows_n > 0 ? (16.0 + 20.0 * legend_rows_n) * lay.k : 0.0;
   const double height_px = lay.height_px();
 
@@ -380,29 +380,33 @@ std::string svg_document(const Scene& scene, const FreeSpaceCover* cover, std::s
     s += "</g>\n";
   }
 
-  // The title band: title on the left, shrunk to the width the scale bar leaves; scale bar right.
-  constexpr double pad = 10.0;
+  // The title band, drawn in px (a group scaled to scene units, as the legend): text sized in scene
+  // units of a small scene is hinted badly by librsvg.  Title on the left, shrunk to the width the
+  // scale bar leaves; scale bar on the right.
+  constexpr double pad = 10.0, band_px = 36.0;
   double bar_px = 0.0;
+  std::string band;
   if (options.show_scale_bar) {
     const double len = nice_length(view.w / 5.0);
-    bar_px = len / lay.k;
     const std::string label = num(len) + (len == 1.0 ? " unit" : " units");
-    const double x1 = view.w - pad * lay.k, x0 = x1 - len, y = -lay.header / 2.0, tick = 5.0 * lay.k;
-    s += "<g class=\"scale-bar\" stroke=\"black\" stroke-width=\"" + num(1.5 * lay.k) + "\">";
-    s += "<line x1=\"" + num(x0) + "\" y1=\"" + num(y) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(y) + "\"/>";
-    s += "<line x1=\"" + num(x0) + "\" y1=\"" + num(y - tick) + "\" x2=\"" + num(x0) + "\" y2=\"" + num(y + tick) + "\"/>";
-    s += "<line x1=\"" + num(x1) + "\" y1=\"" + num(y - tick) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(y + tick) + "\"/>";
-    s += "</g>\n<text x=\"" + num(x0 - 6.0 * lay.k) + "\" y=\"" + num(y + 4.0 * lay.k) +
-         "\" text-anchor=\"end\" font-size=\"" + num(12.0 * lay.k) + "\">" + label + "</text>\n";
-    bar_px += 6.0 + kEmWidth * 12.0 * static_cast<double>(label.size()) + 12.0;
+    const double x1 = lay.width_px - pad, x0 = x1 - len / lay.k, y = band_px / 2.0, tick = 5.0;
+    band += "<g class=\"scale-bar\" stroke=\"black\" stroke-width=\"1.5\">";
+    band += "<line x1=\"" + num(x0) + "\" y1=\"" + num(y) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(y) + "\"/>";
+    band += "<line x1=\"" + num(x0) + "\" y1=\"" + num(y - tick) + "\" x2=\"" + num(x0) + "\" y2=\"" + num(y + tick) + "\"/>";
+    band += "<line x1=\"" + num(x1) + "\" y1=\"" + num(y - tick) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(y + tick) + "\"/>";
+    band += "</g>\n<text x=\"" + num(x0 - 6.0) + "\" y=\"" + num(y + 4.0) + "\" text-anchor=\"end\" font-size=\"12\">" + label +
+            "</text>\n";
+    bar_px = (x1 - x0) + 6.0 + kEmWidth * 12.0 * static_cast<double>(label.size()) + 12.0;
   }
   if (!options.title.empty()) {
     const double avail_px = std::max(lay.width_px - 2.0 * pad - bar_px, 20.0);
     const double n = static_cast<double>(std::max<std::size_t>(text_length(options.title), 1));
     const double font_px = std::clamp(avail_px / (kEmWidth * n), 4.0, 16.0);
-    s += "<text class=\"title\" x=\"" + num(pad * lay.k) + "\" y=\"" + num(-lay.header / 2.0 + 0.35 * font_px * lay.k) +
-         "\" font-size=\"" + num(font_px * lay.k) + "\">" + escape_xml(options.title) + "</text>\n";
+    band += "<text class=\"title\" x=\"" + num(pad) + "\" y=\"" + num(band_px / 2.0 + 0.35 * font_px) + "\" font-size=\"" +
+            num(font_px) + "\">" + escape_xml(options.title) + "</text>\n";
   }
+  if (!band.empty())
+    s += "<g class=\"title-band\" transform=\"translate(0," + num(-lay.header) + ") scale(" + num(lay.k) + ")\">\n" + band + "</g>\n";
   if (!legend_svg.empty()) {
     s += "<g class=\"legend\" transform=\"translate(0," + num(view.h) + ") scale(" + num(lay.k) + ")\">\n" + legend_svg +
          "</g>\n";

@@ -117,20 +117,6 @@ std::string attribute_of(const std::string& svg, const std::string& cls, const s
   return element.substr(b, element.find('"', b) - b);
 }
 
-std::vector<double> numbers(const std::string& text) {
-  std::vector<double> out;
-  std::string cur;
-  for (char c : text + " ") {
-    if (c == ' ' || c == ',') {
-      if (!cur.empty()) out.push_back(std::stod(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  return out;
-}
-
 /// A unit square passing under a wall 0.005 above its top edge (1 % of its diameter is 0.0141), and
 /// the same scene with the wall 0.1 above it.
 Scene wall_scene(double gap) {
@@ -177,19 +163,14 @@ TEST(Render, CoverLayerAndItsLegendNeedACover) {
 }
 
 TEST(Render, TitleFitsItsBandBesideTheScaleBar) {
+  // The title band is drawn in px (a group scaled to scene units): 36 px high, as wide as the picture.
   const Scene s = scene();
   RenderOptions o;
   for (const std::size_t n : {5u, 60u, 400u}) {
     SCOPED_TRACE(n);
     o.title = std::string(n, 'W');
     const std::string svg = render_svg(s, nullptr, {}, o);
-    const std::vector<double> vb = numbers(attribute_of(svg, "title", "font-size"));
-    ASSERT_EQ(vb.size(), 1u);
-    const double width_px = std::stod(svg.substr(svg.find("width=\"") + 7));
-    const std::size_t vb_at = svg.find("viewBox=\"") + 9;
-    const std::vector<double> box = numbers(svg.substr(vb_at, svg.find('"', vb_at) - vb_at));
-    const double k = box[2] / width_px;  // scene units per px
-    const double font_px = vb[0] / k;
+    const double font_px = std::stod(attribute_of(svg, "title", "font-size"));
     EXPECT_LE(font_px, 16.0);
     // The title's estimated extent (0.58 em a glyph) ends left of the scale bar's label, whose right
     // end is at its x (text-anchor end) and which is as wide as its 12 px glyphs.
@@ -199,13 +180,16 @@ TEST(Render, TitleFitsItsBandBesideTheScaleBar) {
     const double label_right = std::stod(svg.substr(svg.rfind("x=\"", label) + 3));
     const std::string label_text = svg.substr(svg.find('>', label) + 1, svg.find('<', label) - svg.find('>', label) - 1);
     EXPECT_EQ(label_text, "2 units");
-    const double label_left = label_right - 0.58 * 12.0 * k * static_cast<double>(label_text.size());
-    if (font_px > 4.0) EXPECT_LE(x + 0.58 * font_px * k * static_cast<double>(n), label_left);
+    const double label_left = label_right - 0.58 * 12.0 * static_cast<double>(label_text.size());
+    if (font_px > 4.0) EXPECT_LE(x + 0.58 * font_px * static_cast<double>(n), label_left);
     else EXPECT_GT(n, 100u);  // only a title of hundreds of glyphs is shrunk to the smallest size
-    // The title's baseline is inside the band above the scene (y < 0), not on the border.
+    // The baseline is inside the band, its glyphs clear of its top and of the scene's frame below.
     const double y = std::stod(attribute_of(svg, "title", "y"));
-    EXPECT_LT(y, 0.0);
-    EXPECT_GT(y, box[1]);
+    EXPECT_GT(y - font_px, 0.0);
+    EXPECT_LT(y + 0.3 * font_px, 36.0);
+    // The band sits above the scene: translated by the header's height in scene units.
+    const std::size_t band = svg.find("class=\"title-band\" transform=\"translate(0,-");
+    EXPECT_NE(band, std::string::npos);
   }
 }
 
@@ -215,8 +199,8 @@ TEST(Render, ScaleBarIsARoundLengthAtMostAFifthOfTheView) {
   ASSERT_NE(g, std::string::npos);
   const std::size_t l = svg.find("<line", g);
   const double x1 = std::stod(svg.substr(svg.find("x1=\"", l) + 4)), x2 = std::stod(svg.substr(svg.find("x2=\"", l) + 4));
-  // The view is the 10 x 10 box plus 3 % margins: 10.6 wide, so the bar is 2 units.
-  EXPECT_NEAR(x2 - x1, 2.0, 1e-4);  // the coordinates have 6 significant digits
+  // In px; the view is the 10 x 10 box plus 3 % margins, 10.6 wide in 900 px, so 2 units are 169.8 px.
+  EXPECT_NEAR((x2 - x1) * 10.6 / 900.0, 2.0, 1e-4);  // the coordinates have 6 significant digits
   EXPECT_NE(svg.find(">2 units</text>"), std::string::npos);
 }
 
