@@ -108,7 +108,8 @@ TEST(Player, ChromiumDrawsTheRobotAtThePoseTheFragmentNames) {
                                static_cast<int>(std::floor((y1 - p.y - box[1]) * scale))};
   };
   std::vector<tightfit::Vec2> robot;
-  for (const json& v : easy_scene()["robot"]) robot.push_back({v[0].get<double>(), v[1].get<double>()});
+  const json scene_json = easy_scene();  // named: a range-for over a temporary's member would dangle
+  for (const json& v : scene_json["robot"]) robot.push_back({v[0].get<double>(), v[1].get<double>()});
   // Points well inside the robot placed at pose q: its centre and halfway to each vertex.
   const auto inside = [&](const json& q) {
     const tightfit::Pose pose{q[0].get<double>(), q[1].get<double>(), q[2].get<double>()};
