@@ -87,8 +87,19 @@ else()
   message(STATUS "OMPL not found: tightfit_ompl, ompl_example and ompl_compare are not built")
 endif()
 
+# PNG pictures (`plan --png`): the SVG rasterized by librsvg onto cairo (Debian's librsvg2-dev), a
+# library of its own so that tightfit_lib does not depend on them.  librsvg is opened with dlopen
+# when a PNG is made (src/raster/rasterize.cpp says why): only its headers are used here.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TIGHTFIT_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+add_library(tightfit_raster STATIC src/raster/rasterize.cpp)
+target_include_directories(tightfit_raster PUBLIC include)
+target_include_directories(tightfit_raster SYSTEM PRIVATE ${TIGHTFIT_RSVG_INCLUDE_DIRS})
+target_link_libraries(tightfit_raster PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(tightfit_raster PRIVATE ${TIGHTFIT_WARNINGS})
+
 add_executable(tightfit app/main.cpp app/command_line.cpp app/batch.cpp)
-target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import CLI11::CLI11)
+target_link_libraries(tightfit PRIVATE tightfit_lib tightfit_import tightfit_raster CLI11::CLI11)
 target_compile_options(tightfit PRIVATE ${TIGHTFIT_WARNINGS})
 set_target_properties(tightfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -136,6 +136,8 @@ void check_command_outputs(const CommandLine& cl) {
     std::vector<std::pair<std::string, std::string>> outputs = {{"-o", expand_query_pattern(a.output, 0)}};
     if (!a.svg.empty()) outputs.emplace_back("--svg", expand_query_pattern(a.svg, 0));
     if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
+    if (!a.png.empty()) outputs.emplace_back("--png", expand_query_pattern(a.png, 0));
+    if (!a.html.empty()) outputs.emplace_back("--html", expand_query_pattern(a.html, 0));
     check_outputs({{"scene", a.scene_file}}, outputs);
   } else if (cl.omplapp->parsed()) {
     check_outputs({{"config", cl.import_args.cfg}}, {{"-o", cl.import_args.output}});
@@ -178,6 +180,14 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
                    "Start pose x,y,theta (replaces the scene's start, and its \"queries\" by one query)");
   plan->add_option("--goal", pa.goal,
                    "Goal pose x,y,theta (replaces the scene's goal, and its \"queries\" by one query)");
+  // Pictures, the motion player and what is printed (docs/pictures.md).
+  plan->add_option("--png", pa.png, "Also write the picture as a PNG (the SVG rasterized by librsvg)");
+  plan->add_option("--html", pa.html, "Also write a motion player: one self-contained HTML file (no network)");
+  plan->add_option("--layers", pa.layers,
+                   "Optional layers of the pictures and the player, comma-separated: cover, swept, contacts (default none; --svg-cover adds cover)");
+  pa.o_copies = plan->add_option("--copies", pa.copies, "Robot copies drawn along the path (default: about one per robot diameter of motion, at most 60)");
+  plan->add_flag("--quiet", pa.quiet, "Print no progress line and no summary line (errors are still printed)");
+  plan->add_flag("--json", pa.json, "Print the summary as one JSON object on standard output");
   cl->plan = plan;
 
   ValidateArgs& va = cl->validate_args;

@@ -30,6 +30,11 @@ struct PlanArgs {
   // Queries (docs/library.md): --start / --goal replace the scene's queries by one; `output` and
   // `svg` may hold the pattern {i}, the query's index.
   std::string start, goal;
+  // Pictures, the motion player and what is printed (docs/pictures.md).
+  std::string png, html, layers;
+  int copies = 0;
+  bool quiet = false, json = false;
+  CLI::Option* o_copies = nullptr;
 };
 
 /// The pattern {i} of -o and --svg: one file per query.

@@ -3,7 +3,8 @@
 //   tightfit plan SCENE.json -o PATH.json [--svg PICTURE.svg] [--svg-cover] [--time-limit SECONDS]
 //                 [--max-nodes N] [--max-memory-mb MIB] [--robot-points N] [--alpha-max RAD]
 //                 [--heuristic-weight W] [--no-certify] [--raw-path] [--reproducer FILE]
-//                 [--format json|ompl] [--start X,Y,THETA] [--goal X,Y,THETA]
+//                 [--png PICTURE.png] [--html PLAYER.html] [--layers cover,swept,contacts] [--copies N]
+//                 [--quiet] [--json] [--format json|ompl] [--start X,Y,THETA] [--goal X,Y,THETA]
 //                 (-o OUT_{i}.json for a scene's "queries")
 //   tightfit validate SCENE.json PATH [--tol T]      (PATH: a JSON path file or an OMPL path)
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
@@ -36,6 +37,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <tuple>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -51,6 +53,7 @@
 #include "tightfit/import_omplapp.hpp"
 #include "tightfit/output.hpp"
 #include "tightfit/path.hpp"
+#include "tightfit/raster.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/render.hpp"
 #include "tightfit/scene.hpp"
@@ -295,13 +298,17 @@ void check_query_outputs(const PlanArgs& a, std::size_t queries) {
     if (!cli::has_query_pattern(a.output))
       throw UsageError("-o " + a.output + ": the scene has " + std::to_string(queries) +
                        " queries: give a pattern with {i}, the query's index, e.g. -o out_{i}.json");
-    if (!a.svg.empty() && !cli::has_query_pattern(a.svg))
-      throw UsageError("--svg " + a.svg + ": the scene has " + std::to_string(queries) +
-                       " queries: give a pattern with {i}, the query's index, e.g. --svg out_{i}.svg");
+    for (const auto& [flag, file, ext] : {std::tuple<const char*, const std::string&, const char*>{"--svg", a.svg, "svg"},
+                                           {"--png", a.png, "png"}, {"--html", a.html, "html"}})
+      if (!file.empty() && !cli::has_query_pattern(file))
+        throw UsageError(std::string(flag) + " " + file + ": the scene has " + std::to_string(queries) +
+                         " queries: give a pattern with {i}, the query's index, e.g. " + flag + " out_{i}." + ext);
   }
   for (std::size_t i = 1; i < queries; ++i) {
     std::vector<std::pair<std::string, std::string>> outputs = {{"-o", cli::expand_query_pattern(a.output, i)}};
     if (!a.svg.empty()) outputs.emplace_back("--svg", cli::expand_query_pattern(a.svg, i));
+    if (!a.png.empty()) outputs.emplace_back("--png", cli::expand_query_pattern(a.png, i));
+    if (!a.html.empty()) outputs.emplace_back("--html", cli::expand_query_pattern(a.html, i));
     if (!a.reproducer.empty()) outputs.emplace_back("--reproducer", a.reproducer);
     cli::check_outputs({{"scene", a.scene_file}}, outputs);
   }
@@ -315,6 +322,67 @@ Scene query_scene(const Scene& scene, const Query& q) {
   s.queries.clear();
   return s;
 }
+
+/// The picture flags' values (their files are checked with the other outputs).
+void check_picture_flags(const PlanArgs& a) {
+  RenderOptions ro;
+  if (const std::string e = set_layers(a.layers, ro); !e.empty()) throw UsageError("--layers: " + e);
+  if (*a.o_copies && (a.copies < 0 || a.copies > 10000))
+    throw UsageError("--copies: " + std::to_string(a.copies) + " is not in [0, 10000]");
+  if (a.json)
+    for (const auto& [flag, file] : {std::pair<const char*, const std::string&>{"-o", a.output}, {"--svg", a.svg},
+                                     {"--png", a.png}, {"--html", a.html}})
+      if (!file.empty() && inherited_descriptor(file) == 1)
+        throw UsageError(std::string("--json: standard output already carries ") + flag + " " + file);
+}
+
+/// `--json`: the summary line of query `query` as one object -- the path file's status, reason and stats, the poses'
+/// count, and the files written.
+json summary_json(const PlanResult& result, const PlanArgs& a, std::size_t query) {
+  json j = path_to_json(result);
+  j["poses"] = j["path"].size();
+  j.erase("path");
+  j["path_file"] = cli::expand_query_pattern(a.output, query);
+  json pictures = json::object();
+  if (!a.svg.empty()) pictures["svg"] = cli::expand_query_pattern(a.svg, query);
+  if (!a.png.empty()) pictures["png"] = cli::expand_query_pattern(a.png, query);
+  if (!a.html.empty()) pictures["html"] = cli::expand_query_pattern(a.html, query);
+  j["pictures"] = std::move(pictures);
+  return j;
+}
+
+/// The progress line on a terminal: shown once a run has taken half a second, rewritten in place
+/// (carriage return, erase to the end of the line), erased before the summary line.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::chrono::steady_clock::time_point started) : started_(started) {}
+  void show(const PlanProgress& p) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    if (elapsed < 0.5) return;
+    char line[256];
+    const std::string best = std::isfinite(p.best_remaining) ? detail_number(p.best_remaining) : std::string("-");
+    std::snprintf(line, sizeof line, "\rtightfit: searching  closed %ld cells  opened %ld  best remaining %s  elapsed %.1f s\x1b[K",
+                  p.closed_nodes, p.opened_nodes, best.c_str(), elapsed);
+    std::fputs(line, stderr);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void erase() {
+    if (!shown_) return;
+    std::fputs("\r\x1b[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  static std::string detail_number(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
+  }
+  std::chrono::steady_clock::time_point started_;
+  bool shown_ = false;
+};
 
 int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   // The time limit counts from here: loading a large scene takes a noticeable part of it.
@@ -339,6 +407,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   }
   if (!a.start.empty()) parse_pose_flag("--start", a.start);
   if (!a.goal.empty()) parse_pose_flag("--goal", a.goal);
+  check_picture_flags(a);
   bool inject = false;
   if (const char* f = std::getenv("TIGHTFIT_INJECT_FAULT"); f != nullptr && *f != '\0') {
     if (std::string(f) != "certify")
@@ -373,9 +442,11 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                     " while loading the scene";
     result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     g_stage = "writing the outputs";
-    PendingOutput(a.output, a.format == "ompl" ? format_ompl_path(result.path)
-                                               : format_path_file(path_to_json(result))).commit();
-    std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
+    PendingOutput(cli::expand_query_pattern(a.output, 0), a.format == "ompl" ? format_ompl_path(result.path)
+                                                                           : format_path_file(path_to_json(result)))
+        .commit();
+    if (a.json) write_output("-", summary_json(result, a, 0).dump() + "\n");
+    if (!a.quiet) std::fprintf(stderr, "tightfit: limit  time %.3f s  (%s)\n", result.stats.time_s, result.reason.c_str());
     return exit_not_solved;
   }
   const Scene& scene = *loaded;
@@ -388,6 +459,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
   if (*a.o_memory) opts.max_memory_mb = a.max_memory_mb;
   if (a.no_certify) opts.certify = false;
   if (a.raw_path) opts.shorten = false;
+  ProgressLine progress_line(started);
+  if (!a.quiet && ::isatty(2) == 1) opts.progress = [&progress_line](const PlanProgress& p) { progress_line.show(p); };
 
   const std::vector<Query> queries = plan_queries(a, scene);
   check_query_outputs(a, queries.size());
@@ -399,7 +472,8 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     if (opts.time_limit_s <= 0.0) return stop;
     return i == 0 ? (stop || deadline_in(opts.time_limit_s)) : (stop || Termination(opts.time_limit_s));
   };
-  std::vector<std::string> path_texts, svg_texts, summaries;
+  std::vector<std::string> path_texts, svg_texts, png_texts, html_texts, summaries;
+  std::vector<json> json_summaries;
   int exit_code = exit_solved;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Termination term = query_term(i);
@@ -409,6 +483,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     try {
       inject_certification_failure.store(inject);
       result = env.plan(queries[i], term);
+      progress_line.erase();
     } catch (const SceneError&) {
       throw;
     } catch (const std::bad_alloc&) {
@@ -428,6 +503,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
       } else {
         line += e.what();
       }
+      progress_line.erase();
       std::cerr << one_line(line) << '\n';
       return exit_internal;
     }
@@ -436,18 +512,33 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     result.stats.time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - (i == 0 ? started : query_started)).count();
 
-    if (!a.svg.empty()) {
+    // The pictures, drawn under the same termination: after the limit, no cover and no dense layers.
+    if (!a.svg.empty() || !a.png.empty() || !a.html.empty()) {
       g_stage = "drawing the picture";
-      // The cover of the picture is built under the same termination: after the limit, no cover.
-      const bool cover = a.svg_cover && (env.cover() != nullptr || env.setup(term));
       RenderOptions ro;
+      set_layers(a.layers, ro);  // checked with the flags
+      const bool want_cover = a.svg_cover || ro.show_cover;
+      const bool cover = want_cover && (env.cover() != nullptr || env.setup(term));
       ro.show_cover = cover;
+      ro.robot_copies = *a.o_copies ? a.copies : RenderOptions::auto_copies;
+      ro.termination = term;
       std::string name = scene.name;
       if (name.empty()) name = a.scene_file == "-" ? "standard input" : std::filesystem::path(a.scene_file).stem().string();
       if (queries.size() > 1) name += " query " + std::to_string(i);
       ro.title = name + ": " + to_string(result.status);
-      if (a.svg_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
-      svg_texts.push_back(render_svg(query_scene(scene, queries[i]), cover ? env.cover() : nullptr, result.path, ro));
+      if (want_cover && !cover) ro.title += " (cover not drawn: " + std::string(stop.stop_requested() ? "stopped" : "time limit") + ")";
+      const Scene drawn = query_scene(scene, queries[i]);
+      std::string svg;
+      if (!a.svg.empty() || !a.png.empty()) svg = render_svg(drawn, cover ? env.cover() : nullptr, result.path, ro);
+      if (!a.png.empty()) {
+        g_stage = "rasterizing the picture";
+        png_texts.push_back(svg_to_png(svg));
+      }
+      if (!a.html.empty()) {
+        g_stage = "writing the player";
+        html_texts.push_back(render_html(drawn, env.cover(), result.path, ro));
+      }
+      if (!a.svg.empty()) svg_texts.push_back(std::move(svg));
     }
     path_texts.push_back(a.format == "ompl" ? format_ompl_path(result.path) : format_path_file(path_to_json(result)));
 
@@ -466,20 +557,26 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
     line += summary;
     if (result.status != PlanStatus::solved && !result.reason.empty()) line += "  (" + one_line(result.reason) + ")";
     summaries.push_back(std::move(line));
+    if (a.json) json_summaries.push_back(summary_json(result, a, i));
     if (result.status != PlanStatus::solved) exit_code = exit_not_solved;
   }
   // Every output complete before any is renamed into place: a failure leaves none (a stream written
   // before the failure stays written).
   g_stage = "writing the outputs";
   std::vector<PendingOutput> pending;
-  pending.reserve(path_texts.size() + svg_texts.size());
+  pending.reserve(4 * path_texts.size());
   for (std::size_t i = 0; i < path_texts.size(); ++i) {
     pending.emplace_back(cli::expand_query_pattern(a.output, i), path_texts[i]);
     if (!a.svg.empty()) pending.emplace_back(cli::expand_query_pattern(a.svg, i), svg_texts[i]);
+    if (!a.png.empty()) pending.emplace_back(cli::expand_query_pattern(a.png, i), png_texts[i]);
+    if (!a.html.empty()) pending.emplace_back(cli::expand_query_pattern(a.html, i), html_texts[i]);
   }
   for (PendingOutput& p : pending) p.commit();
-  // The summaries once the outputs are written: a failed write is the one line printed.
-  for (const std::string& line : summaries) std::cerr << line << '\n';
+  // The summaries once the outputs are written: a failed write is the one line printed.  --json: one
+  // object per query, one a line.
+  for (const json& j : json_summaries) write_output("-", j.dump() + "\n");
+  if (!a.quiet)
+    for (const std::string& line : summaries) std::cerr << line << '\n';
   return exit_code;
 }
 
@@ -561,6 +658,11 @@ int main(int argc, char** argv) {
       return out_of_memory();
     } catch (const OutputError& e) {
       std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';
+      return exit_output;
+    } catch (const RasterError& e) {
+      // librsvg could not be loaded (memory, a machine without it) or refused the picture: the PNG
+      // cannot be written, and nothing is.
+      std::cerr << "tightfit: error: cannot write the PNG: " << one_line(e.what()) << '\n';
       return exit_output;
     } catch (const SceneError& e) {
       std::cerr << "tightfit: error: " << one_line(e.what()) << '\n';

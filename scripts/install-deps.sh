@@ -15,6 +15,9 @@ packages=(
   # The Python module (python/) and its tests: pybind11, Python's headers, pytest, Dask distributed.
   pybind11-dev python3-dev python3-pytest python3-distributed
   pkg-config  # the consumer test builds against the installed tightfit.pc (tests/consumer)
+  # Pictures: --png rasterizes the SVG with librsvg onto cairo; the player test runs headless chromium
+  # and decodes its screenshots with cairo (docs/pictures.md).
+  librsvg2-dev libcairo2-dev chromium
 )
 
 missing=()
