@@ -9,12 +9,12 @@
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "tightfit/environment.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/render.hpp"
@@ -177,67 +177,51 @@ RawResult plan_scene(const Scene& scene, const Settings& settings) {
 }
 
 /// A scene's geometry and settings with the cover built once, and queries planned against it.
-/// THE ENVIRONMENT BINDING: everything that depends on how the library separates the environment from
-/// its queries is in this class, so that it is one place to change.  The library's CellPlanner plans
-/// scene.start -> scene.goal with a cover built by setup(); a query with another start or goal is
-/// planned on a copy of the scene that has them (and, without a given boundary, its default
-/// boundary recomputed), with a planner of its own, so it builds its own cover.  Queries on one
-/// Environment run one at a time (a mutex); different Environments plan concurrently.
+/// An Environment (environment.hpp): the scene's cover and other per-scene structures built once,
+/// when it is made, and shared by its queries; each plan() is one query (start, goal: the scene's
+/// own where not given), with its own search and termination.  Queries on one Environment may run
+/// concurrently from several Python threads (the GIL is released while planning).
 class Environment {
  public:
-  Environment(Scene scene, const Settings& settings)
-      : scene_(std::make_shared<const Scene>(std::move(scene))),
-        options_(settings.apply(*scene_)),
-        planner_(std::make_unique<tightfit::CellPlanner>(*scene_, options_)) {
+  Environment(Scene scene, const Settings& settings) {
+    const tightfit::PlannerOptions options = settings.apply(scene);
+    env_ = std::make_unique<tightfit::Environment>(std::move(scene), options);
     py::gil_scoped_release release;
-    planner_->setup();
+    env_->setup();
   }
 
   RawResult plan(const std::optional<py::object>& start, const std::optional<py::object>& goal,
-                 std::optional<double> time_limit) {
-    double limit = options_.time_limit_s;
+                 std::optional<double> time_limit) const {
+    double limit = env_->options().time_limit_s;
     if (time_limit) {
       if (!std::isfinite(*time_limit)) throw tightfit::SceneError("time_limit: not a finite number of seconds");
       limit = *time_limit;
     }
-    std::optional<Scene> query;
-    if ((start && !start->is_none()) || (goal && !goal->is_none())) {
-      json j = tightfit::scene_to_json(*scene_);
-      if (start && !start->is_none()) j["start"] = pose_json(*start, "start");
-      if (goal && !goal->is_none()) j["goal"] = pose_json(*goal, "goal");
-      query.emplace(tightfit::parse_scene(j));
-    }
+    tightfit::Query query{env_->scene().start, env_->scene().goal};
+    if (start && !start->is_none()) query.start = pose_from(*start, "start");
+    if (goal && !goal->is_none()) query.goal = pose_from(*goal, "goal");
     tightfit::PlanResult r;
     {
       py::gil_scoped_release release;
-      const std::lock_guard<std::mutex> lock(mutex_);
-      const tightfit::Termination term(limit);
-      if (query) {
-        tightfit::CellPlanner planner(*query, options_);
-        r = planner.solve(term);
-      } else {
-        planner_->clear();
-        r = planner_->solve(term);
-      }
+      r = env_->plan(query, tightfit::Termination(limit));
     }
     return raw_result(r);
   }
 
-  const Scene& scene() const { return *scene_; }
+  const Scene& scene() const { return env_->scene(); }
 
  private:
-  static json pose_json(const py::object& obj, const char* what) {
+  static Pose pose_from(const py::object& obj, const char* what) {
     const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
     if (!a || a.ndim() != 1 || a.shape(0) != 3)
       throw tightfit::SceneError(std::string(what) + ": must be (x, y, theta), three numbers");
     const auto v = a.unchecked<1>();
-    return json::array({v(0), v(1), v(2)});
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(v(k))) throw tightfit::SceneError(std::string(what) + ": must be three finite numbers");
+    return {v(0), v(1), v(2)};
   }
 
-  std::shared_ptr<const Scene> scene_;
-  tightfit::PlannerOptions options_;
-  std::unique_ptr<tightfit::CellPlanner> planner_;
-  std::mutex mutex_;
+  std::unique_ptr<tightfit::Environment> env_;
 };
 
 py::object validate(const Scene& scene, const py::object& path, double tol) {

@@ -235,8 +235,30 @@ def test_environment_queries(scenes_dir):
     assert tightfit.validate(swapped, back.path)["valid"] is True
     with pytest.raises(tightfit.SceneError, match="start"):
         env.plan(start=(1.0, 2.0))
-    with pytest.raises(tightfit.SceneError, match="scene.goal"):
+    with pytest.raises(tightfit.SceneError, match="goal"):
         env.plan(goal=(float("inf"), 0.0, 0.0))
+
+
+def test_environment_queries_from_threads_equal_serial(scenes_dir):
+    # One Environment, its cover shared: queries from two Python threads at once give what they give
+    # one after another (the C++ Environment is thread-safe; the GIL is released while planning).
+    import threading
+    scene = tightfit.load_scene(str(scenes_dir / "bend_2.json"))
+    env = tightfit.Environment(scene)
+    queries = [(None, None), (scene.goal, scene.start)]
+    serial = [env.plan(start=s, goal=g, time_limit=60) for s, g in queries]
+    results = [None, None]
+
+    def run(k):
+        results[k] = env.plan(start=queries[k][0], goal=queries[k][1], time_limit=60)
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(serial, results):
+        assert a.status == "solved" and a.same_outcome(b)
 
 
 def test_render_svg(scenes_dir):

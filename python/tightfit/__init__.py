@@ -119,8 +119,8 @@ class Environment:
 
     env = tightfit.Environment(scene, heuristic_weight=4)
     env.plan()                                   # scene.start -> scene.goal, on the cover built once
-    env.plan(start=(x, y, theta), goal=None)     # another query (today: planned with a cover of its own)
-    Queries on one Environment run one at a time; separate Environments plan concurrently.
+    env.plan(start=(x, y, theta), goal=None)     # another query, on the same cover
+    Queries on one Environment may run concurrently from several threads (tightfit::Environment).
     """
 
     def __init__(self, scene: SceneLike, **settings: Any) -> None:
