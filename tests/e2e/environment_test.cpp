@@ -25,7 +25,7 @@ Scene example(const std::string& name) {
 /// The path file without its timing fields, the only part allowed to differ between runs.
 std::string untimed(const PlanResult& r) {
   nlohmann::json j = path_to_json(r);
-  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s"}) j["stats"].erase(k);
+  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s", "shorten_time_s"}) j["stats"].erase(k);
   return j.dump();
 }
 
