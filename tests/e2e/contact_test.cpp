@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "independent_checker.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
@@ -114,7 +115,7 @@ TEST(ContactAtTheEnds, EveryStartAndGoalInContactIsSolvedAndCertifiedByBothCheck
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "tightfit_contact_test";
   fs::create_directories(dir);
-  std::string batch;
+  std::vector<std::pair<std::string, std::string>> pairs;  // (scene file, path file)
   int planned = 0;
   for (const ContactCase& c : contact_family()) {
     for (const bool as_goal : {true, false}) {
@@ -139,18 +140,12 @@ TEST(ContactAtTheEnds, EveryStartAndGoalInContactIsSolvedAndCertifiedByBothCheck
       const std::string path_file = (dir / (tag + ".path.json")).string();
       write_file_atomically(scene_file, j.dump());
       write_file_atomically(path_file, path_to_json(r).dump());
-      batch += " " + scene_file + " " + path_file;
+      pairs.emplace_back(scene_file, path_file);
       ++planned;
     }
   }
   EXPECT_EQ(planned, 2 * static_cast<int>(contact_family().size()));
-  const std::string oracle = std::string(TIGHTFIT_SOURCE_DIR) + "/tests/oracle/validate_batch.py";
-  const std::string out = (dir / "oracle.txt").string();
-  const int rc = std::system((std::string(TIGHTFIT_PYTHON) + " " + oracle + batch + " > " + out + " 2>&1").c_str());
-  std::ifstream in(out);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "the independent checker rejects a path:\n" << text.str();
+  tightfit_test::expect_independent_checker_accepts(pairs, (dir / "oracle.txt").string());
 }
 
 // ---- issue 9 item 6: one policy, touching allowed and any overlap refused ------------------------

@@ -5,13 +5,12 @@
 // path.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
+#include <utility>
+#include <vector>
 
+#include "independent_checker.hpp"
 #include "random_scene.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/shorten.hpp"
@@ -24,7 +23,7 @@ namespace {
 TEST(ShortenProperty, RandomScenesShortenedRoutesAreCertifiedByBothCheckers) {
   const auto dir = std::filesystem::temp_directory_path() / "tightfit_shorten_property";
   std::filesystem::create_directories(dir);
-  std::string batch;
+  std::vector<std::pair<std::string, std::string>> pairs;  // (scene file, path file)
   int shortened = 0;
   for (int i = 0; i < 12; ++i) {
     tightfit_stress::RandomSceneOptions o;
@@ -44,17 +43,11 @@ TEST(ShortenProperty, RandomScenesShortenedRoutesAreCertifiedByBothCheckers) {
     const std::string path_file = (dir / (tag + ".path.json")).string();
     write_file_atomically(scene_file, rs.json.dump());
     write_file_atomically(path_file, tightfit_stress::route_to_path_json(r.path).dump());
-    batch += " " + scene_file + " " + path_file;
+    pairs.emplace_back(scene_file, path_file);
   }
   // The witness routes turn in their chambers and join legs at corners: there is something to cut.
   EXPECT_GE(shortened, 6);
-  const std::string oracle = std::string(TIGHTFIT_SOURCE_DIR) + "/tests/oracle/validate_batch.py";
-  const std::string out = (dir / "oracle.txt").string();
-  const int rc = std::system((std::string(TIGHTFIT_PYTHON) + " " + oracle + batch + " > " + out + " 2>&1").c_str());
-  std::ifstream in(out);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "the independent checker rejects a path:\n" << text.str();
+  tightfit_test::expect_independent_checker_accepts(pairs, (dir / "oracle.txt").string());
 }
 
 }  // namespace

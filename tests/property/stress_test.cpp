@@ -31,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "independent_checker.hpp"
 #include "random_scene.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
@@ -88,28 +89,6 @@ class TempDir {
  private:
   fs::path dir_;
 };
-
-/// The independent checker on every (scene file, path file) pair, in one Python process
-/// (tests/oracle/validate_batch.py): one (exit code, summary line) per pair.
-std::vector<std::pair<int, std::string>> oracle(const std::vector<std::pair<std::string, std::string>>& pairs,
-                                                const std::string& out_file) {
-  std::string cmd = std::string(TIGHTFIT_PYTHON) + " " + TIGHTFIT_SOURCE_DIR + "/tests/oracle/validate_batch.py";
-  for (const auto& [scene, path] : pairs) cmd += " " + scene + " " + path;
-  cmd += " > " + out_file + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  EXPECT_TRUE(WIFEXITED(rc)) << cmd;
-  std::vector<std::pair<int, std::string>> verdicts;
-  std::ifstream in(out_file);
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t tab = line.find('\t');
-    if (tab == std::string::npos) {
-      ADD_FAILURE() << "oracle output: " << line;
-      continue;
-    }
-    verdicts.emplace_back(std::stoi(line.substr(0, tab)), line.substr(tab + 1));
-  }
-  return verdicts;
-}
 
 bool has_reflex_vertex(const Polygon& ccw) {
   const std::size_t n = ccw.size();
@@ -219,7 +198,7 @@ TEST(RandomScene, RoutesPassTheIndependentChecker) {
     pairs.emplace_back(dir.write("scene" + tag + ".json", rs.json.dump()),
                        dir.write("route" + tag + ".json", tightfit_stress::route_to_path_json(rs.route).dump()));
   }
-  const auto verdicts = oracle(pairs, dir.path("oracle.txt"));
+  const auto verdicts = tightfit_test::independent_checker(pairs, dir.path("oracle.txt"));
   ASSERT_EQ(verdicts.size(), pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i) EXPECT_EQ(verdicts[i].first, 0) << i << ": " << verdicts[i].second;
 }
@@ -261,7 +240,7 @@ TEST_P(StressSubset, EverySceneSolvedAndEveryPathCertified) {
     names.push_back(name);
   }
   if (pairs.empty()) return;
-  const auto verdicts = oracle(pairs, dir.path("oracle.txt"));
+  const auto verdicts = tightfit_test::independent_checker(pairs, dir.path("oracle.txt"));
   ASSERT_EQ(verdicts.size(), pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i)
     EXPECT_EQ(verdicts[i].first, 0) << names[i] << ": the independent checker rejects the path: "
