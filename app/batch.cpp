@@ -12,7 +12,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -206,21 +205,6 @@ class ResultsFile {
   std::mutex mutex_;
 };
 
-std::atomic<const Termination*> g_batch_stop{nullptr};
-
-extern "C" void on_batch_signal(int) {
-  if (const Termination* t = g_batch_stop.load()) t->request_stop();
-}
-
-void install_batch_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_batch_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;  // a second signal ends the process the default way
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
 }  // namespace
 
 int run_batch(const BatchArgs& a) {
@@ -254,12 +238,8 @@ int run_batch(const BatchArgs& a) {
   if (ec) throw OutputError("cannot write " + s.paths_dir + ": create the folder: " + ec.message());
   ResultsFile results(a.output);
 
-  const Termination stop;
-  g_batch_stop.store(&stop);
-  const struct Unhook {
-    ~Unhook() { g_batch_stop.store(nullptr); }
-  } unhook;
-  install_batch_signal_handlers();
+  const Termination stop;  // raised by SIGINT / SIGTERM
+  const StopOnSignals on_signals(stop);
 
   std::atomic<std::size_t> next{0};
   std::mutex tally_mutex;

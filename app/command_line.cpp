@@ -1,7 +1,9 @@
 // The CLI's argument handling (see command_line.hpp).
 #include "command_line.hpp"
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <sys/stat.h>
@@ -15,6 +17,12 @@ namespace tightfit::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::atomic<const Termination*> g_stop_on_signal{nullptr};
+
+extern "C" void on_stop_signal(int) {
+  if (const Termination* t = g_stop_on_signal.load()) t->request_stop();
+}
 
 /// A file as the checks compare it: its normalized name and, when it exists, its identity.
 struct FileId {
@@ -219,5 +227,17 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
   cl->batch = batch;
   return cl;
 }
+
+StopOnSignals::StopOnSignals(const Termination& termination) {
+  g_stop_on_signal.store(&termination);
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // a second signal ends the process the default way
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+StopOnSignals::~StopOnSignals() { g_stop_on_signal.store(nullptr); }
 
 }  // namespace tightfit::cli

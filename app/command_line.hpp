@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tightfit/termination.hpp"
+
 namespace tightfit::cli {
 
 /// Bad input detected by the front end itself (flags, output locations): exit 2.
@@ -93,5 +95,16 @@ void check_outputs(const std::vector<std::pair<std::string, std::string>>& input
 
 /// check_outputs for the subcommand `cl` parsed.
 void check_command_outputs(const CommandLine& cl);
+
+/// While it lives, SIGINT and SIGTERM request a stop of `termination` (which must outlive it); the
+/// handler is reset by the first signal, so a second one ends the process the default way.  One per
+/// process at a time: `plan` and `batch` each hold one for their run.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(const Termination& termination);
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+};
 
 }  // namespace tightfit::cli

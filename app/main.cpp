@@ -81,21 +81,6 @@ using cli::ValidateArgs;
 /// What the command is doing, for the out-of-memory line (a literal: printing it allocates nothing).
 const char* g_stage = "starting";
 
-std::atomic<const Termination*> g_termination{nullptr};
-
-extern "C" void on_signal(int) {
-  if (const Termination* t = g_termination.load()) t->request_stop();
-}
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;  // a second signal ends the process the default way
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
 std::string one_line(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
@@ -424,11 +409,7 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
                                      std::chrono::duration<double>(std::min(seconds, 1e9))));
   };
   const Termination stop;  // raised by SIGINT / SIGTERM
-  g_termination.store(&stop);
-  const struct Unhook {
-    ~Unhook() { g_termination.store(nullptr); }
-  } unhook;
-  install_signal_handlers();
+  const cli::StopOnSignals on_signals(stop);
   // Until the scene's own time_limit_s is known, the flag's limit or the default one.
   const double load_limit = *a.o_time ? a.time_limit : PlannerOptions{}.time_limit_s;
   const Termination load_term = load_limit > 0.0 ? (stop || deadline_in(load_limit)) : stop;
