@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "random_queries.hpp"
+#include "untimed.hpp"
 #include "tightfit/environment.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
@@ -22,12 +23,7 @@ Scene example(const std::string& name) {
   return load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
 }
 
-/// The path file without its timing fields, the only part allowed to differ between runs.
-std::string untimed(const PlanResult& r) {
-  nlohmann::json j = path_to_json(r);
-  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s", "shorten_time_s"}) j["stats"].erase(k);
-  return j.dump();
-}
+using tightfit_test::untimed;
 
 Scene with_query(Scene scene, const Query& q) {
   scene.start = q.start;

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "untimed.hpp"
 #include "tightfit/path.hpp"
 #include "tightfit/planner.hpp"
 #include "tightfit/scene.hpp"
@@ -185,12 +186,7 @@ TEST(Reuse, SolveTwiceGivesTheSamePath) {
 
 namespace {
 
-/// The path file without its timing fields, which are the only part allowed to differ between runs.
-std::string untimed(const PlanResult& r) {
-  nlohmann::json j = path_to_json(r);
-  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s", "shorten_time_s"}) j["stats"].erase(k);
-  return j.dump();
-}
+using tightfit_test::untimed;
 
 TEST(Determinism, SameSceneSamePathFileByteForByte) {
   for (const char* name : {"wrench", "bend_0.5"}) {

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "untimed.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/path.hpp"
@@ -49,12 +50,7 @@ constexpr double kSanitizerFreeSlack = 0.0;
 constexpr double kSanitizerFreeSlack = 0.0;
 #endif
 
-/// The path file without its timing fields, which are the only part allowed to differ between runs.
-std::string untimed(const PlanResult& r) {
-  json j = path_to_json(r);
-  for (const char* k : {"time_s", "cover_time_s", "validate_time_s", "field_time_s", "shorten_time_s"}) j["stats"].erase(k);
-  return j.dump();
-}
+using tightfit_test::untimed;
 
 // ---- the time limit ------------------------------------------------------------------------------
 
