@@ -80,8 +80,12 @@ class Shortener {
     for (std::size_t k = i; k < j; ++k) s += dist(path_[k], path_[k + 1]);
     return s;
   }
-  /// A change must gain more than rounding can: 1e-12 of the whole path.
-  bool shorter(double candidate, double old) const { return candidate < old - 1e-12 * total_scale(); }
+  /// A change must gain min_move_gain of the whole path (and more than rounding can) before it is
+  /// certified: a certification costs the same for a tiny gain as for a large one, and the tiny ones
+  /// push the path against the walls, where every later certification costs more.
+  bool shorter(double candidate, double old) const {
+    return candidate < old - std::max(options_.min_move_gain, 1e-12) * total_scale();
+  }
   double total_scale() const { return std::max(scale_, 1e-300); }
 
   /// A cheap necessary test first: a few poses of each segment, coarse to fine (t = 1/2, 1/4, 3/4,

@@ -39,6 +39,12 @@ struct ShortenOptions {
   /// less than min_gain of its length ends the work early.
   int max_rounds = 4;
   double min_gain = 1e-3;
+  /// A candidate stretch is certified only when it shortens the path by at least this fraction of
+  /// the path's length (never less than 1e-12, the rounding guard).  Measured on the corpus
+  /// (docs/paths.md): 1e-4 instead of 1e-12 cuts the shortening time 2-12x (Maze_planar 0.073 ->
+  /// 0.016 s, keyhole_10 0.49 -> 0.13 s, curved_rail_0.5 1.13 -> 0.10 s of CPU) for lengths within
+  /// -0.1 % .. +1.6 %.
+  double min_move_gain = 1e-4;
   /// Random shortcut attempts per round: this many per pose of the path at the round's start, at
   /// least 32 (OMPL's shortcutPath tries a fixed number; a per-pose count scales with the path).
   int shortcuts_per_pose = 2;
@@ -65,7 +71,9 @@ struct ShortenResult {
 ///  * every stretch that differs from the input was certified by validate_path (the exact policy,
 ///    tolerance 0) before it was put in, so a path that validate_path certifies stays certified, and
 ///    each of its segments is certified on its own;
-///  * after.length <= before.length, and every accepted change made it strictly shorter;
+///  * after.length <= before.length, and every accepted change made it strictly shorter (by
+///    min_move_gain of its length, except vertex reduction, which also drops poses a straight
+///    segment passes through);
 ///  * deterministic: the same scene, path and options give the same result, unless `termination`
 ///    expires, which only ends the work sooner (the result is then the best certified path so far; an
 ///    already expired termination returns the input unchanged).
