@@ -213,6 +213,7 @@ CellName name_at(const CellContext& ctx, const Pose& base, double& reach) {
     const Vec2 o = ovs[oi];
     const Vec2 d = o - p0;
     const Vec2 ro{c * d.x + s * d.y, -s * d.x + c * d.y};  // o in the robot frame
+    if (!ctx.unguarded.empty() && ctx.unguarded[oi]) continue;
     for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {
       const Vec2 center = table.center[j];
       const Vec2 dc = ro - center;
@@ -417,6 +418,35 @@ std::vector<Polygon> convex_pieces(const Polygon& polygon, const Termination& te
     for (int i : p) poly.push_back(polygon[static_cast<std::size_t>(i)]);
     out.push_back(std::move(poly));
   }
+  return out;
+}
+
+std::vector<char> unguarded_vertices(const Scene& scene, const FreeSpaceCover& cover) {
+  const auto& ovs = cover.obstacle_vertices();
+  std::vector<std::size_t> order(ovs.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto less = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return less(ovs[a], ovs[b]); });
+  std::vector<char> out(ovs.size(), 0);
+  // sign = +1: the forbidden side is the polygon's interior (an obstacle); -1: its outside (the boundary).
+  auto mark = [&](const Polygon& poly, double sign) {
+    const std::size_t n = poly.size();
+    if (n < 3) return;
+    double area = 0.0;
+    for (std::size_t i = 0; i < n; ++i) area += cross(poly[i], poly[(i + 1) % n]);
+    const double orientation = area > 0.0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a = poly[(i + n - 1) % n], o = poly[i], b = poly[(i + 1) % n];
+      const double turn = orientation * sign * cross(o - a, b - o);
+      // A right turn of the forbidden side's boundary: the forbidden angle exceeds 180 degrees.
+      if (!(turn < -1e-9 * norm(o - a) * norm(b - o))) continue;
+      const auto it = std::lower_bound(order.begin(), order.end(), o,
+                                       [&](std::size_t k, Vec2 v) { return less(ovs[k], v); });
+      for (auto j = it; j != order.end() && ovs[*j] == o; ++j) out[*j] = 1;
+    }
+  };
+  for (const Polygon& p : scene.obstacles) mark(p, 1.0);
+  mark(scene.boundary, -1.0);
   return out;
 }
 

@@ -39,6 +39,7 @@ CellContext make_context(const Scene& scene, const FreeSpaceCover& cover, const 
   const Box b = bounding_box(scene.boundary);
   ctx.tol = 1e-12 * std::max({1.0, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
   ctx.locate_tol = 1e-9 * scene.robot_diameter();
+  ctx.unguarded = unguarded_vertices(scene, cover);
   return ctx;
 }
 

@@ -84,7 +84,22 @@ struct CellContext {
   /// builds every row and checks every constraint on every step: the same cells and verdicts, slower;
   /// kept for comparisons (the unit tests hold the two against each other).
   bool prune = true;
+  /// Per obstacle vertex (FreeSpaceCover::obstacle_vertices()): 1 when it needs no guard, because the
+  /// forbidden set covers more than a half-plane around it (unguarded_vertices()).  Empty: every
+  /// vertex is guarded, which is also exact, only slower.
+  std::vector<char> unguarded;
 };
+
+/// Which obstacle vertices need no guard: a vertex of an obstacle whose interior angle there exceeds
+/// 180 degrees, or a convex corner of the boundary.  Where the forbidden set covers a closed sector
+/// wider than a half-plane, no robot edge can touch the vertex without the two interiors already
+/// overlapping, and a robot vertex at it cannot let it in either (the free side is a sector narrower
+/// than a half-plane, which cannot hold both the vertex's motion and its opposite); so the first
+/// contact of an overlap is never at such a vertex, and the robot's vertices in their regions and
+/// the other vertices' guards already exclude every other first contact (cell.hpp).  Decided per
+/// input polygon from the turn at the vertex, with a relative margin of 1e-9 (far above rounding); a vertex of several
+/// polygons is unguarded when one of them says so (a union only adds forbidden area).  O(m log m).
+std::vector<char> unguarded_vertices(const Scene& scene, const FreeSpaceCover& cover);
 
 /// An obstacle vertex kept outside a robot piece by one of the piece's edge lines.
 struct Guard {
