@@ -62,6 +62,7 @@ inline CellName reference_cell_name(const CellContext& ctx, const Pose& base) {
   std::vector<int> nearby;
   ctx.cover->obstacle_vertices_in(near, nearby);
   for (const int vi : nearby) {
+    if (!ctx.unguarded.empty() && ctx.unguarded[static_cast<std::size_t>(vi)]) continue;
     const Vec2 d = ovs[static_cast<std::size_t>(vi)] - p0;
     const Vec2 ro{c * d.x + s * d.y, -s * d.x + c * d.y};
     for (std::size_t j = 0; j < ctx.pieces.size(); ++j) {

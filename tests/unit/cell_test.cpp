@@ -2,6 +2,8 @@
 // and exactness of every certified step for the whole robot polygon.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "cell_reference.hpp"
@@ -392,3 +394,73 @@ TEST(LinearizedCell, FallbackCertifiesLikeTheFullCell) {
 }
 
 }  // namespace
+
+TEST(UnguardedVertices, ReflexObstacleCornersAndConvexBoundaryCorners) {
+  // An L-shaped obstacle (one corner where the obstacle's angle is 270 degrees) in a square boundary:
+  // that corner and the boundary's four corners need no guard; the L's five convex corners do.
+  Scene s;
+  s.robot = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
+  s.obstacles.push_back({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
+  s.boundary = {{-3, -3}, {3, -3}, {3, 3}, {-3, 3}};
+  s.boundary_given = true;
+  s.start = {-2, -2, 0};
+  s.goal = {2, 2, 0};
+  s = parse_scene(scene_to_json(s));
+  const FreeSpaceCover cover(s);
+  const std::vector<char> unguarded = unguarded_vertices(s, cover);
+  const auto& ovs = cover.obstacle_vertices();
+  ASSERT_EQ(unguarded.size(), ovs.size());
+  for (std::size_t i = 0; i < ovs.size(); ++i) {
+    const bool boundary_corner = std::fabs(ovs[i].x) == 3 && std::fabs(ovs[i].y) == 3;
+    const bool reflex = ovs[i] == Vec2{1, 1};
+    EXPECT_EQ(unguarded[i] != 0, boundary_corner || reflex) << ovs[i].x << " " << ovs[i].y;
+  }
+}
+
+TEST(UnguardedVertices, CertifiedStepsStayFreeWithoutTheirGuards) {
+  // Beside the curved rail (its inner arc: 40 vertices where the obstacle is wider than a half-plane)
+  // and the slotted cart, cells without those guards are larger, and every certified step out of
+  // them -- to random points of the cell and to its facets, in contact -- is still collision-free
+  // for the whole polygon (validate_path).
+  const Scene scene = curved_scene();
+  const FreeSpaceCover cover(scene);
+  CellContext ctx = context_for(scene, cover, 0);
+  ctx.unguarded = unguarded_vertices(scene, cover);
+  ASSERT_GE(std::count(ctx.unguarded.begin(), ctx.unguarded.end(), 1), 40);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> W(0, 1);
+  std::size_t steps = 0, dropped = 0;
+  for (const Pose& base : search_like_poses(scene, ctx, 3, 60)) {
+    const LinearizedCell cell(ctx, base);
+    if (cell.empty()) continue;
+    dropped += cell_name(context_for(scene, cover, 0), base).guards.size() - cell.name().guards.size();
+    const Polytope& P = cell.polytope();
+    std::vector<Vec3> targets;
+    for (std::size_t f = 0; f < P.facets.size(); ++f) targets.push_back(P.facet_centroid(f));
+    for (int k = 0; k < 4; ++k) {
+      Vec3 x{0, 0, 0};
+      double wsum = 0;
+      for (const Vec3& v : P.vertices) {
+        const double w = std::pow(W(rng), 4.0);  // weighted towards single vertices: near contact
+        wsum += w;
+        for (std::size_t d = 0; d < 3; ++d) x[d] += w * v[d];
+      }
+      for (double& c : x) c /= wsum;
+      targets.push_back(x);
+    }
+    for (const Vec3& x : targets) {
+      const double lambda = cell.step_fraction(x);
+      if (lambda <= 0.0) continue;
+      const Pose q = cell.pose_at({lambda * x[0], lambda * x[1], lambda * x[2]});
+      Scene sc = scene;
+      sc.start = base;
+      sc.goal = q;
+      const Pose seg[2] = {base, q};
+      const Validation v = validate_path(sc, seg);
+      EXPECT_TRUE(v.valid) << "step from " << base.x << " " << base.y << " " << base.theta << ": " << v.to_json().dump();
+      ++steps;
+    }
+  }
+  EXPECT_GT(steps, 300u);
+  EXPECT_GT(dropped, 100u);  // the rule is exercised: guards of the inner arc's vertices left out
+}
