@@ -148,7 +148,9 @@ void check_command_outputs(const CommandLine& cl) {
     if (!a.html.empty()) outputs.emplace_back("--html", expand_query_pattern(a.html, 0));
     check_outputs({{"scene", a.scene_file}}, outputs);
   } else if (cl.omplapp->parsed()) {
-    check_outputs({{"config", cl.import_args.cfg}}, {{"-o", cl.import_args.output}});
+    std::vector<std::pair<std::string, std::string>> inputs = {{"config", cl.import_args.cfg}};
+    for (const std::string& m : cl.import_args.meshes) inputs.emplace_back("mesh", m);
+    check_outputs(inputs, {{"-o", cl.import_args.output}});
   } else if (cl.batch->parsed()) {
     check_outputs({{"list", cl.batch_args.list}}, {{"-o", cl.batch_args.output}});
   }
@@ -200,8 +202,8 @@ std::unique_ptr<CommandLine> make_command_line(const std::string& version) {
 
   ValidateArgs& va = cl->validate_args;
   CLI::App* validate = app.add_subcommand("validate", "Check a path file against a scene (certified)");
-  validate->add_option("scene", va.scene_file, "Scene file (JSON)")->required();
-  validate->add_option("path", va.path_file, "Path file: JSON, or an OMPL path (one state \"x y theta\" a line), told apart by content")->required();
+  validate->add_option("scene", va.scene_file, "Scene file (JSON; - reads standard input)")->required();
+  validate->add_option("path", va.path_file, "Path file: JSON, or an OMPL path (one state \"x y theta\" a line), told apart by content; - reads standard input")->required();
   validate->add_option("--tol", va.tol, "Allowed penetration (0, the default: none, decided exactly at every checked pose; the motion between them to 1e-9 * robot diameter)");
   cl->validate = validate;
 

@@ -53,6 +53,9 @@ struct ValidateArgs {
 
 struct ImportArgs {
   std::string cfg, output;
+  /// The mesh files the config names (omplapp_input_files), filled by the caller after parsing and
+  /// before check_command_outputs, which refuses an output naming one of them.
+  std::vector<std::string> meshes;
 };
 
 /// `tightfit batch LIST -o RESULTS.jsonl` (app/batch.hpp runs it).

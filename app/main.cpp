@@ -6,7 +6,8 @@
 //                 [--png PICTURE.png] [--html PLAYER.html] [--layers cover,swept,contacts] [--copies N]
 //                 [--quiet] [--json] [--format json|ompl] [--start X,Y,THETA] [--goal X,Y,THETA]
 //                 (-o OUT_{i}.json for a scene's "queries")
-//   tightfit validate SCENE.json PATH [--tol T]      (PATH: a JSON path file or an OMPL path)
+//   tightfit validate SCENE.json PATH [--tol T]      (PATH: a JSON path file or an OMPL path; either
+//                                                     file may be -, standard input, but not both)
 //   tightfit import omplapp PROBLEM.cfg -o SCENE.json
 //   tightfit batch LIST -o RESULTS.jsonl [--jobs N] [--paths-dir DIR] [--time-limit S] [--max-nodes N]
 //     (batch.hpp: its own exit statuses, 0 when every scene has its results line)
@@ -17,7 +18,8 @@
 // memory ran out outside the search (`import`: 0 written, 2 bad input, 3 internal error, 4 the same).
 // Errors are one line on stderr: "tightfit: error: ..." or "tightfit: internal error: ...".  Outputs
 // follow output.hpp: "-" is standard output, a device or FIFO is streamed to, a symlink is written
-// through, a regular file is replaced atomically.  `plan -` reads the scene from standard input.
+// through, a regular file is replaced atomically.  `plan -` reads the scene from standard input, and
+// so does `validate - PATH`; `validate SCENE -` reads the path from it.
 // SIGINT/SIGTERM stop whatever stage runs (loading included); the path file (status "limit" or
 // whatever the planner reports) is still written, exit 1.  --time-limit counts from the start of
 // `plan`, so it includes loading the scene, and so does stats.time_s.  On an internal error,
@@ -219,6 +221,18 @@ Scene load_scene_argument(const std::string& file, const Termination& terminatio
   const std::string text = read_standard_input(name, termination);
   try {
     return parse_scene_text(text, termination);
+  } catch (const SceneError& e) {
+    throw SceneError(name + ": " + e.what());
+  }
+}
+
+/// The path named on the command line ("-": standard input); every error names the file.
+PathFile load_path_argument(const std::string& file) {
+  if (file != "-") return load_path_file(file);
+  const std::string name = "standard input";
+  const std::string text = read_standard_input(name, Termination());
+  try {
+    return parse_path_file_text(text);
   } catch (const SceneError& e) {
     throw SceneError(name + ": " + e.what());
   }
@@ -564,11 +578,13 @@ int run_plan(const PlanArgs& a, const std::vector<std::string>& command) {
 int run_validate(const ValidateArgs& a) {
   if (!std::isfinite(a.tol) || a.tol < 0) throw UsageError("--tol: must be a finite number >= 0");
   // The scene's settings are checked as `plan` checks them: a scene plan refuses, validate refuses.
+  if (a.scene_file == "-" && a.path_file == "-")
+    throw UsageError("the scene and the path cannot both be read from standard input (-)");
   const Scene scene = load_scene_argument(a.scene_file, Termination());
   scene_options(a.scene_file, scene);  // bad settings are bad input here too
   g_stage = "loading the path";
-  // A JSON path file or an OMPL path (printAsMatrix), told apart by the content.
-  const PathFile file = load_path_file(a.path_file);
+  // A JSON path file or an OMPL path (printAsMatrix), told apart by the content; "-" is standard input.
+  const PathFile file = load_path_argument(a.path_file);
   const std::vector<Pose>& path = file.poses;
   g_stage = "validating the path";
   Validation v;
@@ -601,7 +617,16 @@ int run(int argc, char** argv) {
     std::cerr << "tightfit: error: " << one_line(e.what()) << " (see tightfit --help)\n";
     return exit_bad_input;
   }
-  cli::check_command_outputs(*cl);  // before any work: nothing is read or written yet
+  if (cl->omplapp->parsed()) {
+    // The meshes the config names are inputs too.  A config that cannot be read leaves only itself:
+    // the import then names what is wrong with it.
+    try {
+      const std::vector<std::filesystem::path> files = omplapp_input_files(cl->import_args.cfg);
+      for (std::size_t i = 1; i < files.size(); ++i) cl->import_args.meshes.push_back(files[i].string());
+    } catch (const SceneError&) {
+    }
+  }
+  cli::check_command_outputs(*cl);  // before any work: nothing is read or written yet (but a config)
   if (cl->plan->parsed()) return run_plan(cl->plan_args, std::vector<std::string>(argv, argv + argc));
   if (cl->omplapp->parsed()) return run_import_omplapp(cl->import_args);
   if (cl->batch->parsed()) return cli::run_batch(cl->batch_args);

@@ -2,6 +2,10 @@
 // one exists, planned by CellPlanner; prints what went wrong in a table.
 //
 //   build/bench/red_team [--count N=1000] [--seed S=1] [--time-limit T=2] [--out DIR] [--oracle-every K=0]
+//                        [--first F=0]
+//
+// --first F skips scenes 0 .. F-1 (each scene depends only on the seed and its index, so
+// `--first 9604 --count 9605` replays scene 9604 alone).
 //
 // Families (scene i is family i % 6):
 //   touch_start / touch_goal  a square, L-shaped or random convex robot whose start (goal) touches an
@@ -10,8 +14,9 @@
 //   passage                   a wall with a gap as wide as the robot plus c D, c from 0 to 10^-2;
 //   collinear                 a wall of end-to-end obstacles along one line (exactly, or each vertex a
 //                             few ulps or 10^-12 off it), the robot sliding along it in contact;
-//   sliver                    walls 10^-12 thick with a robot-and-a-half gap, and a 10^-12 free slit in
-//                             a second wall that must not be used;
+//   sliver                    walls 10^-12 thick (one scene in six; the others an ulp, 10^-13, 10^-11,
+//                             10^-10, 10^-9) with a robot-and-a-half gap, and a 10^-12 free slit in a
+//                             second wall that must not be used;
 //   huge                      the passage family at coordinates up to 10^6 with c = 10^-4 .. 10^-2.
 // A witness is certified by validate_path before the plan; a scene whose witness fails is counted and
 // left out of the false-no_path count.  Reported per family and clearance band: solved, invalid paths
@@ -46,13 +51,14 @@ struct Args {
   unsigned long long seed = 1;
   double time_limit = 2.0;
   long oracle_every = 0;
+  long first = 0;
   std::string out = "/tmp/tightfit-red-team";
 };
 
 [[noreturn]] void usage(const char* msg) {
   std::fprintf(stderr,
                "%s\nusage: red_team [--count N=1000] [--seed S=1] [--time-limit T=2] [--out DIR=/tmp/tightfit-red-team] "
-               "[--oracle-every K=0]\n",
+               "[--oracle-every K=0] [--first F=0]\n",
                msg);
   std::exit(2);
 }
@@ -71,12 +77,14 @@ Args parse_args(int argc, char** argv) {
       else if (k == "--time-limit") a.time_limit = std::stod(value());
       else if (k == "--oracle-every") a.oracle_every = std::stol(value());
       else if (k == "--out") a.out = value();
+      else if (k == "--first") a.first = std::stol(value());
       else usage(("unknown argument " + k).c_str());
     } catch (const std::logic_error&) {
       usage(("bad value for " + k).c_str());
     }
   }
   if (a.count < 1 || !(a.time_limit > 0)) usage("--count and --time-limit must be positive");
+  if (a.first < 0 || a.first >= a.count) usage("--first must be in [0, count)");
   return a;
 }
 
@@ -237,12 +245,16 @@ Case collinear_case(Rng& r) {
   return c;
 }
 
-/// Two sliver walls 10^-12 thick at x = 3 and x = 7; the first has a 1.5-wide gap, the second a
+/// Wall thicknesses of the sliver family, by scene: 10^-12 (below the cover's tolerance of 10^-12 D),
+/// one ulp at x = 7 (two at x = 3), and 10^-13 .. 10^-9 (up to the cells' locate tolerance of 10^-9 of the robot's
+/// diameter, within which a vertex touching a wall is near the regions on its far side too).
+const double kSliverThickness[] = {1e-12, 8.881784197001252e-16, 1e-13, 1e-11, 1e-10, 1e-9};
+
+/// Two sliver walls t thick at x = 3 and x = 7; the first has a 1.5-wide gap, the second a
 /// 10^-12 slit (unusable) and a 1.5-wide gap elsewhere.
-Case sliver_case(Rng& r) {
+Case sliver_case(Rng& r, double t) {
   Case c;
   c.family = "sliver";
-  const double t = 1e-12;
   const double g1 = r.range(0.5, 7.0), g2 = r.range(0.5, 3.0), slit = r.range(5.0, 7.5);
   json obstacles = json::array();
   obstacles.push_back(ring(box(3, 0, 3 + t, g1)));
@@ -271,7 +283,7 @@ Case make_case(Rng& r, long i) {
       return passage_case(r, cl, 0.0, 0.0, "passage");
     }
     case 3: return collinear_case(r);
-    case 4: return sliver_case(r);
+    case 4: return sliver_case(r, kSliverThickness[(i / 6) % std::size(kSliverThickness)]);
     default: {
       const double cl = (i / 6) % 3 == 0 ? 1e-4 : (i / 6) % 3 == 1 ? 1e-3 : 1e-2;
       const double ox = (r.pick(2) ? 1 : -1) * r.range(1e5, 1e6 - 20), oy = (r.pick(2) ? 1 : -1) * r.range(1e5, 1e6 - 20);
@@ -303,7 +315,7 @@ int main(int argc, char** argv) {
   std::string oracle_batch;
   std::vector<std::string> oracle_keys;
   const auto t_all = std::chrono::steady_clock::now();
-  for (long i = 0; i < args.count; ++i) {
+  for (long i = args.first; i < args.count; ++i) {
     Rng r(args.seed * 1'000'003ULL + static_cast<unsigned long long>(i));
     Case c = make_case(r, i);
     c.scene["name"] = "red_team_" + std::to_string(args.seed) + "_" + std::to_string(i);
@@ -387,7 +399,7 @@ int main(int argc, char** argv) {
       ++k;
     }
   }
-  std::printf("## Red team: %ld scenes, seed %llu, time limit %g s per scene, %.0f s in all\n\n", args.count, args.seed,
+  std::printf("## Red team: %ld scenes, seed %llu, time limit %g s per scene, %.0f s in all\n\n", args.count - args.first, args.seed,
               args.time_limit, total);
   std::printf("| family | scenes | witness certified | solved | invalid paths | false no_path | no_path | limit | "
               "limit overruns | other | oracle checked | oracle rejects | mean s | max s |\n");

@@ -153,11 +153,16 @@ bool within_reach(const Polygon& piece, std::size_t best, Vec2 ro, Vec2 inside, 
 /// touching a face next to the corner got no cell and no path).  The tie goes instead to the region
 /// that holds the robot itself next to the vertex: the one containing a probe a little way into the
 /// robot, along the bisector of its interior angle there, deepest at that probe.
+///
+/// The probe also decides when the deepest region does not hold it: an obstacle thinner than
+/// locate_tol (a wall 10^-12 .. 10^-9 thick) puts a vertex touching its near face within locate_tol
+/// of the regions on its far side, as deep as the near side's by the artificial walls; taken by a
+/// rounding hair, the far-side region let the cell carry the robot through the wall.
 int vertex_region(const CellContext& ctx, const Placement& at, std::size_t i) {
   const Vec2 v = at(ctx.points[i]);
   const int id = ctx.cover->deepest_region(v, ctx.locate_tol);
   const Polygon& robot = ctx.scene->robot;
-  if (id < 0 || i >= robot.size() || ctx.cover->depth(id, v) > ctx.locate_tol) return id;
+  if (id < 0 || i >= robot.size()) return id;
   const std::size_t n = robot.size();
   const Vec2 u = robot[(i + n - 1) % n], w = robot[(i + 1) % n], r = robot[i];
   const Vec2 in_a = perp(r - u), in_b = perp(w - r);  // inward normals of the edges (counter-clockwise)
@@ -165,16 +170,20 @@ int vertex_region(const CellContext& ctx, const Placement& at, std::size_t i) {
   if (norm(d) == 0.0) return id;
   d = (1e3 * ctx.locate_tol / norm(d)) * d;
   const Vec2 probe = at(r + d);
+  const auto holds_probe = [&](int c) {
+    for (const HalfPlane& h : ctx.cover->regions()[static_cast<std::size_t>(c)].edges)
+      if (h.eval(probe) > 0.0) return false;
+    return true;
+  };
+  if (ctx.cover->depth(id, v) > ctx.locate_tol && holds_probe(id)) return id;
   thread_local std::vector<int> candidates;
   ctx.cover->regions_containing(v, ctx.locate_tol, candidates);
   int best = id;
   double best_depth = -1.0;
   for (const int c : candidates) {
-    thread_local std::vector<int> at_probe;
-    if (ctx.cover->depth(c, probe) <= best_depth) continue;
-    ctx.cover->regions_containing(probe, 0.0, at_probe);
-    if (!std::binary_search(at_probe.begin(), at_probe.end(), c)) continue;
-    best = c, best_depth = ctx.cover->depth(c, probe);
+    const double depth = ctx.cover->depth(c, probe);
+    if (depth <= best_depth || !holds_probe(c)) continue;
+    best = c, best_depth = depth;
   }
   return best;
 }

@@ -161,22 +161,26 @@ std::string format_ompl_path(std::span<const Pose> path, int digits) {
   return out;
 }
 
+PathFile parse_path_file_text(std::string_view text) {
+  PathFile out;
+  if (is_json_text(text)) {
+    out.poses = parse_path_text(text);
+  } else {
+    const OmplPath p = parse_ompl_path_text(text);
+    out.poses = short_way_round(p.states);
+    out.ompl = true;
+    out.digits = p.digits;
+  }
+  return out;
+}
+
 PathFile load_path_file(const std::string& file) {
   const std::string text = detail::read_text_file(file);
-  PathFile out;
   try {
-    if (is_json_text(text)) {
-      out.poses = parse_path_text(text);
-    } else {
-      const OmplPath p = parse_ompl_path_text(text);
-      out.poses = short_way_round(p.states);
-      out.ompl = true;
-      out.digits = p.digits;
-    }
+    return parse_path_file_text(text);
   } catch (const SceneError& e) {
     throw SceneError(file + ": " + e.what());
   }
-  return out;
 }
 
 void write_file_atomically(const std::string& file, const std::string& text) { write_output(file, text); }

@@ -71,6 +71,12 @@ struct OmplappProblem {
 /// Cost: O(k log k) for k triangles (assimp's import and the exact union dominate).
 OmplappProblem import_omplapp_problem(const std::filesystem::path& cfg);
 
+/// The files import_omplapp_problem(cfg) reads: `cfg` and the robot and world meshes it names (those
+/// of the two keys present), as the import resolves them, so that an output naming one of them can be
+/// refused before any work (`tightfit import omplapp`).  Reads only the config: SceneError as
+/// import_omplapp_problem for an unreadable or malformed one.  O(size of the config).
+std::vector<std::filesystem::path> omplapp_input_files(const std::filesystem::path& cfg);
+
 /// import_omplapp_problem(cfg).scene.
 Scene import_omplapp(const std::filesystem::path& cfg);
 

@@ -60,9 +60,12 @@ struct PathFile {
   bool ompl = false;  ///< the file was in OMPL's format
   int digits = 0;     ///< OMPL: OmplPath::digits; JSON: 0 (numbers round-trip exactly)
 };
-/// Reads a JSON path file (load_path) or an OMPL path (parse_ompl_path_text) from `file` ("-":
-/// not supported; the caller reads standard input itself).  SceneError messages start with the
-/// file's name.  Linear in the file's size.
+/// A JSON path (parse_path_text) or an OMPL path (parse_ompl_path_text), told apart by is_json_text.
+/// Throws SceneError ("path...: ..." or "path line N: ...").  Linear in the text's size.
+PathFile parse_path_file_text(std::string_view text);
+/// parse_path_file_text on the content of `file` (a name, not "-": the caller reads standard input
+/// itself, as `tightfit validate SCENE -` does).  SceneError messages start with the file's name.
+/// Linear in the file's size.
 PathFile load_path_file(const std::string& file);
 
 /// Writes `text` to `file` with write_output() (output.hpp): a regular file is replaced atomically (a

@@ -29,9 +29,13 @@ constexpr double kMaxRobotGap = 0.01;
 
 /// The mesh named by `key` (robot or world), relative to the config's folder unless absolute.  Its
 /// errors are prefixed with the config line that names it.
-MeshScene read_mesh(const ProblemCfg& cfg, const std::filesystem::path& cfg_path, const std::string& key) {
+std::filesystem::path mesh_file(const ProblemCfg& cfg, const std::filesystem::path& cfg_path, const std::string& key) {
   const std::filesystem::path name = cfg.text(key);
-  const std::filesystem::path file = name.is_absolute() ? name : cfg_path.parent_path() / name;
+  return name.is_absolute() ? name : cfg_path.parent_path() / name;
+}
+
+MeshScene read_mesh(const ProblemCfg& cfg, const std::filesystem::path& cfg_path, const std::string& key) {
+  const std::filesystem::path file = mesh_file(cfg, cfg_path, key);
   try {
     return import_detail::read_mesh_scene(file);
   } catch (const SceneError& e) {
@@ -165,6 +169,14 @@ json OmplappProblem::to_json() const {
                   {"robot_pieces_joined", robot_pieces},
                   {"robot_gap_closed", robot_gap_closed}};
   return j;
+}
+
+std::vector<std::filesystem::path> omplapp_input_files(const std::filesystem::path& cfg_path) {
+  const ProblemCfg cfg = import_detail::read_problem_cfg(cfg_path);
+  std::vector<std::filesystem::path> files = {cfg_path};
+  for (const char* key : {"robot", "world"})
+    if (!cfg.value_or(key, "").empty()) files.push_back(mesh_file(cfg, cfg_path, key));
+  return files;
 }
 
 OmplappProblem import_omplapp_problem(const std::filesystem::path& cfg_path) {
