@@ -331,6 +331,43 @@ TEST_F(OutputCli, PlanDashReadsTheSceneFromStandardInput) {
   EXPECT_FALSE(fs::exists(path("out2.json")));
 }
 
+TEST_F(OutputCli, ValidateDashReadsThePathOrTheSceneFromStandardInput) {
+  ASSERT_EQ(run({"plan", scene_, "-o", path("path.json")}).exit_code, 0);
+  ASSERT_EQ(run({"plan", scene_, "-o", path("path.ompl"), "--format", "ompl"}).exit_code, 0);
+  const std::string verdict = run({"validate", scene_, path("path.json")}).out;
+  ASSERT_NE(verdict.find("\"valid\":true"), std::string::npos) << verdict;
+  // The path from a redirection and from a pipe, in either format; the verdict is the file's.
+  CliRun r = shell("$T validate easy.json - < path.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out).at("checks"), json::parse(verdict).at("checks"));
+  r = shell("$T plan easy.json -o - --quiet | $T validate easy.json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out).at("valid"), true);
+  r = shell("cat path.ompl | $T validate easy.json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out).at("format"), "ompl");
+  // The scene from standard input.
+  r = shell("$T validate - path.json < easy.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out).at("valid"), true);
+  // An invalid path from standard input is exit 1, as from a file.
+  r = shell("printf '{\"path\": [[2, 5, 0], [8, 5, 0]]}' | $T validate easy.json -");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(json::parse(r.out).at("valid"), false);
+  // Bad input names standard input; both from standard input is refused before reading.
+  r = shell("printf '{\"path\": 3}' | $T validate easy.json -");
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_line(r, "tightfit: error: standard input: path", "");
+  r = shell("$T validate easy.json - < /dev/null");
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_line(r, "tightfit: error: standard input: empty file", "");
+  r = shell("$T validate - - < easy.json");
+  EXPECT_EQ(r.exit_code, 2);
+  expect_one_line(r, "tightfit: error: the scene and the path cannot both be read from standard input", "");
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(listing(), (std::set<std::string>{"easy.json", "path.json", "path.ompl"}));
+}
+
 // ---- out of memory --------------------------------------------------------------------------------
 
 /// A scene of n x n unit squares 3 apart (4.4 MB for n = 300): parsing it takes tens of MB.

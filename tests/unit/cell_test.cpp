@@ -392,3 +392,51 @@ TEST(LinearizedCell, FallbackCertifiesLikeTheFullCell) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A 10 x 10 box with a wall t thick at x = 3 (a gap at y in [1, 2.5]) and a unit-square robot.
+Scene thin_wall_scene(double t) {
+  Scene s;
+  s.name = "thin_wall";
+  s.robot = rect(-0.5, -0.5, 0.5, 0.5);
+  s.boundary = rect(0, 0, 10, 10);
+  s.boundary_given = true;
+  s.obstacles.push_back(rect(3, 0, 3 + t, 1));
+  s.obstacles.push_back(rect(3, 2.5, 3 + t, 10));
+  s.start = {1.5, 5, 0};
+  s.goal = {8.5, 5, 0};
+  return parse_scene(scene_to_json(s));
+}
+
+}  // namespace
+
+TEST(CellName, AVertexTouchingAWallThinnerThanTheLocateToleranceStaysOnItsSide) {
+  // A wall thinner than locate_tol (1e-9 of the robot's diameter) puts a vertex touching one face
+  // within locate_tol of the regions on the far side, as deep there by the artificial walls as on
+  // its own side: the vertex went to a far-side region by a rounding hair, and the cell then let the
+  // robot straddle the wall (red team sliver scene 9604, certification failure).  Every thickness
+  // from two ulps to 1e-9, touching either face: each vertex's region lies on the robot's side, and
+  // the cell holds no step through the wall.
+  for (const double t : {8.881784197001252e-16, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9}) {
+    const Scene scene = thin_wall_scene(t);
+    const FreeSpaceCover cover(scene);
+    const CellContext ctx = context_for(scene, cover, 0);
+    for (const bool left : {true, false}) {
+      const Pose q{left ? 2.5 : 3 + t + 0.5, 5.0, 0.0};
+      ASSERT_TRUE(validate_path(scene, {q}).valid) << "t " << t << (left ? " left" : " right");
+      const CellName name = cell_name(ctx, q);
+      ASSERT_EQ(name.regions.size(), 4u);
+      for (std::size_t i = 0; i < 4; ++i) {
+        ASSERT_GE(name.regions[i], 0);
+        const Box& b = cover.regions()[static_cast<std::size_t>(name.regions[i])].box;
+        if (left) EXPECT_LE(b.hi.x, 3 + t) << "t " << t << " left, vertex " << i;
+        else EXPECT_GE(b.lo.x, 3) << "t " << t << " right, vertex " << i;
+      }
+      const LinearizedCell cell(ctx, q, name);
+      ASSERT_FALSE(cell.empty()) << "t " << t;
+      const Vec3 through{left ? 0.3 : -0.3, 0.0, 0.0};
+      EXPECT_FALSE(detail::CellInternals::certified(cell, through)) << "t " << t << (left ? " left" : " right");
+    }
+  }
+}
