@@ -142,7 +142,7 @@ TEST(ImportCli, AnOutputNamingAMeshOfTheConfigIsRefusedBeforeAnyWork) {
   fs::create_symlink("room.dae", d.path("alias.dae"));
   fs::create_hard_link(d.path("robot.dae"), d.path("hard.dae"));
   const std::set<std::string> before = listing(d);
-  for (const std::string out : {d.path("robot.dae"), d.path("room.dae"), d.path("sub/../room.dae"), d.path("alias.dae"),
+  for (const std::string& out : {d.path("robot.dae"), d.path("room.dae"), d.path("sub/../room.dae"), d.path("alias.dae"),
                                 d.path("hard.dae")}) {
     SCOPED_TRACE(out);
     const CliRun r = d.run({"import", "omplapp", cfg, "-o", out});

@@ -424,7 +424,7 @@ TEST(CellName, AVertexTouchingAWallThinnerThanTheLocateToleranceStaysOnItsSide) 
     const CellContext ctx = context_for(scene, cover, 0);
     for (const bool left : {true, false}) {
       const Pose q{left ? 2.5 : 3 + t + 0.5, 5.0, 0.0};
-      ASSERT_TRUE(validate_path(scene, {q}).valid) << "t " << t << (left ? " left" : " right");
+      ASSERT_FALSE(check_pose(scene, q).collision) << "t " << t << (left ? " left" : " right");
       const CellName name = cell_name(ctx, q);
       ASSERT_EQ(name.regions.size(), 4u);
       for (std::size_t i = 0; i < 4; ++i) {
