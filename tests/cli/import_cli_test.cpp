@@ -221,15 +221,24 @@ TEST(ImportCli, TheOutputIsWrittenAsPlanWritesItsOutputs) {
   EXPECT_EQ(r.exit_code, 4);
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_TRUE(r.err.starts_with("tightfit: error: cannot write /dev/full: ")) << r.err;
+  EXPECT_EQ(listing(d), files);
+  // A world of 24 small boxes: its scene file is over the 1 KiB that ulimit -f 1 allows.
+  std::vector<tightfit_support::ColladaMesh> boxes;
+  for (int k = 0; k < 24; ++k) boxes.push_back(box(0.5 + 0.4 * k, 6, 0.7 + 0.4 * k, 6.2));
+  d.write("many.dae", collada_document(UpAxis::z_up, boxes));
+  d.write("many.cfg", slurp(cfg).replace(slurp(cfg).find("room.dae"), 8, "many.dae"));
+  ASSERT_EQ(d.run({"import", "omplapp", d.path("many.cfg"), "-o", "-"}).exit_code, 0);
+  ASSERT_GT(d.run({"import", "omplapp", d.path("many.cfg"), "-o", "-"}).out.size(), 2048u);
+  const std::set<std::string> files_now = listing(d);
   d.write("keep.json", "KEEP ME");
-  r = shell_in(d, "ulimit -f 1 && $T import omplapp room.cfg -o keep.json");  // the scene is > 1 KiB
+  r = shell_in(d, "ulimit -f 1 && $T import omplapp many.cfg -o keep.json");
   EXPECT_EQ(r.exit_code, 4);
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(d.path("keep.json")), "KEEP ME");
-  r = shell_in(d, "ulimit -f 1 && $T import omplapp room.cfg -o fresh.json");
+  r = shell_in(d, "ulimit -f 1 && $T import omplapp many.cfg -o fresh.json");
   EXPECT_EQ(r.exit_code, 4);
-  std::set<std::string> expected = files;
+  std::set<std::string> expected = files_now;
   expected.insert("keep.json");
   EXPECT_EQ(listing(d), expected);
 }
