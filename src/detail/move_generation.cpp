@@ -24,6 +24,28 @@ std::vector<Vec3> cell_moves(const LinearizedCell& cell, const CellContext& ctx,
     // A tenth of the way back to the centroid: off the other constraints that meet at the corner.
     moves.push_back({c[0] + 0.9 * (corner[0] - c[0]), c[1] + 0.9 * (corner[1] - c[1]), c[2] + 0.9 * (corner[2] - c[2])});
   }
+  // The cell's extreme rotations: its vertex of least and of greatest alpha (the one nearest the goal
+  // among ties), a tenth of the way back to the mean vertex.  Where the walls stop the turn before
+  // the rotation range does, no facet's centroid or goal-side corner is there, and a tight turn
+  // (the keyhole's key at the chamber's floor) advances only by these.  Measured (closed cells,
+  // docs/planner.md section 4): keyhole_0.5 3,855 -> 451, generated keyholes at 0.5 % up to
+  // 10,671 -> 5,569.
+  if (!P.vertices.empty()) {
+    Vec3 mean{0.0, 0.0, 0.0};
+    for (const Vec3& p : P.vertices)
+      for (std::size_t d = 0; d < 3; ++d) mean[d] += p[d] / static_cast<double>(P.vertices.size());
+    for (const double sign : {-1.0, 1.0}) {
+      const Vec3* best = nullptr;
+      double best_d = INFINITY;
+      for (const Vec3& p : P.vertices) {
+        if (best != nullptr && sign * p[2] < sign * (*best)[2] - 1e-9) continue;
+        const double d = pose_distance(cell.pose_at(p), goal, ctx.radius);
+        if (best == nullptr || sign * p[2] > sign * (*best)[2] + 1e-9 || d < best_d) best = &p, best_d = d;
+      }
+      const Vec3& c = *best;
+      moves.push_back({mean[0] + 0.9 * (c[0] - mean[0]), mean[1] + 0.9 * (c[1] - mean[1]), mean[2] + 0.9 * (c[2] - mean[2])});
+    }
+  }
   if (auto ray = goal_ray(cell, ctx, goal)) moves.push_back(*ray);
   return moves;
 }

@@ -6,6 +6,9 @@
 //   LP optimum, a vertex of the cell that is not unique and leaves the robot in contact with every
 //   constraint there; at a facet's centroid only that facet is tight.  A wide facet at a narrow mouth
 //   has its useful part (the aligned bar at the bend's arm) at a corner.
+// * Extreme rotations: the cell's vertex of least and of greatest rotation, drawn a tenth of the way
+//   back to the mean vertex.  Where the walls end the turn before the rotation range does, no facet
+//   move reaches that far round.
 // * The goal ray: straight towards the goal as far as the cell allows.
 // * The guide move: a long translation along the heuristic field's 2-D guide, certified for the
 //   whole polygon by its swept area.  A cell spans at most +-R of translation; in an open room this
@@ -23,8 +26,9 @@
 
 namespace tightfit::detail {
 
-/// Two steps per crossable facet (centroid, goal-side corner), in facet order, then the goal ray if it
-/// is not empty.  O(F V) for F facets of V vertices each.
+/// Two steps per crossable facet (centroid, goal-side corner), in facet order, then the two extreme
+/// rotations (least alpha, greatest alpha) when the cell has vertices, then the goal ray if it is not
+/// empty.  O(F V) for F facets of V vertices each.
 std::vector<Vec3> cell_moves(const LinearizedCell& cell, const CellContext& ctx, const Pose& goal);
 
 /// The longest step from the cell's base straight towards `goal` that stays inside every linear

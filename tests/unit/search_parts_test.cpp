@@ -200,11 +200,24 @@ TEST(MoveGeneration, EveryCertifiedMoveIsFreeForThePolygonAndLeavesTheBase) {
     if (cell.empty()) continue;
     ++cells;
     const std::vector<Vec3> ms = detail::cell_moves(cell, ctx, s.goal);
-    // Two per crossable facet, and the goal ray.
+    // Two per crossable facet, the two extreme rotations, and the goal ray.
     std::size_t crossable = 0;
     for (std::size_t f = 0; f < cell.polytope().facets.size(); ++f) crossable += cell.facet_is_crossable(f);
-    EXPECT_GE(ms.size(), 2 * crossable);
-    EXPECT_LE(ms.size(), 2 * crossable + 1);
+    const Polytope& P = cell.polytope();
+    const std::size_t extremes = P.vertices.empty() ? 0 : 2;
+    EXPECT_GE(ms.size(), 2 * crossable + extremes);
+    EXPECT_LE(ms.size(), 2 * crossable + extremes + 1);
+    if (extremes == 2) {
+      // The extreme-rotation moves reach nine tenths of the way from the mean vertex to the cell's
+      // least and greatest alpha.
+      double lo = INFINITY, hi = -INFINITY, mean = 0.0;
+      for (const Vec3& p : P.vertices) lo = std::min(lo, p[2]), hi = std::max(hi, p[2]), mean += p[2];
+      mean /= static_cast<double>(P.vertices.size());
+      const Vec3& a = ms[2 * crossable];
+      const Vec3& b = ms[2 * crossable + 1];
+      EXPECT_NEAR(a[2], mean + 0.9 * (lo - mean), 1e-9);
+      EXPECT_NEAR(b[2], mean + 0.9 * (hi - mean), 1e-9);
+    }
     for (const Vec3& m : ms) {
       const double lambda = cell.step_fraction(m);
       if (lambda <= 0.0) continue;
