@@ -1,6 +1,8 @@
 // The cost of certifying a path per segment (tightfit::validate_path, as `tightfit validate` runs it),
 // on the Table I scenes' planned paths written and read back in OMPL's path format, and on OMPL.app's
-// shipped solution paths.  Prints one markdown table; every figure is measured on this machine.
+// shipped solution paths; and the cost of one state validity check (what an OMPL planner asks of
+// every state) on OMPL.app's problems.  Prints markdown tables; every figure is measured on this
+// machine.
 //
 //   validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S]
 //
@@ -8,10 +10,20 @@
 // their NAME.path solutions (e.g. /work/shared/omplapp/2D; none by default, their licence keeps them out
 // of the repository); --time-limit: seconds for planning each corpus scene (default 120).  Each path is
 // validated at least 5 times and until 0.5 s has been spent; the median is reported.
+//
+// State checks: 100,000 states uniform in the problem's volume box (theta uniform), seed 1, and 2,000
+// contact states (bisected between a free and a colliding random state to adjacent doubles, so within
+// rounding of contact).  Each way of asking is timed over all of them 5 times; the fastest pass is
+// reported, in ns per state: the exact predicates alone (interiors_overlap and leaves_closed_polygon on
+// every obstacle whose box meets the robot's), PoseChecker::check(q, 0) (the full check with the
+// clearance machinery), and PoseChecker::collides (tightfit_ompl::StateValidityChecker::isValid).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -57,6 +69,73 @@ void row(const std::string& name, const std::string& source, const Scene& scene,
               t.v.checks, t.v.valid ? "valid" : "INVALID", 1e3 * t.median_s, 1e6 * per_segment, 1e3 * per_segment * 99.0);
 }
 
+/// The contact policy by the exact predicates alone (the reference the filter of collides avoids).
+bool exact_collision(const Scene& scene, const std::vector<Box>& boxes, const Pose& q) {
+  const Polygon a = place(q, scene.robot);
+  if (!scene.boundary.empty() && !leaves_closed_polygon(a, scene.boundary, "robot").empty()) return true;
+  const Box box = bounding_box(a);
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
+    const Box& b = boxes[k];
+    if (b.lo.x > box.hi.x || box.lo.x > b.hi.x || b.lo.y > box.hi.y || box.lo.y > b.hi.y) continue;
+    if (!interiors_overlap(a, scene.obstacles[k], "robot", "obstacle").empty()) return true;
+  }
+  return false;
+}
+
+/// Fastest of 5 passes over `states`, in ns per state; `colliding` gets the count of collisions.
+template <class Ask>
+double ns_per_state(const std::vector<Pose>& states, Ask&& ask, long& colliding) {
+  double best = INFINITY;
+  for (int pass = 0; pass < 5; ++pass) {
+    long c = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const Pose& q : states) c += ask(q) ? 1 : 0;
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    colliding = c;
+  }
+  return 1e9 * best / static_cast<double>(states.size());
+}
+
+void state_rows(const std::string& name, const OmplappProblem& p) {
+  const Scene& scene = p.scene;
+  const PoseChecker checker(scene);
+  std::vector<Box> boxes;
+  for (const Polygon& o : scene.obstacles) boxes.push_back(bounding_box(o));
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> ux(p.volume.lo.x, p.volume.hi.x), uy(p.volume.lo.y, p.volume.hi.y),
+      ut(-std::numbers::pi, std::numbers::pi);
+  std::vector<Pose> uniform(100000), free_states, hit_states, contact;
+  for (Pose& q : uniform) {
+    q = {ux(rng), uy(rng), ut(rng)};
+    (checker.collides(q) ? hit_states : free_states).push_back(q);
+  }
+  if (!free_states.empty() && !hit_states.empty()) {
+    std::uniform_int_distribution<std::size_t> pf(0, free_states.size() - 1), ph(0, hit_states.size() - 1);
+    while (contact.size() < 2000) {
+      const Pose a = free_states[pf(rng)], b = hit_states[ph(rng)];
+      double lo = 0.0, hi = 1.0;
+      while (std::nextafter(lo, 1.0) < hi) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
+        (exact_collision(scene, boxes, interpolate(a, b, mid)) ? hi : lo) = mid;
+      }
+      contact.push_back(interpolate(a, b, lo));
+      contact.push_back(interpolate(a, b, hi));
+    }
+  }
+  for (const auto& [kind, states] : {std::pair{"uniform", &uniform}, std::pair{"contact", &contact}}) {
+    if (states->empty()) continue;
+    long c_exact = 0, c_check = 0, c_collides = 0;
+    const double t_exact = ns_per_state(*states, [&](const Pose& q) { return exact_collision(scene, boxes, q); }, c_exact);
+    const double t_check = ns_per_state(*states, [&](const Pose& q) { return checker.check(q, 0.0).collision; }, c_check);
+    const double t_collides = ns_per_state(*states, [&](const Pose& q) { return checker.collides(q); }, c_collides);
+    const bool same = c_exact == c_check && c_check == c_collides;
+    std::printf("| %s | %s | %zu | %.3f | %.0f | %.0f | %.0f | %s |\n", name.c_str(), kind, states->size(),
+                1.0 - static_cast<double>(c_collides) / static_cast<double>(states->size()), t_exact, t_check,
+                t_collides, same ? "yes" : "NO");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,6 +170,7 @@ int main(int argc, char** argv) {
     const OmplPath p = parse_ompl_path_text(format_ompl_path(r.path));
     row(name, "tightfit plan, OMPL format", scene, short_way_round(p.states), p.digits);
   }
+  std::vector<std::pair<std::string, OmplappProblem>> state_problems;
   if (!omplapp.empty()) {
     std::vector<fs::path> cfgs;
     for (const auto& e : fs::directory_iterator(omplapp))
@@ -104,6 +184,14 @@ int main(int argc, char** argv) {
       const PathFile f = load_path_file(solution.string());
       row(cfg.stem().string(), "OMPL.app shipped path", scene, f.poses, f.digits);
     }
+    for (const fs::path& cfg : cfgs) state_problems.emplace_back(cfg.stem().string(), import_omplapp_problem(cfg));
+  }
+  if (!state_problems.empty()) {
+    std::printf("\n## State validity check cost (ns per state, fastest of 5 passes)\n\n");
+    std::printf("| problem | states | count | free | exact predicates alone | PoseChecker::check(q, 0) | "
+                "PoseChecker::collides (isValid) | same collision count |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const auto& [name, p] : state_problems) state_rows(name, p);
   }
   return 0;
 }

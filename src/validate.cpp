@@ -376,9 +376,13 @@ double default_tol(const Scene& scene, double tol) { return tol > 0.0 ? tol : 1e
 
 /// Runs one moving polygon against the boundary and the obstacles near it.  Returns the collision (with
 /// its message and obstacle) or the clearance, exact below cap.
+/// `seen` gets the smallest edge-edge distance among the edges looked at (every edge pair within tol
+/// is looked at, whatever the cap): the exact contact test is needed only when it is <= tol.
 PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const detail::ObstacleGrid& grid,
-                        const Box& boundary_box, const Polygon& a, const Vec2* pole, double tol, double cap) {
+                        const Box& boundary_box, const Polygon& a, const Vec2* pole, double tol, double cap,
+                        double& seen) {
   PoseCheck res;
+  seen = kInf;
   PairQuery q;
   q.a = &a;
   q.box_a = bounding_box(a);
@@ -392,6 +396,7 @@ PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const
     q.b_is_boundary = true;
     q.thresh = std::max(best, tol);
     check_pair(q, pr);
+    seen = std::min(seen, pr.dist);
     if (pr.collision) {
       res.collision = true;
       res.what = std::move(pr.what);
@@ -436,6 +441,7 @@ PoseCheck check_polygon(const Scene& scene, const std::vector<Box>& boxes, const
       q.thresh = std::max(best, tol);
       pr = PairResult{};
       check_pair(q, pr);
+      seen = std::min(seen, pr.dist);
       if (pr.collision) {
         res.collision = true;
         res.what = std::move(pr.what);
@@ -518,13 +524,92 @@ PoseChecker::PoseChecker(const Scene& scene, double tol)
 }
 
 PoseCheck PoseChecker::check(const Pose& q, double cap) const {
-  const Polygon a = place(q, scene_.robot);
-  const Vec2 pole = place(q, robot_pole_);
-  PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, a, &pole, tol_, cap);
+  // One sine and cosine for every vertex (Placement: the same bits as place()), into a reused buffer:
+  // a check is called millions of times per validation and per OMPL query.
+  thread_local Polygon a;
+  const Placement at(q);
+  a.resize(scene_.robot.size());
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = at(scene_.robot[i]);
+  const Vec2 pole = at(robot_pole_);
+  double seen = kInf;
+  PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, a, &pole, tol_, cap, seen);
   // Within tol of something, the floating-point check cannot tell touching from a shallow overlap:
   // the exact test decides (the contact policy: touching allowed, any overlap of interiors refused).
-  if (exact_ && !r.collision && r.clearance <= tol_) exact_contact(a, r);
+  // Farther than tol from everything, the floating-point verdict is already exact (validate.cpp's
+  // header), so the exact test runs only then -- not whenever a small cap hides the distance.
+  if (exact_ && !r.collision && seen <= tol_) exact_contact(a, r);
   return r;
+}
+
+namespace {
+
+/// What the collision filter (PoseChecker::collides) finds for the placed robot A against one
+/// forbidden polygon B: a sure collision, a pair of edges within tol (undecided: the full check
+/// decides), or neither -- then every A edge is farther than tol from every B edge, so the boundaries
+/// are apart and one point of each polygon decides containment, exactly as check_pair's gap tests do.
+enum class Filter { free, collision, near };
+
+Filter filter_pair(const Polygon& A, const Box& box_a, const Polygon& B, const Box& box_b, bool b_is_boundary,
+                   double tol, std::vector<int>& near_b) {
+  const std::size_t n = A.size(), m = B.size();
+  near_b.clear();
+  for (std::size_t j = 0; j < m; ++j)
+    if (box_gap(segment_box(B[j], B[(j + 1) % m]), box_a) <= tol) near_b.push_back(static_cast<int>(j));
+  if (!near_b.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a0 = A[i], a1 = A[(i + 1) % n], da = a1 - a0;
+      const Box ea = segment_box(a0, a1);
+      for (const int jj : near_b) {
+        const std::size_t j = static_cast<std::size_t>(jj);
+        const Vec2 b0 = B[j], b1 = B[(j + 1) % m], db = b1 - b0;
+        if (box_gap(ea, segment_box(b0, b1)) > tol) continue;
+        // The same arithmetic as check_pair: a deep crossing is its case (a), a collision.
+        const double o1 = cross(db, a0 - b0), o2 = cross(db, a1 - b0);
+        const double o3 = cross(da, b0 - a0), o4 = cross(da, b1 - a0);
+        if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
+          if (std::min(std::fabs(o1), std::fabs(o2)) > tol * norm(db) &&
+              std::min(std::fabs(o3), std::fabs(o4)) > tol * norm(da))
+            return Filter::collision;
+          return Filter::near;
+        }
+        if (std::min({point_segment_distance(a0, b0, b1), point_segment_distance(a1, b0, b1),
+                      point_segment_distance(b0, a0, a1), point_segment_distance(b1, a0, a1)}) <= tol)
+          return Filter::near;
+      }
+    }
+  }
+  // Boundaries apart by more than tol: A lies inside B, B inside A, or they are disjoint.
+  const bool a_in_b = in_box(box_b, A[0]) && contains(B, A[0]);
+  if (b_is_boundary) return a_in_b ? Filter::free : Filter::collision;
+  if (a_in_b) return Filter::collision;
+  return in_box(box_a, B[0]) && contains(A, B[0]) ? Filter::collision : Filter::free;
+}
+
+}  // namespace
+
+bool PoseChecker::collides(const Pose& q) const {
+  thread_local Polygon a;
+  thread_local std::vector<int> near, near_b;
+  const Placement at(q);
+  a.resize(scene_.robot.size());
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = at(scene_.robot[i]);
+  const Box box = bounding_box(a);
+  bool undecided = false;
+  if (!scene_.boundary.empty()) {
+    const Filter f = filter_pair(a, box, scene_.boundary, boundary_box_, true, tol_, near_b);
+    if (f == Filter::collision) return true;
+    undecided = f == Filter::near;
+  }
+  const bool some = grid_.query(box, tol_, near);
+  const std::size_t count = some ? near.size() : obstacle_boxes_.size();
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t k = some ? static_cast<std::size_t>(near[c]) : c;
+    if (box_gap(obstacle_boxes_[k], box) > tol_) continue;
+    const Filter f = filter_pair(a, box, scene_.obstacles[k], obstacle_boxes_[k], false, tol_, near_b);
+    if (f == Filter::collision) return true;
+    undecided = undecided || f == Filter::near;
+  }
+  return undecided && check(q, 0.0).collision;
 }
 
 void PoseChecker::exact_contact(const Polygon& a, PoseCheck& r) const {
@@ -566,7 +651,8 @@ bool PoseChecker::translation_free(const Pose& a, const Pose& b, double theta, d
   }
   const Vec2 pole0 = rotate(robot_pole_, theta) + Vec2{a.x, a.y}, pole1 = pole0 + v;
   auto run = [&](const Polygon& poly, const Vec2* pole) {
-    const PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, poly, pole, tol, clearance);
+    double seen = kInf;
+    const PoseCheck r = check_polygon(scene_, obstacle_boxes_, grid_, boundary_box_, poly, pole, tol, clearance, seen);
     if (r.collision) return false;
     clearance = std::min(clearance, r.clearance);
     return true;

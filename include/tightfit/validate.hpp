@@ -67,6 +67,12 @@ class PoseChecker {
   /// As check_pose.  The clearance is exact when below `cap`; otherwise some value >= cap is reported
   /// (obstacles farther than cap are not looked at -- the certification needs no more).
   PoseCheck check(const Pose& q, double cap = INFINITY) const;
+  /// check(q, 0).collision -- the same verdict, exact as check's -- without the clearance or the
+  /// message: the question a sampling planner asks of every state (tightfit_ompl::StateValidityChecker).
+  /// A floating-point filter decides a robot farther than the tolerance from every obstacle edge and
+  /// the boundary (by one containment test per nearby polygon) and stops at the first edge crossing
+  /// deeper than the tolerance; only a pose within the tolerance of something runs check(q, 0).
+  bool collides(const Pose& q) const;
   /// The robot at orientation `theta`, translated from (a.x, a.y) to (b.x, b.y): true when no pose of
   /// that translation penetrates deeper than `tol`; `clearance` gets a lower bound of the distance of
   /// the swept region to the obstacles and boundary (0 in contact).  About 6 pose checks of work.

@@ -17,10 +17,9 @@ StateValidityChecker::StateValidityChecker(const ob::SpaceInformationPtr& si, st
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
-// cap = 0: only the collision verdict is wanted (obstacles beyond the tolerance are not looked at).
-bool StateValidityChecker::isValid(const ob::State* state) const {
-  return !checker_->check(from_state(state), 0.0).collision;
-}
+// Only the collision verdict is wanted: PoseChecker::collides, check's exact verdict by a filter that
+// runs the exact predicates only within the tolerance of contact.
+bool StateValidityChecker::isValid(const ob::State* state) const { return !checker_->collides(from_state(state)); }
 
 double StateValidityChecker::clearance(const ob::State* state) const {
   const PoseCheck c = checker_->check(from_state(state));

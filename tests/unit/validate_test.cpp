@@ -331,5 +331,77 @@ TEST(ValidatePath, AgreesWithPythonOracle) {
   fs::remove_all(dir);
 }
 
+
+// ---- PoseChecker::collides: the floating-point filter against the exact predicates ----------------
+
+/// The contact policy by the exact predicates alone, on every obstacle: the robot at q leaves the
+/// boundary or overlaps an obstacle's interior.
+bool exact_collision(const Scene& scene, const Pose& q) {
+  const Polygon a = place(q, scene.robot);
+  if (!scene.boundary.empty() && !leaves_closed_polygon(a, scene.boundary, "robot").empty()) return true;
+  for (const Polygon& o : scene.obstacles)
+    if (!interiors_overlap(a, o, "robot", "obstacle").empty()) return true;
+  return false;
+}
+
+TEST(PoseCheckerCollides, AgreesWithTheExactPredicatesOnRandomAndContactPoses) {
+  for (const char* name : {"wrench", "feeder", "peg_slot_0.5", "keyhole_2", "maze", "curved_rail_2", "fish", "bend_0.5"}) {
+    SCOPED_TRACE(name);
+    const Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
+    const PoseChecker checker(scene);
+    const Box b = bounding_box(scene.boundary);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> ux(b.lo.x, b.hi.x), uy(b.lo.y, b.hi.y), ut(-kPi, kPi);
+    const auto agree = [&](const Pose& q) {
+      const bool exact = exact_collision(scene, q);
+      EXPECT_EQ(checker.collides(q), exact) << q.x << " " << q.y << " " << q.theta;
+      EXPECT_EQ(checker.check(q, 0.0).collision, exact) << q.x << " " << q.y << " " << q.theta;
+      EXPECT_EQ(checker.check(q).collision, exact) << q.x << " " << q.y << " " << q.theta;
+      return exact;
+    };
+    int contact_pairs = 0;
+    std::vector<Pose> free_poses{scene.start, scene.goal}, colliding_poses;
+    for (int k = 0; k < 1500; ++k) {
+      const Pose q{ux(rng), uy(rng), ut(rng)};
+      (agree(q) ? colliding_poses : free_poses).push_back(q);
+    }
+    ASSERT_GT(free_poses.size(), 2u);
+    ASSERT_GT(colliding_poses.size(), 0u);
+    // Contact poses: bisect between a free and a colliding pose down to adjacent doubles of t, so the
+    // two last poses lie within rounding of contact, where the exact predicates decide.
+    std::uniform_int_distribution<std::size_t> pick_free(0, free_poses.size() - 1), pick_hit(0, colliding_poses.size() - 1);
+    for (int k = 0; k < 150; ++k) {
+      const Pose qf = free_poses[pick_free(rng)], qc = colliding_poses[pick_hit(rng)];
+      double lo = 0.0, hi = 1.0;
+      for (int it = 0; it < 80 && std::nextafter(lo, 1.0) < hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (exact_collision(scene, interpolate(qf, qc, mid)) ? hi : lo) = mid;
+      }
+      EXPECT_FALSE(agree(interpolate(qf, qc, lo)));
+      EXPECT_TRUE(agree(interpolate(qf, qc, hi)));
+      ++contact_pairs;
+    }
+    EXPECT_EQ(contact_pairs, 150);
+  }
+}
+
+TEST(PoseCheckerCollides, FlushContactIsFreeAndOneUlpDeeperCollides) {
+  const Scene s = box_scene();  // robot [x-0.5, x+0.5], obstacle face at x = 2, boundary at +-10
+  const PoseChecker checker(s);
+  // x steps by ulps until the placed right edge (x + 0.5, rounded) passes the face / the boundary.
+  const auto first_past = [](double x, double wall) {
+    while (place(Pose{x, 0.0, 0.0}, Vec2{0.5, 0.5}).x <= wall) x = std::nextafter(x, INFINITY);
+    return x;
+  };
+  EXPECT_FALSE(checker.collides({1.5, 0.0, 0.0}));
+  EXPECT_TRUE(checker.collides({first_past(1.5, 2.0), 0.0, 0.0}));
+  EXPECT_FALSE(checker.collides({9.5, 0.0, 0.0}));                     // on the boundary
+  EXPECT_TRUE(checker.collides({first_past(9.5, 10.0), 0.0, 0.0}));    // one representable step outside
+  EXPECT_TRUE(checker.collides({2.5, 0.0, 0.0}));                      // inside the obstacle
+  EXPECT_TRUE(checker.collides({2.5, 0.0, 0.3}));
+  EXPECT_TRUE(checker.collides({30.0, 0.0, 0.0}));                     // outside the boundary
+  EXPECT_FALSE(checker.collides({-5.0, 3.0, 1.0}));
+}
+
 }  // namespace
 }  // namespace tightfit

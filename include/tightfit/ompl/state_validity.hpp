@@ -22,7 +22,8 @@ class StateValidityChecker : public ::ompl::base::StateValidityChecker {
   /// Keeps a copy of the scene (start and goal are not used).  O(scene size).
   StateValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const Scene& scene);
   StateValidityChecker(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const Scene> scene);
-  /// O(n m) for n robot and m nearby obstacle edges (obstacles farther than tolerance are skipped).
+  /// PoseChecker::collides: O(n m) for n robot and m nearby obstacle edges (obstacles farther than the
+  /// tolerance are skipped), the exact predicates only for a state within the tolerance of contact.
   bool isValid(const ::ompl::base::State* state) const override;
   /// The clearance (0 in collision).  O(n m) over all obstacles within reach.
   double clearance(const ::ompl::base::State* state) const override;
