@@ -17,6 +17,13 @@
 // OMPL.app problems, geometric_NAME_certified (the certified motion validator);
 // NAME...: only the scenes with these names (file stems).
 //
+// Times: OMPL's is SimpleSetup::solve (after setup), without simplification; tightfit's headline time
+// is the time to its first certified path, PlanStats::time_s - shorten_time_s (cover, search and the
+// certification of the path found), without the certified shortening that follows it by default.
+// The ratio column divides those two.  The path-length table puts each side's path improvement time
+// beside the other's: tightfit's shortening (PlanStats::shorten_time_s) and the median time of
+// OMPL's PathSimplifier::simplify per planner.
+//
 // Path quality: every solved OMPL path is simplified (PathSimplifier::simplify, for at most the run's
 // time limit, under the run's own motion validator) and certified again.  Lengths are in (x, y, R theta),
 // R the robot radius (Scene::robot_radius): the sum over segments of sqrt(dx^2 + dy^2 + (R dtheta)^2).
@@ -151,7 +158,9 @@ struct TightfitRun {
   bool finished = false;
   bool solved = false;
   bool certified = false;  ///< validate_path, again, on the returned path
-  double time_s = 0.0;
+  double time_s = 0.0;     ///< to the first certified path: PlanStats::time_s - shorten_time_s
+  double shorten_s = 0.0;  ///< PlanStats::shorten_time_s, the certified shortening after it
+  double total_s = 0.0;    ///< PlanStats::time_s
   long opened = 0, closed = 0, steps = 0;
   double length = NAN;  ///< in (x, y, R theta)
   char status[32] = {};
@@ -286,7 +295,9 @@ TightfitRun run_tightfit(const Problem& p, double seconds) {
   t.solved = r.status == PlanStatus::solved;
   t.certified = t.solved && validate_path(p.scene, r.path).valid;
   if (t.solved) t.length = path_length(r.path, p.scene.robot_radius());
-  t.time_s = r.stats.time_s;
+  t.time_s = r.stats.time_s - r.stats.shorten_time_s;
+  t.shorten_s = r.stats.shorten_time_s;
+  t.total_s = r.stats.time_s;
   t.opened = r.stats.opened_nodes;
   t.closed = r.stats.closed_nodes;
   t.steps = r.stats.steps;
@@ -552,7 +563,15 @@ void print_length_row(const Row& row) {
   }
   char tail[96] = " – |";
   if (std::isfinite(best) && std::isfinite(row.tightfit.length)) std::snprintf(tail, sizeof tail, " %.3g |", row.tightfit.length / best);
-  std::printf("%s %s (%s) |%s\n", line.c_str(), fmt_length(best).c_str(), best_planner.c_str(), tail);
+  // The simplification time of the solved runs (an unsolved run is not simplified).
+  std::vector<double> simplify;
+  for (const RunResult& r : row.runs.at(kReference))
+    if (r.solved) simplify.push_back(r.simplify_s);
+  std::sort(simplify.begin(), simplify.end());
+  const std::size_t k = simplify.size();
+  const double simplify_median = k == 0 ? NAN : k % 2 ? simplify[k / 2] : 0.5 * (simplify[k / 2 - 1] + simplify[k / 2]);
+  std::printf("%s %s (%s) |%s %s | %s |\n", line.c_str(), fmt_length(best).c_str(), best_planner.c_str(), tail,
+              row.tightfit.solved ? fmt_time(row.tightfit.shorten_s, 0).c_str() : "–", fmt_time(simplify_median, 0).c_str());
 }
 
 /// OMPL.app problems both ways: OMPL's discrete motion check beside the certified motion validator.
@@ -638,7 +657,7 @@ void write_ompl_log(const Row& row, const Options& o, const std::string& file) {
   const int t_status = t.solved ? ob::PlannerStatus::EXACT_SOLUTION
                        : std::string(t.status) == "limit" ? ob::PlannerStatus::TIMEOUT
                        : t.finished ? ob::PlannerStatus::ABORT : ob::PlannerStatus::CRASH;
-  out += log_run(t.time_s, t.solved, t_status, t.length, t.length, t.certified, t.certified, 0.0, 0);
+  out += log_run(t.time_s, t.solved, t_status, t.length, t.length, t.certified, t.certified, t.shorten_s, 0);
   out += ".\n";
   for (const auto& [name, runs] : planners) {
     header(name, runs->size());
@@ -668,14 +687,14 @@ void print_row(const Row& row, const Options& o) {
   }
   const std::vector<RunResult>& ref = row.runs.at(kReference);
   const double ref_median = censored_median(ref);
-  std::string tf_time = t.solved ? fmt_time(t.time_s, 0) : std::string(t.status) + " at " + fmt_time(t.time_s, 0);
+  std::string tf_time = t.solved ? fmt_time(t.time_s, 0) : std::string(t.status) + " at " + fmt_time(t.total_s, 0);
   if (t.solved && !t.certified) tf_time += " (NOT certified)";
   char per_cell[32] = "–", efficiency[32] = "–", ratio[32] = "–", res[32];
   if (t.closed > 0) std::snprintf(per_cell, sizeof per_cell, "%.3f", 1e3 * t.time_s / static_cast<double>(t.closed));
   if (t.solved && t.steps > 0) std::snprintf(efficiency, sizeof efficiency, "%.1f", static_cast<double>(t.opened) / t.steps);
   if (t.solved && std::isfinite(ref_median)) std::snprintf(ratio, sizeof ratio, "%.3g", t.time_s / ref_median);
   else if (t.solved && std::isinf(ref_median)) std::snprintf(ratio, sizeof ratio, "< %.3g", t.time_s / o.time_limit);
-  else if (!t.solved && t.finished && std::isfinite(ref_median)) std::snprintf(ratio, sizeof ratio, "> %.3g", t.time_s / ref_median);
+  else if (!t.solved && t.finished && std::isfinite(ref_median)) std::snprintf(ratio, sizeof ratio, "> %.3g", t.total_s / ref_median);
   std::snprintf(res, sizeof res, "%.3g", row.resolution);
   std::printf("| %s | %s | %s | %s | %s | %ld | %s | %s | %s | %s | %s | %s | %s | %s |\n", p.name.c_str(),
               p.omplapp ? "OMPL.app" : "corpus", p.omplapp ? "–" : percent(p.clearance).c_str(), res, tf_time.c_str(), t.closed, per_cell,
@@ -718,8 +737,8 @@ int main(int argc, char** argv) {
     std::string why;
     row.tightfit = forked<TightfitRun>([&] { return run_tightfit(p, o.tightfit_time_limit); }, o.tightfit_time_limit, died, why);
     if (died) std::snprintf(row.tightfit.status, sizeof row.tightfit.status, "died (%s)", why.c_str());
-    std::fprintf(stderr, "  %s tightfit: %s %.3f s, %ld closed\n", p.name.c_str(), row.tightfit.status, row.tightfit.time_s,
-                 row.tightfit.closed);
+    std::fprintf(stderr, "  %s tightfit: %s %.3f s to the first path, %.3f s shortening, %ld closed\n", p.name.c_str(),
+                 row.tightfit.status, row.tightfit.time_s, row.tightfit.shorten_s, row.tightfit.closed);
     const auto row_started = std::chrono::steady_clock::now();
     for (const bool certified_motions : {false, true}) {
       if (certified_motions && !p.omplapp) break;  // both ways: OMPL.app's problems
@@ -736,7 +755,7 @@ int main(int argc, char** argv) {
         }
       }
     }
-    row.seconds = row.tightfit.time_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - row_started).count();
+    row.seconds = row.tightfit.total_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - row_started).count();
     if (!o.ompl_log.empty()) {
       const std::string file = log_file_for(o, p.name, problems.size());
       try {
@@ -752,27 +771,32 @@ int main(int argc, char** argv) {
 
   std::printf("## tightfit vs OMPL 1.5: %zu scenes, %.3g s per OMPL run, %.3g s for tightfit, seeds 1..%d\n\n",
               rows.size(), o.time_limit, o.tightfit_time_limit, o.seeds);
-  std::printf("tightfit s: PlanStats::time_s (cover, search and certification; one deterministic run). ms/cell: "
-              "tightfit s per closed cell. opened/step: opened cells per path step (1 is a search that opens "
-              "only the cells it uses). OMPL medians: over all runs, an unsolved run counting as longer than "
+  std::printf("tightfit s to first path: PlanStats::time_s - shorten_time_s (cover, search and certification, "
+              "without the certified shortening that follows; one deterministic run), beside OMPL's "
+              "SimpleSetup::solve without simplification; the ratio column divides the two (the path-length "
+              "table gives both sides' improvement times). ms/cell: tightfit s per closed cell. opened/step: "
+              "opened cells per path step (1 is a search that opens only the cells it uses). OMPL medians: over all runs, an unsolved run counting as longer than "
               "the limit (\"> limit\" when at least half are unsolved). solved (cert.): exact solutions, and "
               "how many of them tightfit::validate_path certifies for the whole polygon between the states. "
               "best other: of KPIECE1, PRM, EST, LBKPIECE1, the most runs solved, then the smallest median. "
               "resolution: OMPL's state validity checking resolution (0.01: OMPL's default; smaller: tied to "
               "the clearance per side).\n\n");
-  std::printf("| scene | source | clearance | resolution | tightfit s | closed cells | ms/cell | opened/step | "
+  std::printf("| scene | source | clearance | resolution | tightfit s to first path | closed cells | ms/cell | opened/step | "
               "RRT-Connect median s | RRT-Connect solved (cert.) | best other | its median s | its solved (cert.) | "
               "tightfit / RRT-Connect |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) print_row(row, o);
 
   std::printf("\n## Path length in (x, y, R theta), R the robot radius\n\n");
-  std::printf("tightfit: its certified path. Each OMPL planner: the shortest of its simplified paths "
+  std::printf("tightfit: its certified (shortened) path. Each OMPL planner: the shortest of its simplified paths "
               "(PathSimplifier::simplify) that tightfit::validate_path certifies, and (certified/runs). "
-              "ratio: tightfit / the shortest certified OMPL path.\n\n");
+              "ratio: tightfit / the shortest certified OMPL path. Improvement times: tightfit's certified "
+              "shortening (PlanStats::shorten_time_s) and the median PathSimplifier::simplify time of "
+              "RRT-Connect's solved runs.\n\n");
   std::string head = "| scene | tightfit |", rule = "|---|---|";
   for (const std::string& name : planner_names()) head += " " + name + " |", rule += "---|";
-  std::printf("%s shortest certified OMPL | tightfit / shortest |\n%s---|---|\n", head.c_str(), rule.c_str());
+  std::printf("%s shortest certified OMPL | tightfit / shortest | tightfit shortening s | RRT-Connect simplify median s |\n"
+              "%s---|---|---|---|\n", head.c_str(), rule.c_str());
   for (const Row& row : rows) print_length_row(row);
 
   bool any_omplapp = false;
