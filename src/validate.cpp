@@ -742,6 +742,26 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
   const double dth = q1.theta - q0.theta;
   const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(dth);
   if (motion == 0.0) return out;
+  // A tighter speed per interval: a point r of the robot moves at |dp + dth J Rot(theta(u)) r| per unit
+  // of the segment parameter, a convex function of r, so the fastest robot point is a vertex.  Over
+  // [s, t], theta(u) is within |dth| (t - s) / 2 of the middle orientation, and Rot is 1-Lipschitz,
+  // so each vertex's speed is at most its speed there plus |dth|^2 |r| (t - s) / 2.  Where translation
+  // and rotation do not add up at the farthest vertex (most moves), this is well below |dp| + R |dth|.
+  const Polygon& robot = checker.scene().robot;
+  thread_local std::vector<double> vertex_norm;
+  vertex_norm.resize(robot.size());
+  for (std::size_t i = 0; i < robot.size(); ++i) vertex_norm[i] = norm(robot[i]);
+  const Vec2 dp{q1.x - q0.x, q1.y - q0.y};
+  const auto speed_over = [&](double s, double t) {
+    const Placement turn(Pose{0.0, 0.0, q0.theta + 0.5 * (s + t) * dth});
+    const double slop = 0.5 * (t - s) * dth * dth;
+    double v = 0.0;
+    for (std::size_t i = 0; i < robot.size(); ++i) {
+      const Vec2 r = turn.rotate(robot[i]);
+      v = std::max(v, std::hypot(dp.x - dth * r.y, dp.y + dth * r.x) + slop * vertex_norm[i]);
+    }
+    return std::min(v, motion);
+  };
   struct Item {
     double s, t, ds, dt;
     int depth;
@@ -753,7 +773,8 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
     const Item it = stack.back();
     stack.pop_back();
     const double w = it.t - it.s;
-    const double bound = motion * w;
+    const double speed = speed_over(it.s, it.t);
+    const double bound = speed * w;
     // Conservative advancement: no robot point moves farther than `bound` over the interval.
     if (it.ds + it.dt + 2.0 * tol >= bound) continue;
     if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
@@ -776,7 +797,7 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
       break;
     }
     // Split inside the part that the end distances leave uncovered.
-    const double ua = it.s + (it.ds + tol) / motion, ub = it.t - (it.dt + tol) / motion;
+    const double ua = it.s + (it.ds + tol) / speed, ub = it.t - (it.dt + tol) / speed;
     const double m = std::clamp(0.5 * (ua + ub), it.s + 0.25 * w, it.t - 0.25 * w);
     const Pose qm = interpolate(q0, q1, m);
     const PoseCheck pm = checker.check(qm, motion);
