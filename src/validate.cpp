@@ -800,7 +800,11 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
     const double ua = it.s + (it.ds + tol) / speed, ub = it.t - (it.dt + tol) / speed;
     const double m = std::clamp(0.5 * (ua + ub), it.s + 0.25 * w, it.t - 0.25 * w);
     const Pose qm = interpolate(q0, q1, m);
-    const PoseCheck pm = checker.check(qm, motion);
+    // Clearance beyond what either half can use (its bound is at most motion times its width) is not
+    // needed: a larger one certifies that half at once, so the cap changes no decision and no count.
+    // Below the smallest clearance seen so far it stays exact, so min_clearance is the same too.
+    const double cap = std::min(motion, std::max(motion * std::max(m - it.s, it.t - m), min_clearance));
+    const PoseCheck pm = checker.check(qm, cap);
     ++out.checks;
     if (pm.collision) {
       out.collided = true;
