@@ -222,6 +222,10 @@ class Search {
       res.reason = "out of memory (std::bad_alloc) after " + std::to_string(opened) + " nodes";
     }
     res.stats.opened_nodes = opened_before_ + static_cast<long>(nodes_.size());
+    if (opt_.record_cells) {
+      res.cells.reserve(nodes_.size());
+      for (const Node& n : nodes_) res.cells.push_back({n.pose, n.parent});
+    }
     res.stats.cells = cells_;
     res.stats.closed_nodes = closed_;
     res.stats.lps = lps_;

@@ -78,6 +78,10 @@ struct PlannerOptions {
   /// Not read from a scene file.
   std::function<void(const PlanProgress&)> progress;
   double progress_interval_s = 0.1;  ///< the rate limit of `progress`, seconds
+  /// Fill PlanResult::cells with the search tree.  Off by default: it copies every node (a pose and
+  /// an index each) at the end of the search.  The OMPL adapter turns it on for its planner data.
+  /// Not read from a scene file.
+  bool record_cells = false;
 };
 
 /// Reads the scene's "tightfit" settings over `base` (unknown keys are rejected with SceneError).
@@ -125,11 +129,22 @@ struct PlanStats {
   double shorten_time_s = 0.0;  ///< spent shortening (inside time_s)
 };
 
+/// One cell the search constructed (PlannerOptions::record_cells): the pose it was built about and
+/// the index, in PlanResult::cells, of the cell whose move reached it (-1 for the root).
+struct SearchCell {
+  Pose pose;
+  int parent = -1;
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::no_path;
   std::string reason;       ///< human-readable detail
   std::vector<Pose> path;   ///< when solved: starts exactly at the start, ends exactly at the goal
   PlanStats stats;
+  /// With PlannerOptions::record_cells: the tree of the last search (the careful one when it ran,
+  /// docs/planner.md), rooted at the start, or at the goal when stats.searched_from_goal; parents
+  /// come before their children.  Empty otherwise, and when a limit on memory ended the search.
+  std::vector<SearchCell> cells;
 };
 
 /// Fault injection for the tests of the internal-error path only: while true, solve() treats every

@@ -8,6 +8,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -77,13 +78,28 @@ ob::PlannerStatus CellPlannerAdapter::solve(const ob::PlannerTerminationConditio
   // The goal at the winding nearest the start (tightfit's goal theta is unwrapped; OMPL's is not).
   problem.goal.theta = problem.start.theta + std::remainder(problem.goal.theta - problem.start.theta, 2.0 * std::numbers::pi);
 
-  CellPlanner planner(problem, options_);
+  PlannerOptions options = options_;
+  options.record_cells = true;
+  // The progress properties follow the solve in progress (Benchmark samples them while it runs).
+  opened_ = 0;
+  closed_ = 0;
+  options.progress = [this, user = options_.progress](const PlanProgress& p) {
+    opened_ = p.opened_nodes;
+    closed_ = p.closed_nodes;
+    if (user) user(p);
+  };
+  options.progress_interval_s = std::min(options_.progress_interval_s, 0.01);
+  CellPlanner planner(problem, options);
   const Termination term = to_termination(ptc);
   free_path_states();
   last_ = planner.solve(term);
   for (const Pose& q : last_->path) {
     path_states_.push_back(si_->allocState());
     to_state(q, path_states_.back());
+  }
+  for (const SearchCell& c : last_->cells) {
+    cell_states_.push_back(si_->allocState());
+    to_state(c.pose, cell_states_.back());
   }
   const PlanStats& st = last_->stats;
   opened_ = st.opened_nodes;
@@ -124,18 +140,28 @@ void CellPlannerAdapter::getPlannerData(ob::PlannerData& data) const {
   data.properties["certification time REAL"] = std::to_string(s.validate_time_s);
   // PlannerData keeps pointers to the states (and tells vertices apart by them): they are the
   // adapter's, alive until clear() or the next solve.
+  // The search tree first: vertex i is cell i (tag 1), its parent's index is below i.
+  for (std::size_t i = 0; i < cell_states_.size(); ++i) {
+    data.addVertex(ob::PlannerDataVertex(cell_states_[i], 1));
+    const int parent = last_->cells[i].parent;
+    if (parent >= 0) data.addEdge(static_cast<unsigned>(parent), static_cast<unsigned>(i));
+  }
+  // Then the path (tag 0), start and goal marked.
+  const auto base = static_cast<unsigned>(cell_states_.size());
   for (std::size_t i = 0; i < path_states_.size(); ++i) {
-    const ob::PlannerDataVertex v(path_states_[i], static_cast<int>(i));
+    const ob::PlannerDataVertex v(path_states_[i], 0);
     if (i == 0) data.addStartVertex(v);
     else if (i + 1 == path_states_.size()) data.addGoalVertex(v);
     else data.addVertex(v);
-    if (i > 0) data.addEdge(static_cast<unsigned>(i - 1), static_cast<unsigned>(i));
+    if (i > 0) data.addEdge(base + static_cast<unsigned>(i - 1), base + static_cast<unsigned>(i));
   }
 }
 
 void CellPlannerAdapter::free_path_states() {
   for (ob::State* s : path_states_) si_->freeState(s);
   path_states_.clear();
+  for (ob::State* s : cell_states_) si_->freeState(s);
+  cell_states_.clear();
 }
 
 }  // namespace tightfit_ompl

@@ -172,6 +172,32 @@ TEST(Limits, NodeLimitGivesLimitStatus) {
   EXPECT_LE(r.stats.opened_nodes, 5);
 }
 
+TEST(RecordCells, TheSearchTreeIsEveryOpenedCellAndChangesNothingElse) {
+  // Off by default; on, the same search, with its tree: one cell per opened node, parents first, and
+  // the tree holds the start (wrench searches from the start, infeasible's careful search too).
+  for (const char* name : {"wrench", "infeasible"}) {
+    const Scene scene = load_scene(scene_file(name));
+    PlannerOptions o = options_from_scene(scene);
+    CellPlanner plain(scene, o);
+    const PlanResult a = plain.solve(Termination(120.0));
+    EXPECT_TRUE(a.cells.empty()) << name;
+    o.record_cells = true;
+    CellPlanner recording(scene, o);
+    const PlanResult b = recording.solve(Termination(120.0));
+    EXPECT_EQ(b.status, a.status) << name;
+    EXPECT_EQ(b.path, a.path) << name;
+    EXPECT_EQ(b.stats.closed_nodes, a.stats.closed_nodes) << name;
+    ASSERT_FALSE(b.cells.empty()) << name;
+    EXPECT_LE(static_cast<long>(b.cells.size()), b.stats.opened_nodes) << name;
+    EXPECT_EQ(b.cells[0].parent, -1) << name;
+    EXPECT_EQ(b.cells[0].pose, scene.start) << name;
+    for (std::size_t i = 1; i < b.cells.size(); ++i) {
+      ASSERT_GE(b.cells[i].parent, 0) << name << " cell " << i;
+      ASSERT_LT(static_cast<std::size_t>(b.cells[i].parent), i) << name << " cell " << i;
+    }
+  }
+}
+
 TEST(Reuse, SolveTwiceGivesTheSamePath) {
   const Scene scene = load_scene(scene_file("peg_slot_5"));
   CellPlanner planner(scene, options_from_scene(scene));

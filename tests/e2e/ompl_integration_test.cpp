@@ -139,23 +139,60 @@ TEST_F(OmplIntegration, RrtConnectUnderTheCertifiedValidatorReturnsOnlyCertified
 TEST_F(OmplIntegration, AdapterSolvesAndReportsPlannerData) {
   const Scene scene = corpus("peg_slot_10");
   auto ss = certified_setup(scene);
-  auto adapter = std::make_shared<to::CellPlannerAdapter>(ss->getSpaceInformation(), scene, options_from_scene(scene));
+  PlannerOptions options = options_from_scene(scene);
+  // The progress properties follow the solve in progress: read from inside the search's own
+  // progress callback, they give the counts it reports.
+  std::shared_ptr<to::CellPlannerAdapter> adapter;
+  long reports = 0, agreed = 0;
+  options.progress = [&](const PlanProgress& pr) {
+    ++reports;
+    const auto& props = adapter->getPlannerProgressProperties();
+    if (props.at("closed cells INTEGER")() == std::to_string(pr.closed_nodes) &&
+        props.at("opened nodes INTEGER")() == std::to_string(pr.opened_nodes))
+      ++agreed;
+  };
+  adapter = std::make_shared<to::CellPlannerAdapter>(ss->getSpaceInformation(), scene, options);
   ss->setPlanner(adapter);
   ASSERT_EQ(ss->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_GE(reports, 1);  // at least the final report
+  EXPECT_EQ(agreed, reports);
   const og::PathGeometric& p = ss->getSolutionPath();
   const Validation v = certify(scene, p);
   EXPECT_TRUE(v.valid) << v.reason;
-  ASSERT_NE(adapter->last_result(), nullptr);
-  EXPECT_EQ(adapter->last_result()->path.size(), p.getStateCount());
+  const PlanResult* last = adapter->last_result();
+  ASSERT_NE(last, nullptr);
+  EXPECT_EQ(last->path.size(), p.getStateCount());
+  // The planner data: the search tree (every cell the search built, an edge from the cell whose
+  // move reached it), then the path.
+  const std::size_t cells = last->cells.size();
+  EXPECT_EQ(static_cast<long>(cells), last->stats.opened_nodes);
+  std::size_t roots = 0;
+  for (std::size_t i = 0; i < cells; ++i) {
+    const int parent = last->cells[i].parent;
+    if (parent < 0) {
+      ++roots;
+    } else {
+      EXPECT_LT(static_cast<std::size_t>(parent), i);
+    }
+  }
+  EXPECT_EQ(roots, 1u);
   ob::PlannerData pd(ss->getSpaceInformation());
   ss->getPlannerData(pd);
-  EXPECT_EQ(pd.numVertices(), p.getStateCount());
-  EXPECT_EQ(pd.numEdges(), p.getStateCount() - 1);
+  EXPECT_EQ(pd.numVertices(), cells + p.getStateCount());
+  EXPECT_EQ(pd.numEdges(), (cells - roots) + (p.getStateCount() - 1));
+  for (std::size_t i = 0; i < cells; ++i) {
+    const Pose q = to::from_state(pd.getVertex(static_cast<unsigned>(i)).getState());
+    EXPECT_EQ(q.x, last->cells[i].pose.x);
+    EXPECT_EQ(q.y, last->cells[i].pose.y);
+    if (last->cells[i].parent >= 0) {
+      EXPECT_TRUE(pd.edgeExists(static_cast<unsigned>(last->cells[i].parent), static_cast<unsigned>(i)));
+    }
+  }
   EXPECT_EQ(pd.numStartVertices(), 1u);
   EXPECT_EQ(pd.numGoalVertices(), 1u);
   EXPECT_EQ(pd.properties.at("closed cells INTEGER"), std::to_string(adapter->last_result()->stats.closed_nodes));
   EXPECT_GT(std::stol(pd.properties.at("closed cells INTEGER")), 0);
-  // The progress properties report the finished solve.
+  // After the solve, the progress properties report the finished solve.
   const auto& props = adapter->getPlannerProgressProperties();
   ASSERT_EQ(props.count("closed cells INTEGER"), 1u);
   EXPECT_EQ(props.at("closed cells INTEGER")(), pd.properties.at("closed cells INTEGER"));

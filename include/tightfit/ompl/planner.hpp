@@ -29,10 +29,12 @@ using tightfit::Scene;
 ///   INVALID_START / INVALID_GOAL   the robot collides there, or no start / goal state was given;
 ///   UNRECOGNIZED_GOAL_TYPE   the goal is not a GoalState;
 ///   ABORT           tightfit's search ended without a path (status no_path).
-/// Planner progress properties (ompl::tools::Benchmark samples them): "opened nodes INTEGER", "closed
-/// cells INTEGER", "steps INTEGER" -- of the last finished solve, 0 during the first.  getPlannerData:
-/// the path's poses as vertices (start and goal marked) and its steps as edges, and the last solve's
-/// PlanStats as properties (Benchmark stores them with each run).
+/// Planner progress properties (ompl::tools::Benchmark samples them from its own thread): "opened
+/// nodes INTEGER" and "closed cells INTEGER" of the solve in progress (updated by the search's
+/// progress callback, at most every 10 ms), "steps INTEGER" of the last finished solve.
+/// getPlannerData: the search tree -- each cell's pose a vertex, an edge from the cell whose move
+/// reached it -- and the path's poses as vertices (start and goal marked) with its steps as edges,
+/// and the last solve's PlanStats as properties (Benchmark stores them with each run).
 class CellPlannerAdapter : public ::ompl::base::Planner {
  public:
   /// Keeps a copy of the scene.  Throws SceneError for bad options (as CellPlanner).
@@ -55,6 +57,7 @@ class CellPlannerAdapter : public ::ompl::base::Planner {
   std::optional<PlanResult> last_;
   std::atomic<long> opened_{0}, closed_{0}, steps_{0};
   std::vector<::ompl::base::State*> path_states_;  ///< the last path's states, for getPlannerData
+  std::vector<::ompl::base::State*> cell_states_;  ///< the last search tree's cells, likewise
   void free_path_states();
 };
 
