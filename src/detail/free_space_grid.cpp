@@ -42,35 +42,32 @@ std::vector<CellClass> classify_cells(const Scene& scene, const FreeSpaceCover& 
     if (!rasterize(o)) return {};
   if (!rasterize(scene.boundary)) return {};
 
-  // 2. One cover lookup per 4-connected component of the other cells.
+  // 2. The other cells: each maximal run of them along a row is wholly free or wholly forbidden (no
+  // boundary crosses it), and so is a run that shares a column with a classified run of the row
+  // below (the two are 4-connected); only a run that touches none needs a cover lookup.  A scan, not
+  // a flood fill: on OMPL.app's Maze (250 x 250 cells) the flood fill with its stack took 9.8 M
+  // instructions of the heuristic grid's 21 M (callgrind).
   std::vector<int> found;
-  std::vector<std::size_t> stack, component;
-  std::vector<char> seen(grid.size(), 0);
-  for (std::size_t k0 = 0; k0 < grid.size(); ++k0) {
-    if (cls[k0] == CellClass::edge || seen[k0]) continue;
-    cover.regions_containing(grid.centre(k0), 0.0, found);
-    const bool free = !found.empty();
-    stack.assign(1, k0);
-    seen[k0] = 1;
-    component.clear();
-    while (!stack.empty()) {
-      const std::size_t k = stack.back();
-      stack.pop_back();
-      component.push_back(k);
-      const int i = static_cast<int>(k % nx), j = static_cast<int>(k / nx);
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int d = 0; d < 4; ++d) {
-        const int a = i + di[d], b = j + dj[d];
-        if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
-        const std::size_t m = static_cast<std::size_t>(b) * nx + a;
-        if (cls[m] == CellClass::edge || seen[m]) continue;
-        seen[m] = 1;
-        stack.push_back(m);
+  for (int j = 0; j < ny; ++j) {
+    CellClass* row_cells = &cls[static_cast<std::size_t>(j) * nx];
+    const CellClass* below = j > 0 ? row_cells - nx : nullptr;
+    for (int i = 0; i < nx;) {
+      if (row_cells[i] == CellClass::edge) {
+        ++i;
+        continue;
       }
+      const int i0 = i;
+      while (i < nx && row_cells[i] != CellClass::edge) ++i;
+      CellClass c = CellClass::edge;  // not known yet
+      if (below != nullptr)
+        for (int a = i0; a < i && c == CellClass::edge; ++a) c = below[a];
+      if (c == CellClass::edge) {
+        cover.regions_containing(grid.centre(static_cast<std::size_t>(j) * nx + i0), 0.0, found);
+        c = found.empty() ? CellClass::forbidden : CellClass::free;
+      }
+      if (c == CellClass::forbidden) std::fill(row_cells + i0, row_cells + i, CellClass::forbidden);
     }
-    if (!free)
-      for (std::size_t k : component) cls[k] = CellClass::forbidden;
-    if (poll.expired_tick(component.size())) return {};
+    if (poll.expired_tick(static_cast<unsigned long>(nx))) return {};
   }
   return cls;
 }

@@ -3,9 +3,10 @@
 //
 // A cell is an *edge* cell when an edge of the boundary or of an obstacle touches it (every edge is
 // rasterized into every cell its segment meets: a supercover).  The other cells are wholly free or
-// wholly forbidden, and so is each 4-connected component of them, so one cover lookup at one centre
-// per component classifies it.  Cost: O(m (L / s + 1)) for m edges of length L, plus O(N) for the N
-// cells and one cover lookup per component.
+// wholly forbidden, and so is each 4-connected component of them.  A row scan classifies them: a run
+// of them along a row takes the class of the run below it where the two share a column, and needs
+// one cover lookup at one centre where they share none.  Cost: O(m (L / s + 1)) for m edges of length
+// L, plus O(N) for the N cells and one cover lookup per run that starts a component from below.
 #pragma once
 
 #include <cstdint>

@@ -24,42 +24,6 @@ double boundary_distance(const Polygon& poly, Vec2 p) {
   return d;
 }
 
-/// Felzenszwalb and Huttenlocher's 1-D squared distance transform: d[q] = min_p (q - p)^2 + f[p]
-/// over the sites p where f is finite (+inf where there is none).  O(n).
-void distance_transform_1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
-                           std::vector<double>& z) {
-  const int n = static_cast<int>(f.size());
-  d.assign(static_cast<std::size_t>(n), INFINITY);
-  v.clear();
-  z.clear();
-  auto F = [&f](int i) { return f[static_cast<std::size_t>(i)]; };
-  for (int q = 0; q < n; ++q) {
-    if (!std::isfinite(F(q))) continue;
-    // Drop the parabolas of the lower envelope that q's parabola hides.
-    double sx = -INFINITY;
-    while (!v.empty()) {
-      const int p = v.back();
-      sx = ((F(q) + 1.0 * q * q) - (F(p) + 1.0 * p * p)) / (2.0 * q - 2.0 * p);
-      if (sx <= z.back()) {
-        v.pop_back();
-        z.pop_back();
-        sx = -INFINITY;
-        continue;
-      }
-      break;
-    }
-    v.push_back(q);
-    z.push_back(sx);  // q's parabola is lowest from sx on
-  }
-  if (v.empty()) return;
-  std::size_t k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (k + 1 < v.size() && z[k + 1] <= q) ++k;
-    const int p = v[k];
-    d[static_cast<std::size_t>(q)] = 1.0 * (q - p) * (q - p) + F(p);
-  }
-}
-
 }  // namespace
 
 InscribedDisc inscribed_disc(const Polygon& polygon, int samples) {
@@ -101,25 +65,47 @@ HeuristicGrid build_heuristic_grid(const Scene& scene, const FreeSpaceCover& cov
   blocked.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k) blocked[k] = cls[k] != CellClass::free;
 
-  // 2. Squared distance (in cells) from each centre to the nearest blocked centre, where erosion is
-  // possible at all.
+  // 2. Cells whose centre is at least `erosion` from every blocked centre.  In units of cells that
+  // radius is rho / s - 1.5 <= 2.5 (s >= rho / 4), so only blocked centres at most two rows away can
+  // be nearer: per row, the squared distance to the row's nearest blocked cell (a scan each way), and
+  // per cell the nearest over the rows within that radius.  Exact integers in doubles, so it decides as a full
+  // Euclidean distance transform would, at a fraction of the cost (the two 1-D transforms of
+  // Felzenszwalb and Huttenlocher took 9.3 M of the grid's 21 M instructions on OMPL.app's Maze).
   g.erosion = disc.radius - 1.5 * g.s;
-  std::vector<double>& edt = g.edt;
-  edt.assign(n, INFINITY);
   if (g.erosion > 0.0) {
-    std::vector<double> f, d, z;
-    std::vector<int> v;
+    const double e2 = (g.erosion / g.s) * (g.erosion / g.s);
+    const int reach = static_cast<int>(std::sqrt(e2)) + 1;  // every row with dj^2 < e2, and one more
+    std::vector<double> row2(n);  // squared distance along the row to its nearest blocked cell
     for (int j = 0; j < ny; ++j) {
-      f.assign(static_cast<std::size_t>(nx), 0.0);
-      for (int i = 0; i < nx; ++i) f[static_cast<std::size_t>(i)] = blocked[static_cast<std::size_t>(j) * nx + i] ? 0.0 : INFINITY;
-      distance_transform_1d(f, d, v, z);
-      for (int i = 0; i < nx; ++i) edt[static_cast<std::size_t>(j) * nx + i] = d[static_cast<std::size_t>(i)];
+      const char* b = &blocked[static_cast<std::size_t>(j) * nx];
+      double* r = &row2[static_cast<std::size_t>(j) * nx];
+      double last = -INFINITY;
+      for (int i = 0; i < nx; ++i) {
+        if (b[i]) last = i;
+        r[i] = i - last;
+      }
+      last = INFINITY;
+      for (int i = nx - 1; i >= 0; --i) {
+        if (b[i]) last = i;
+        r[i] = std::min(r[i], last - i);
+        r[i] *= r[i];
+      }
     }
-    for (int i = 0; i < nx; ++i) {
-      f.assign(static_cast<std::size_t>(ny), 0.0);
-      for (int j = 0; j < ny; ++j) f[static_cast<std::size_t>(j)] = edt[static_cast<std::size_t>(j) * nx + i];
-      distance_transform_1d(f, d, v, z);
-      for (int j = 0; j < ny; ++j) edt[static_cast<std::size_t>(j) * nx + i] = d[static_cast<std::size_t>(j)];
+    g.clear.assign(n, 0);
+    std::vector<double> nearest(static_cast<std::size_t>(nx));
+    for (int j = 0; j < ny; ++j) {
+      const double* r = &row2[static_cast<std::size_t>(j) * nx];
+      std::copy_n(r, nx, nearest.begin());
+      for (int dj = 1; dj <= reach; ++dj)
+        for (const int b : {j - dj, j + dj}) {
+          if (b < 0 || b >= ny) continue;
+          const double* rb = &row2[static_cast<std::size_t>(b) * nx];
+          const double lift = 1.0 * dj * dj;
+          for (int i = 0; i < nx; ++i) nearest[static_cast<std::size_t>(i)] = std::min(nearest[static_cast<std::size_t>(i)], rb[i] + lift);
+        }
+      const char* bl = &blocked[static_cast<std::size_t>(j) * nx];
+      char* c = &g.clear[static_cast<std::size_t>(j) * nx];
+      for (int i = 0; i < nx; ++i) c[i] = !bl[i] && nearest[static_cast<std::size_t>(i)] >= e2;
     }
     if (poll.expired_tick(n)) return g;
   }
@@ -137,18 +123,30 @@ HeuristicField::HeuristicField(const HeuristicGrid& grid, const InscribedDisc& d
   if (!grid.complete) return;
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   const std::vector<char>& blocked = grid.blocked;
-  const std::vector<double>& edt = grid.edt;
+  const std::vector<char>& clear = grid.clear;
   const double erosion = grid.erosion;
   StopPoll poll(options.termination, 4096);
 
   const Vec2 goal_c = place(goal, c_);
   goal_c_ = goal_c;
   const Vec2 start_c = place(start, c_);
-  auto run = [&](double erosion) -> bool {
-    // Open cells: not blocked, centre at least `erosion` from every blocked centre.
-    const double e2 = erosion > 0.0 ? (erosion / s_) * (erosion / s_) : 0.0;
-    std::vector<char> open(n);
-    for (std::size_t k = 0; k < n; ++k) open[k] = !blocked[k] && edt[k] >= e2;
+  // The search runs on the grid padded by one closed cell on every side, so that a neighbour needs no
+  // bounds check (on OMPL.app's Maze the checks were half the field's 14 M instructions).
+  const int W = nx_ + 2;
+  const std::size_t padded = static_cast<std::size_t>(W) * static_cast<std::size_t>(ny_ + 2);
+  const auto pad = [W, this](std::size_t k) {
+    return (k / static_cast<std::size_t>(nx_) + 1) * static_cast<std::size_t>(W) + k % static_cast<std::size_t>(nx_) + 1;
+  };
+  std::vector<char> open(padded);
+  std::vector<float> dist(padded);
+  auto run = [&](bool eroded) -> bool {
+    // Open cells: not blocked and, when eroded, centre at least `erosion` from every blocked centre.
+    std::fill(open.begin(), open.end(), 0);
+    for (int j = 0; j < ny_; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_, p = pad(k);
+      for (int i = 0; i < nx_; ++i) open[p + i] = eroded ? clear[k + i] : !blocked[k + i];
+    }
+    std::fill(dist.begin(), dist.end(), kInf);
     dist_.assign(n, kInf);
     const int seed = cell_of(goal_c);
     if (seed < 0) return false;
@@ -157,8 +155,9 @@ HeuristicField::HeuristicField(const HeuristicGrid& grid, const InscribedDisc& d
     // heap's O(N log N) (on Maze_planar the field went from 41 M to 35 M instructions, callgrind).
     using Item = std::pair<float, std::uint32_t>;
     std::array<std::vector<Item>, 3> buckets;
-    dist_[static_cast<std::size_t>(seed)] = 0.0f;
-    buckets[0].push_back({0.0f, static_cast<std::uint32_t>(seed)});
+    const std::size_t seed_p = pad(static_cast<std::size_t>(seed));
+    dist[seed_p] = 0.0f;
+    buckets[0].push_back({0.0f, static_cast<std::uint32_t>(seed_p)});
     std::size_t pending = 1;
     const float straight = static_cast<float>(s_), diagonal = static_cast<float>(s_ * std::sqrt(2.0));
     for (long current = 0; pending > 0; ++current) {
@@ -166,39 +165,46 @@ HeuristicField::HeuristicField(const HeuristicGrid& grid, const InscribedDisc& d
       for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
         const auto [dk, k32] = bucket[idx];
         --pending;
-        const std::size_t k = k32;
-        if (dk > dist_[k]) continue;  // improved since it was filed
+        const std::ptrdiff_t k = k32;
+        if (dk > dist[static_cast<std::size_t>(k)]) continue;  // improved since it was filed
         if (poll.expired_tick()) return false;
-        const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            if (di == 0 && dj == 0) continue;
-            const int a = i + di, b = j + dj;
-            if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-            const std::size_t m = static_cast<std::size_t>(b) * nx_ + a;
-            if (!open[m]) continue;
-            // No corner cutting: a diagonal step needs both cells beside it open, so that a wall
-            // rasterized as a staircase cannot be crossed between two of its cells.
-            if (di != 0 && dj != 0 &&
-                (!open[static_cast<std::size_t>(j) * nx_ + a] || !open[static_cast<std::size_t>(b) * nx_ + i]))
-              continue;
-            const float nd = dk + (di != 0 && dj != 0 ? diagonal : straight);
-            if (nd < dist_[m]) {
-              dist_[m] = nd;
-              const long to = std::max(current + 1, static_cast<long>(nd / straight));
-              buckets[static_cast<std::size_t>(std::min(to, current + 2) % 3)].push_back({nd, static_cast<std::uint32_t>(m)});
-              ++pending;
-            }
+        // The eight steps in a fixed order (row below, own row, row above; left to right), as the
+        // buckets' order, and so the field, depends on it.  No corner cutting: a diagonal step needs
+        // both cells beside it open, so that a wall rasterized as a staircase cannot be crossed between
+        // two of its cells.
+        const bool down = open[static_cast<std::size_t>(k - W)], up = open[static_cast<std::size_t>(k + W)];
+        const bool left = open[static_cast<std::size_t>(k - 1)], right = open[static_cast<std::size_t>(k + 1)];
+        const auto relax = [&](std::ptrdiff_t m, bool allowed, float step) {
+          if (!allowed || !open[static_cast<std::size_t>(m)]) return;
+          const float nd = dk + step;
+          if (nd < dist[static_cast<std::size_t>(m)]) {
+            dist[static_cast<std::size_t>(m)] = nd;
+            const long to = std::max(current + 1, static_cast<long>(nd / straight));
+            buckets[static_cast<std::size_t>(std::min(to, current + 2) % 3)].push_back({nd, static_cast<std::uint32_t>(m)});
+            ++pending;
           }
+        };
+        relax(k - W - 1, down && left, diagonal);
+        relax(k - W, true, straight);
+        relax(k - W + 1, down && right, diagonal);
+        relax(k - 1, true, straight);
+        relax(k + 1, true, straight);
+        relax(k + W - 1, up && left, diagonal);
+        relax(k + W, true, straight);
+        relax(k + W + 1, up && right, diagonal);
       }
       bucket.clear();
     }
+    for (int j = 0; j < ny_; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_;
+      std::copy_n(dist.begin() + static_cast<std::ptrdiff_t>(pad(k)), nx_, dist_.begin() + static_cast<std::ptrdiff_t>(k));
+    }
     return std::isfinite(distance_at(start_c));
   };
-  if (erosion > 0.0 && run(erosion)) {
+  if (erosion > 0.0 && run(true)) {
     eroded_ = true;
     available_ = true;
-  } else if (run(0.0)) {
+  } else if (run(false)) {
     available_ = true;
   } else {
     dist_.clear();

@@ -52,15 +52,16 @@ struct HeuristicFieldOptions {
 };
 
 /// The part of a field that does not depend on the query: the grid (the field's cell size s is the
-/// larger of extent / sqrt(max_cells) and rho / 4), its blocked cells and each centre's squared
-/// distance in cells to the nearest blocked centre.  Built once per scene (environment.hpp) and
-/// shared, read-only, by the fields of every query.  O(N + m (L / s + 1)).
+/// larger of extent / sqrt(max_cells) and rho / 4), its blocked cells and the cells open in the eroded
+/// free space.  Built once per scene (environment.hpp) and shared, read-only, by the fields of every
+/// query.  O(N + m (L / s + 1)).
 struct HeuristicGrid {
   Box box;
   double s = 1.0;
   int nx = 0, ny = 0;
   std::vector<char> blocked;
-  std::vector<double> edt;  ///< +inf everywhere when erosion <= 0 (not computed)
+  /// Not blocked, and the centre at least `erosion` from every blocked centre; empty when erosion <= 0.
+  std::vector<char> clear;
   double erosion = 0.0;     ///< rho - 1.5 s
   bool complete = false;    ///< false when options.termination stopped the construction
 };

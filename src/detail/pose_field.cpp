@@ -36,9 +36,13 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 }  // namespace
 
-bool PoseLattice::is_blocked(int i, int j, int k) const {
-  return (blocked[(static_cast<std::size_t>(k) * ny + j) * static_cast<std::size_t>(node_words) + (i >> 6)] >> (i & 63)) & 1u;
+std::size_t PoseLattice::index(int i, int j, int k) const {
+  return (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny + 2) + static_cast<std::size_t>(j + 1)) *
+             static_cast<std::size_t>(nx + 2) +
+         static_cast<std::size_t>(i + 1);
 }
+
+bool PoseLattice::is_blocked(int i, int j, int k) const { return !free[index(i, j, k)]; }
 
 PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
                                const PoseFieldOptions& options) {
@@ -82,9 +86,7 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   // centres lie at least footprint_depth pixels deep inside the robot turned by theta_k about a pixel
   // centre.
   const long node_words = (nx + 63) / 64;
-  L.node_words = node_words;
-  std::vector<std::uint64_t>& blocked = L.blocked;
-  blocked.assign(static_cast<std::size_t>(nk) * ny * node_words, 0);
+  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk) * ny * node_words, 0);
   auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
   for (int k = 0; k < nk; ++k) {
     const Pose q{0.0, 0.0, k * L.dtheta};
@@ -102,6 +104,20 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
         if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
       }
   }
+  // 3. The free nodes as bytes, padded by one blocked node on every side of each orientation's plane:
+  // the search then reads a neighbour with no bounds check and no bit arithmetic.
+  const int W = nx + 2, H = ny + 2;
+  L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::uint64_t* src = blocked_row(k, j);
+      unsigned char* dst = &L.free[L.index(0, j, k)];
+      for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
+        const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
+        const int count = std::min(8, nx - i);
+        for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
+      }
+    }
   L.complete = true;
   return L;
 }
@@ -115,57 +131,57 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
       nx_(lattice.nx), ny_(lattice.ny), nk_(lattice.nk), goal_(goal) {
   if (!lattice.complete) return;
   StopPoll poll(options.termination, 4096);
-  auto is_blocked = [&lattice](int i, int j, int k) { return lattice.is_blocked(i, j, k); };
 
-  // 3. Dial's algorithm from the goal's node over the free nodes: 8 translations in the plane, a turn
-  // by one step either way.  Costs are small integers, so a ring of max-cost + 1 buckets holds every
-  // distance still pending.
+  // 4. Dial's algorithm from the goal's node over the free nodes: 8 translations in the plane, a turn
+  // by one step either way.  Costs are small integers, so a ring of at least max-cost + 1 buckets
+  // holds every distance still pending.  Nodes are the lattice's padded indices (PoseLattice::index):
+  // a padding node is never free, so no step needs a bounds check.
   const auto rot_cost = static_cast<std::uint32_t>(
       std::max(1L, std::lround(kUnit * rotation_weight_ * dtheta_ / s_)));
   const std::uint32_t max_cost = std::max(kDiagonal, rot_cost);
-  const std::size_t n = static_cast<std::size_t>(nk_) * ny_ * nx_;
+  const std::ptrdiff_t W = nx_ + 2, plane = W * (ny_ + 2);
+  const std::size_t n = static_cast<std::size_t>(nk_) * static_cast<std::size_t>(plane);
+  const std::size_t last_plane = n - static_cast<std::size_t>(plane);
+  const std::size_t wrap = static_cast<std::size_t>(nk_ - 1) * static_cast<std::size_t>(plane);
   dist_.assign(n, kUnreached);
   const long seed = node_of(goal);
   if (seed < 0) {
     dist_.clear();
     return;
   }
-  std::vector<std::vector<std::uint32_t>> ring(max_cost + 1);
+  std::size_t ring_size = 1;
+  while (ring_size < max_cost + 1) ring_size *= 2;
+  const std::size_t mask = ring_size - 1;
+  std::vector<std::vector<std::uint32_t>> ring(ring_size);
   dist_[static_cast<std::size_t>(seed)] = 0;
   ring[0].push_back(static_cast<std::uint32_t>(seed));
   std::size_t pending = 1;
+  const unsigned char* free = lattice.free.data();
+  std::uint32_t* dist = dist_.data();
+  const std::ptrdiff_t step[8] = {-W - 1, -W, -W + 1, -1, 1, W - 1, W, W + 1};
+  const std::uint32_t step_cost[8] = {kDiagonal, kUnit, kDiagonal, kUnit, kUnit, kDiagonal, kUnit, kDiagonal};
   for (std::uint32_t current = 0; pending > 0; ++current) {
-    std::vector<std::uint32_t>& bucket = ring[current % ring.size()];
+    std::vector<std::uint32_t>& bucket = ring[current & mask];
     for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
-      const std::uint32_t id = bucket[idx];
+      const std::size_t id = bucket[idx];
       --pending;
-      if (dist_[id] != current) continue;  // improved since it was filed
+      if (dist[id] != current) continue;  // improved since it was filed
       if (poll.expired_tick()) {
         dist_.clear();
         return;
       }
-      const int i = static_cast<int>(id % nx_);
-      const int j = static_cast<int>((id / nx_) % ny_);
-      const int k = static_cast<int>(id / (static_cast<std::size_t>(nx_) * ny_));
-      auto relax = [&](int a, int bb, int kk, std::uint32_t cost) {
-        if (is_blocked(a, bb, kk)) return;
-        const std::size_t m = (static_cast<std::size_t>(kk) * ny_ + bb) * nx_ + a;
+      const auto relax = [&](std::size_t m, std::uint32_t cost) {
+        if (!free[m]) return;
         const std::uint32_t nd = current + cost;
-        if (nd < dist_[m]) {
-          dist_[m] = nd;
-          ring[nd % ring.size()].push_back(static_cast<std::uint32_t>(m));
+        if (nd < dist[m]) {
+          dist[m] = nd;
+          ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
           ++pending;
         }
       };
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0) continue;
-          const int a = i + di, bb = j + dj;
-          if (a < 0 || bb < 0 || a >= nx_ || bb >= ny_) continue;
-          relax(a, bb, k, di != 0 && dj != 0 ? kDiagonal : kUnit);
-        }
-      relax(i, j, (k + 1) % nk_, rot_cost);
-      relax(i, j, (k + nk_ - 1) % nk_, rot_cost);
+      for (int d = 0; d < 8; ++d) relax(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(id) + step[d]), step_cost[d]);
+      relax(id >= last_plane ? id - wrap : id + static_cast<std::size_t>(plane), rot_cost);
+      relax(id < static_cast<std::size_t>(plane) ? id + wrap : id - static_cast<std::size_t>(plane), rot_cost);
     }
     bucket.clear();
   }
@@ -186,11 +202,12 @@ long PoseField::node_of(const Pose& q) const {
   const int i = static_cast<int>(fx), j = static_cast<int>(fy);
   long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta_) % nk_;
   if (k < 0) k += nk_;
-  return (k * ny_ + j) * static_cast<long>(nx_) + i;
+  return (k * (ny_ + 2) + j + 1) * static_cast<long>(nx_ + 2) + i + 1;
 }
 
 double PoseField::node_distance(int i, int j, int k) const {
-  const std::uint32_t d = dist_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i];
+  // (i, j) may be one step outside the lattice: a padding node, never reached.
+  const std::uint32_t d = dist_[(static_cast<std::size_t>(k) * (ny_ + 2) + (j + 1)) * (nx_ + 2) + (i + 1)];
   return d == kUnreached ? INFINITY : d * (s_ / kUnit);
 }
 
@@ -198,9 +215,9 @@ double PoseField::distance(const Pose& q) const {
   if (dist_.empty()) return INFINITY;
   const long id = node_of(q);
   if (id < 0) return INFINITY;
-  const int i = static_cast<int>(id % nx_);
-  const int j = static_cast<int>((id / nx_) % ny_);
-  const int k = static_cast<int>(id / (static_cast<long>(nx_) * ny_));
+  const int i = static_cast<int>(id % (nx_ + 2)) - 1;
+  const int j = static_cast<int>((id / (nx_ + 2)) % (ny_ + 2)) - 1;
+  const int k = static_cast<int>(id / (static_cast<long>(nx_ + 2) * (ny_ + 2)));
   const double here = node_distance(i, j, k);
   if (std::isfinite(here)) return here;
   // A pose the lattice marks blocked (in contact, or in a gap narrower than the lattice's optimism):

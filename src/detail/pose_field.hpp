@@ -61,9 +61,11 @@ struct PoseLattice {
   double s = 1.0;
   double dtheta = 0.0;
   int nx = 0, ny = 0, nk = 0;
-  long node_words = 0;               ///< 64-bit words per lattice row
-  std::vector<std::uint64_t> blocked;  ///< bit i of row (k, j): node (i, j, k) is blocked
+  /// Per node, 1 where free: entry index(i, j, k), each orientation's plane padded by one blocked
+  /// node on every side (i in [-1, nx], j in [-1, ny]).
+  std::vector<unsigned char> free;
   bool complete = false;             ///< false when options.termination stopped the construction
+  std::size_t index(int i, int j, int k) const;
   bool is_blocked(int i, int j, int k) const;
 };
 PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
@@ -83,7 +85,7 @@ class PoseField {
 
   bool available() const { return available_; }
   double pixel_size() const { return s_; }
-  long nodes() const { return static_cast<long>(dist_.size()); }
+  long nodes() const { return dist_.empty() ? 0 : static_cast<long>(nx_) * ny_ * nk_; }
   /// Lattice path length (translation plus rotation_weight times rotation) from q's node to the goal;
   /// for a node the lattice does not reach, the best neighbour's plus the step to it; +inf when none.
   /// O(1).
@@ -101,10 +103,10 @@ class PoseField {
   double rotation_weight_ = 1.0;
   int nx_ = 0, ny_ = 0, nk_ = 0;
   Pose goal_;
-  std::vector<std::uint32_t> dist_;  ///< per node, in units of s / kUnit; kUnreached where unreached
+  std::vector<std::uint32_t> dist_;  ///< per node (PoseLattice::index), in units of s / kUnit; kUnreached where unreached
   double max_distance_ = 0.0;
   bool available_ = false;
-  long node_of(const Pose& q) const;  ///< -1 outside the lattice
+  long node_of(const Pose& q) const;  ///< the node's PoseLattice::index; -1 outside the lattice
   double node_distance(int i, int j, int k) const;
 };
 
