@@ -20,8 +20,9 @@
 // heuristic: a pose the field does not reach gets a large finite value, not infinity, so A* still
 // exhausts every cell before it says no_path.
 //
-// Cost: O(N log N) for the N <= max_cells grid cells (Dijkstra), O(m (L / s + 1)) to rasterize m
-// edges of length L.  Polls the stop predicate every few thousand cells.
+// Cost: O(N) for the N <= max_cells grid cells (a row scan classifies them, the erosion looks at most
+// three rows away, and Dial's algorithm runs over a grid padded by closed cells), O(m (L / s + 1)) to
+// rasterize m edges of length L.  Polls the stop predicate every few thousand cells.
 #pragma once
 
 #include <functional>

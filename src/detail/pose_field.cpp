@@ -84,25 +84,77 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
 
   // 2. Blocked nodes, per orientation: the obstacle bitmap dilated by the footprint, the pixels whose
   // centres lie at least footprint_depth pixels deep inside the robot turned by theta_k about a pixel
-  // centre.
+  // centre.  The footprint is taken as runs along x: a run of n pixels ORs in two windows of the
+  // bitmap row dilated by the largest power of two 2^e <= n (window[e] of a row: bit x is the OR of
+  // the row's bits x .. x + 2^e - 1; they overlap, and OR is idempotent), so a row of the footprint
+  // costs two shifted ORs instead of one per pixel (wrench's lattice: 27.9 M instructions with one
+  // per pixel, callgrind).  The windows are built once per bitmap row, for every orientation.
   const long node_words = (nx + 63) / 64;
+  const int span = 2 * P + 1;
+  int levels = 1;
+  while ((1 << levels) <= span) ++levels;  // window[e] for 2^e <= span
+  // Each window row has room past its `words` for every read below (offsets up to 3P + 64 bits);
+  // those extra words are ones, like the bitmap's padding, and only ever reach bits that are dropped.
+  const long window_words = words + span / 32 + 3;
+  std::vector<std::uint64_t> window(static_cast<std::size_t>(levels) * rows * window_words, ~std::uint64_t{0});
+  auto window_row = [&](int e, int r) {
+    return &window[(static_cast<std::size_t>(e) * rows + static_cast<std::size_t>(r)) * window_words];
+  };
+  for (int r = 0; r < rows; ++r) {
+    std::copy_n(&solid[static_cast<std::size_t>(r) * words], words, window_row(0, r));
+    for (int e = 1; e < levels; ++e) {
+      const std::uint64_t* prev = window_row(e - 1, r);
+      std::uint64_t* cur = window_row(e, r);
+      for (long wd = 0; wd < words; ++wd) cur[wd] = prev[wd] | bits_at(prev, wd * 64 + (1L << (e - 1)));
+    }
+  }
   std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk) * ny * node_words, 0);
   auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
+  std::vector<char> inside(static_cast<std::size_t>(span));
+  std::vector<double> crossings;
   for (int k = 0; k < nk; ++k) {
     const Pose q{0.0, 0.0, k * L.dtheta};
     const Polygon placed = place(q, scene.robot);
     const double depth = options.footprint_depth * s;
-    for (int dj = -P; dj <= P; ++dj)
+    for (int dj = -P; dj <= P; ++dj) {
+      // Inside by the parity of the row line's crossings to the right of the centre: a centre at
+      // least `depth` > 0 from the boundary is at least that far from every crossing, so rounding
+      // cannot flip it, and a nearer one is dropped by the distance test anyway.  One pass over the
+      // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
+      // instructions of curved_rail_5's lattice, callgrind).
+      const double y = dj * s;
+      crossings.clear();
+      for (std::size_t e = 0; e < placed.size(); ++e) {
+        const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
+        if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
       for (int di = -P; di <= P; ++di) {
         const Vec2 c{di * s, dj * s};
-        if (point_in_polygon(placed, c) <= 0 || boundary_distance(placed, c) < depth) continue;
+        bool odd = false;
+        for (const double x : crossings) odd ^= x > c.x;
+        inside[static_cast<std::size_t>(di + P)] = odd && boundary_distance(placed, c) >= depth;
+      }
+      for (int a = 0; a < span;) {
+        if (!inside[static_cast<std::size_t>(a)]) {
+          ++a;
+          continue;
+        }
+        int b = a;
+        while (b + 1 < span && inside[static_cast<std::size_t>(b + 1)]) ++b;
+        const int n = b - a + 1;
+        int e = 0;
+        while ((2 << e) <= n) ++e;
+        const long second = n - (1L << e);  // the second window's offset from the run's start
         for (int j = 0; j < ny; ++j) {
-          const std::uint64_t* src = &solid[static_cast<std::size_t>((j + dj + P) * words)];
+          const std::uint64_t* src = window_row(e, j + dj + P);
           std::uint64_t* dst = blocked_row(k, j);
-          for (long wd = 0; wd < node_words; ++wd) dst[wd] |= bits_at(src, wd * 64 + di + P);
+          for (long wd = 0; wd < node_words; ++wd)
+            dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
         }
         if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
+        a = b + 1;
       }
+    }
   }
   // 3. The free nodes as bytes, padded by one blocked node on every side of each orientation's plane:
   // the search then reads a neighbour with no bounds check and no bit arithmetic.
