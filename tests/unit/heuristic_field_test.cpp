@@ -1,11 +1,13 @@
 // The search's 2-D cost-to-go field (src/detail/heuristic_field.hpp): exact answers in the open,
 // walls that lengthen it, erosion that closes gaps the robot cannot pass and never one it can, and
-// the fall-backs.
+// the fall-backs; and the grid beneath it (free_space_grid.hpp's classification, the eroded cells)
+// against brute force.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "detail/free_space_grid.hpp"
 #include "detail/heuristic_field.hpp"
 #include "tightfit/cover.hpp"
 
@@ -40,6 +42,65 @@ TEST(InscribedDisc, SquareAndThinRectangle) {
   for (std::size_t i = 0; i < l.size(); ++i)
     EXPECT_GE(point_segment_distance(d.centre, l[i], l[(i + 1) % l.size()]), d.radius - 1e-12);
   EXPECT_GT(d.radius, 0.45);
+}
+
+// A scene whose free space has components that start at several rows (a U open downwards, a ring
+// with a hole holding an island, a triangle): the grid's row scan and erosion against brute force.
+Scene pocket_scene() {
+  const Polygon u = {{4, 2}, {10, 2}, {10, 8}, {9, 8}, {9, 3}, {5, 3}, {5, 8}, {4, 8}};  // a U upside down
+  const Polygon ring = {{12, 2}, {18, 2}, {18, 9}, {12, 9}, {12, 2.5}, {12.5, 2.5}, {12.5, 8.5}, {17.5, 8.5},
+                        {17.5, 2.5}, {12, 2.5}};
+  return box_scene(20, 11, {u, ring, rect(14, 5, 16, 6), {{1, 9}, {3, 9.5}, {1.5, 10.5}}},
+                   {{-0.3, -0.3}, {0.3, -0.3}, {0.3, 0.3}, {-0.3, 0.3}}, {1, 1, 0}, {19, 10, 0});
+}
+
+TEST(FreeSpaceGrid, EveryCellOffTheBoundaryHasTheClassOfItsCentre) {
+  const Scene s = pocket_scene();
+  const FreeSpaceCover cover(s);
+  for (const double size : {0.05, 0.13, 0.4}) {
+    const detail::GridFrame grid{{-0.5, -0.5}, size, static_cast<int>(21 / size), static_cast<int>(12 / size)};
+    detail::StopPoll poll{Termination()};
+    const std::vector<detail::CellClass> cls = detail::classify_cells(s, cover, grid, poll);
+    ASSERT_EQ(cls.size(), grid.size());
+    std::vector<int> found;
+    long free = 0, forbidden = 0;
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      if (cls[k] == detail::CellClass::edge) continue;
+      cover.regions_containing(grid.centre(k), 0.0, found);
+      EXPECT_EQ(cls[k], found.empty() ? detail::CellClass::forbidden : detail::CellClass::free) << size << " " << k;
+      (found.empty() ? forbidden : free) += 1;
+    }
+    EXPECT_GT(free, 0);
+    EXPECT_GT(forbidden, 0);
+  }
+}
+
+TEST(HeuristicGrid, ClearCellsAreThoseFarFromEveryBlockedCentre) {
+  const Scene s = pocket_scene();
+  const FreeSpaceCover cover(s);
+  for (const double radius : {0.3, 0.5, 0.9}) {
+    detail::InscribedDisc disc;
+    disc.radius = radius;
+    detail::HeuristicFieldOptions o;
+    o.max_cells = 1L << 13;
+    const detail::HeuristicGrid g = detail::build_heuristic_grid(s, cover, disc, o);
+    ASSERT_TRUE(g.complete);
+    ASSERT_GT(g.erosion, 0.0) << radius;
+    const double e2 = (g.erosion / g.s) * (g.erosion / g.s);
+    long clear = 0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double nearest = INFINITY;  // squared distance in cells to the nearest blocked centre
+        for (int b = 0; b < g.ny; ++b)
+          for (int a = 0; a < g.nx; ++a)
+            if (g.blocked[static_cast<std::size_t>(b) * g.nx + a]) nearest = std::min(nearest, 1.0 * (a - i) * (a - i) + 1.0 * (b - j) * (b - j));
+        const std::size_t k = static_cast<std::size_t>(j) * g.nx + i;
+        const bool expected = !g.blocked[k] && nearest >= e2;
+        EXPECT_EQ(g.clear[k] != 0, expected) << radius << " " << i << " " << j;
+        clear += expected;
+      }
+    EXPECT_GT(clear, 0);
+  }
 }
 
 TEST(HeuristicField, OpenBoxIsTheOctileDistance) {

@@ -1,11 +1,13 @@
 // The search's (x, y, theta) lattice field (src/detail/pose_field.hpp): the open-space distance in the
 // open, a turn it charges where a gap admits the robot only turned, a passage the robot's disc passes
-// and the robot does not, and the fall-back when the lattice does not connect start and goal.
+// and the robot does not, the fall-back when the lattice does not connect start and goal, and the
+// lattice's blocked nodes against brute force.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "detail/free_space_grid.hpp"
 #include "detail/heuristic_field.hpp"
 #include "detail/pose_field.hpp"
 #include "tightfit/cover.hpp"
@@ -34,6 +36,53 @@ detail::PoseField field_of(const Scene& s, const FreeSpaceCover& cover) {
 }
 
 const Polygon kBar = rect(-2, -0.5, 2, 0.5);  // 4 x 1: R = sqrt(4.25)
+
+// The lattice's blocked nodes against brute force: node (i, j, k) is blocked when a pixel whose centre
+// lies footprint_depth pixels deep inside the robot turned by theta_k about (i, j) is an obstacle
+// pixel (an edge or forbidden pixel, or outside the lattice).  A non-convex robot, so that footprint
+// rows have several runs.
+TEST(PoseLattice, BlockedNodesAreTheFootprintsMeetingAnObstaclePixel) {
+  const Polygon l = {{-1.2, -0.6}, {1.2, -0.6}, {1.2, -0.25}, {-0.4, -0.25}, {-0.4, 0.25}, {0.6, 0.25}, {0.6, 0.6}, {-1.2, 0.6}};
+  const Scene s = box_scene(14, 9, {rect(4, 0, 5, 5), {{8, 9}, {9, 4}, {10, 9}}, rect(11, 2, 12.5, 3)}, l, {2, 2, 0}, {12, 7, 0});
+  const FreeSpaceCover cover(s);
+  detail::PoseFieldOptions o;
+  o.max_pixels = 1L << 13;
+  const double min_pixel = detail::inscribed_disc(s.robot).radius / 2;
+  const detail::PoseLattice lat = detail::build_pose_lattice(s, cover, min_pixel, o);
+  ASSERT_TRUE(lat.complete);
+  const detail::GridFrame grid{lat.box.lo, lat.s, lat.nx, lat.ny};
+  detail::StopPoll poll{Termination()};
+  const std::vector<detail::CellClass> cls = detail::classify_cells(s, cover, grid, poll);
+  const auto obstacle = [&](int i, int j) {
+    return i < 0 || j < 0 || i >= lat.nx || j >= lat.ny || cls[static_cast<std::size_t>(j) * lat.nx + i] != detail::CellClass::free;
+  };
+  const int P = static_cast<int>(std::ceil(s.robot_radius() / lat.s)) + 1;
+  long blocked = 0, free = 0, split_rows = 0;
+  for (int k = 0; k < lat.nk; ++k) {
+    const Polygon placed = place(Pose{0, 0, k * lat.dtheta}, s.robot);
+    std::vector<std::pair<int, int>> footprint;
+    for (int dj = -P; dj <= P; ++dj)
+      for (int di = -P; di <= P; ++di) {
+        const Vec2 c{di * lat.s, dj * lat.s};
+        double d = INFINITY;
+        for (std::size_t e = 0; e < placed.size(); ++e) d = std::min(d, point_segment_distance(c, placed[e], placed[(e + 1) % placed.size()]));
+        if (point_in_polygon(placed, c) > 0 && d >= o.footprint_depth * lat.s) footprint.emplace_back(di, dj);
+      }
+    ASSERT_FALSE(footprint.empty());
+    for (std::size_t f = 1; f < footprint.size(); ++f)  // a gap within a row: a second run
+      split_rows += footprint[f].second == footprint[f - 1].second && footprint[f].first > footprint[f - 1].first + 1;
+    for (int j = 0; j < lat.ny; ++j)
+      for (int i = 0; i < lat.nx; ++i) {
+        bool expected = false;
+        for (const auto& [di, dj] : footprint) expected = expected || obstacle(i + di, j + dj);
+        EXPECT_EQ(lat.is_blocked(i, j, k), expected) << i << " " << j << " " << k;
+        (expected ? blocked : free) += 1;
+      }
+  }
+  EXPECT_GT(blocked, 0);
+  EXPECT_GT(free, 0);
+  EXPECT_GT(split_rows, 0);
+}
 
 TEST(PoseField, OpenBoxIsTheOpenDistance) {
   const Scene s = box_scene(30, 20, {}, kBar, {5, 5, 0}, {24, 14, 1.0});
