@@ -23,10 +23,10 @@
 // orientation is periodic (K steps over a turn), so the field does not see which way round the robot
 // turns; the Euclidean part of the heuristic does.
 //
-// Cost: O(P log D / 64 + K (P r / 64 + D m) + N) to build, for P pixels, a footprint D pixels across
-// with r runs along x, a robot of m vertices and N = K P lattice nodes (bit-parallel dilation of the
-// obstacle bitmap by each footprint, two shifted ORs per run, then Dial's algorithm over the nodes;
-// K = 24).  Polls the termination every few thousand nodes.
+// Cost: O(P log D / 64 + K (P r / 64 + (D + F) m) + N) to build, for P pixels, a footprint of F
+// pixels, D across, with r runs along x, a robot of m vertices and N = K P lattice nodes (bit-parallel
+// dilation of the obstacle bitmap by each footprint, two shifted ORs per run, then Dial's algorithm
+// over the nodes; K = 24).  Polls the termination every few thousand nodes.
 #pragma once
 
 #include <cstdint>
