@@ -20,8 +20,9 @@
 // heuristic: a pose the field does not reach gets a large finite value, not infinity, so A* still
 // exhausts every cell before it says no_path.
 //
-// Cost: O(N log N) for the N <= max_cells grid cells (Dijkstra), O(m (L / s + 1)) to rasterize m
-// edges of length L.  Polls the stop predicate every few thousand cells.
+// Cost: O(N) for the N <= max_cells grid cells (a row scan classifies them, the erosion looks at most
+// three rows away, and Dial's algorithm runs over a grid padded by closed cells), O(m (L / s + 1)) to
+// rasterize m edges of length L.  Polls the stop predicate every few thousand cells.
 #pragma once
 
 #include <functional>
@@ -52,15 +53,16 @@ struct HeuristicFieldOptions {
 };
 
 /// The part of a field that does not depend on the query: the grid (the field's cell size s is the
-/// larger of extent / sqrt(max_cells) and rho / 4), its blocked cells and each centre's squared
-/// distance in cells to the nearest blocked centre.  Built once per scene (environment.hpp) and
-/// shared, read-only, by the fields of every query.  O(N + m (L / s + 1)).
+/// larger of extent / sqrt(max_cells) and rho / 4), its blocked cells and the cells open in the eroded
+/// free space.  Built once per scene (environment.hpp) and shared, read-only, by the fields of every
+/// query.  O(N + m (L / s + 1)).
 struct HeuristicGrid {
   Box box;
   double s = 1.0;
   int nx = 0, ny = 0;
   std::vector<char> blocked;
-  std::vector<double> edt;  ///< +inf everywhere when erosion <= 0 (not computed)
+  /// Not blocked, and the centre at least `erosion` from every blocked centre; empty when erosion <= 0.
+  std::vector<char> clear;
   double erosion = 0.0;     ///< rho - 1.5 s
   bool complete = false;    ///< false when options.termination stopped the construction
 };

@@ -23,9 +23,10 @@
 // orientation is periodic (K steps over a turn), so the field does not see which way round the robot
 // turns; the Euclidean part of the heuristic does.
 //
-// Cost: O(K (P F / 64 + N)) to build, for P pixels, a footprint of F pixels and N = K P lattice nodes
-// (bit-parallel dilation of the obstacle bitmap by each footprint, then Dial's algorithm over the
-// nodes; K = 24).  Polls the termination every few thousand nodes.
+// Cost: O(P log D / 64 + K (P r / 64 + (D + F) m) + N) to build, for P pixels, a footprint of F
+// pixels, D across, with r runs along x, a robot of m vertices and N = K P lattice nodes (bit-parallel
+// dilation of the obstacle bitmap by each footprint, two shifted ORs per run, then Dial's algorithm
+// over the nodes; K = 24).  Polls the termination every few thousand nodes.
 #pragma once
 
 #include <cstdint>
@@ -61,9 +62,11 @@ struct PoseLattice {
   double s = 1.0;
   double dtheta = 0.0;
   int nx = 0, ny = 0, nk = 0;
-  long node_words = 0;               ///< 64-bit words per lattice row
-  std::vector<std::uint64_t> blocked;  ///< bit i of row (k, j): node (i, j, k) is blocked
+  /// Per node, 1 where free: entry index(i, j, k), each orientation's plane padded by one blocked
+  /// node on every side (i in [-1, nx], j in [-1, ny]).
+  std::vector<unsigned char> free;
   bool complete = false;             ///< false when options.termination stopped the construction
+  std::size_t index(int i, int j, int k) const;
   bool is_blocked(int i, int j, int k) const;
 };
 PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
@@ -83,7 +86,7 @@ class PoseField {
 
   bool available() const { return available_; }
   double pixel_size() const { return s_; }
-  long nodes() const { return static_cast<long>(dist_.size()); }
+  long nodes() const { return dist_.empty() ? 0 : static_cast<long>(nx_) * ny_ * nk_; }
   /// Lattice path length (translation plus rotation_weight times rotation) from q's node to the goal;
   /// for a node the lattice does not reach, the best neighbour's plus the step to it; +inf when none.
   /// O(1).
@@ -101,10 +104,10 @@ class PoseField {
   double rotation_weight_ = 1.0;
   int nx_ = 0, ny_ = 0, nk_ = 0;
   Pose goal_;
-  std::vector<std::uint32_t> dist_;  ///< per node, in units of s / kUnit; kUnreached where unreached
+  std::vector<std::uint32_t> dist_;  ///< per node (PoseLattice::index), in units of s / kUnit; kUnreached where unreached
   double max_distance_ = 0.0;
   bool available_ = false;
-  long node_of(const Pose& q) const;  ///< -1 outside the lattice
+  long node_of(const Pose& q) const;  ///< the node's PoseLattice::index; -1 outside the lattice
   double node_distance(int i, int j, int k) const;
 };
 
