@@ -300,7 +300,7 @@ TightfitRun run_tightfit(const Problem& p, double seconds) {
   t.total_s = r.stats.time_s;
   t.opened = r.stats.opened_nodes;
   t.closed = r.stats.closed_nodes;
-  t.steps = r.stats.steps;
+  t.steps = r.stats.raw_poses - 1;  // the search's own steps: shortening merges them
   std::snprintf(t.status, sizeof t.status, "%s", to_string(r.status));
   return t;
 }
@@ -775,7 +775,7 @@ int main(int argc, char** argv) {
               "without the certified shortening that follows; one deterministic run), beside OMPL's "
               "SimpleSetup::solve without simplification; the ratio column divides the two (the path-length "
               "table gives both sides' improvement times). ms/cell: tightfit s per closed cell. opened/step: "
-              "opened cells per path step (1 is a search that opens only the cells it uses). OMPL medians: over all runs, an unsolved run counting as longer than "
+              "opened cells per step of the search's raw path, before shortening (1 is a search that opens only the cells it uses). OMPL medians: over all runs, an unsolved run counting as longer than "
               "the limit (\"> limit\" when at least half are unsolved). solved (cert.): exact solutions, and "
               "how many of them tightfit::validate_path certifies for the whole polygon between the states. "
               "best other: of KPIECE1, PRM, EST, LBKPIECE1, the most runs solved, then the smallest median. "

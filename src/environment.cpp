@@ -122,11 +122,11 @@ Environment::State::Progress Environment::State::build(const Termination& termin
   auto b = std::make_unique<Built>();
   try {
     b->context = make_context(scene, *cover, options, termination);
+    b->disc = detail::inscribed_disc(scene.robot, disc_samples(scene.robot.size()), termination);
   } catch (const Stopped&) {
     progress.outcome = Outcome::stopped_in_pieces;
     return progress;
   }
-  b->disc = detail::inscribed_disc(scene.robot, disc_samples(scene.robot.size()));
   b->checker.emplace(scene);
   b->cover_time_s = cover_time_s;
   b->cover = std::move(cover);

@@ -26,12 +26,14 @@ double boundary_distance(const Polygon& poly, Vec2 p) {
 
 }  // namespace
 
-InscribedDisc inscribed_disc(const Polygon& polygon, int samples) {
+InscribedDisc inscribed_disc(const Polygon& polygon, int samples, const Termination& termination) {
   const Box b = bounding_box(polygon);
   InscribedDisc best;
   best.centre = polygon.front();
+  StopPoll poll(termination, 1U << 16);
   for (int i = 0; i < samples; ++i)
     for (int j = 0; j < samples; ++j) {
+      poll.tick(polygon.size());  // a containment test and a boundary distance, O(n) each
       const Vec2 p{b.lo.x + (i + 0.5) * (b.hi.x - b.lo.x) / samples,
                    b.lo.y + (j + 0.5) * (b.hi.y - b.lo.y) / samples};
       if (point_in_polygon(polygon, p) <= 0) continue;

@@ -31,18 +31,20 @@
 #include "tightfit/cover.hpp"
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 
 namespace tightfit::detail {
 
 /// A disc inside a simple polygon: its centre and radius (the distance from the centre to the
 /// polygon's boundary).  Found by sampling a grid of `samples` x `samples` candidate centres over
 /// the polygon's box and keeping the one farthest from the boundary: not the largest inscribed disc,
-/// but within a grid step of it.  O(samples^2 n).
+/// but within a grid step of it.  O(samples^2 n), polling `termination` every 2^16 vertex visits
+/// (a 20,000-vertex robot took about 0.2 s here: docs/limits.md); throws Stopped when it expired.
 struct InscribedDisc {
   Vec2 centre;
   double radius = 0.0;
 };
-InscribedDisc inscribed_disc(const Polygon& polygon, int samples = 48);
+InscribedDisc inscribed_disc(const Polygon& polygon, int samples = 48, const Termination& termination = Termination());
 
 struct HeuristicFieldOptions {
   /// Upper bound on the number of grid cells: the grid's cell size s is the larger of
