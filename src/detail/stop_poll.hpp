@@ -15,6 +15,8 @@ class StopPoll {
   /// Keeps a reference: `termination` must outlive the StopPoll.
   explicit StopPoll(const Termination& termination, unsigned period = 128)
       : termination_(termination), period_(period == 0 ? 1 : period) {}
+  /// A temporary would be gone before the first poll (ASan: stack-use-after-scope).
+  explicit StopPoll(Termination&&, unsigned = 128) = delete;
   /// Counts one step of work; every period-th step asks the termination and throws Stopped if it
   /// expired.
   void tick() {

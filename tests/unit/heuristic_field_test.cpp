@@ -59,7 +59,8 @@ TEST(FreeSpaceGrid, EveryCellOffTheBoundaryHasTheClassOfItsCentre) {
   const FreeSpaceCover cover(s);
   for (const double size : {0.05, 0.13, 0.4}) {
     const detail::GridFrame grid{{-0.5, -0.5}, size, static_cast<int>(21 / size), static_cast<int>(12 / size)};
-    detail::StopPoll poll{Termination()};
+    const Termination never;
+    detail::StopPoll poll{never};
     const std::vector<detail::CellClass> cls = detail::classify_cells(s, cover, grid, poll);
     ASSERT_EQ(cls.size(), grid.size());
     std::vector<int> found;

@@ -51,7 +51,8 @@ TEST(PoseLattice, BlockedNodesAreTheFootprintsMeetingAnObstaclePixel) {
   const detail::PoseLattice lat = detail::build_pose_lattice(s, cover, min_pixel, o);
   ASSERT_TRUE(lat.complete);
   const detail::GridFrame grid{lat.box.lo, lat.s, lat.nx, lat.ny};
-  detail::StopPoll poll{Termination()};
+  const Termination never;
+  detail::StopPoll poll{never};
   const std::vector<detail::CellClass> cls = detail::classify_cells(s, cover, grid, poll);
   const auto obstacle = [&](int i, int j) {
     return i < 0 || j < 0 || i >= lat.nx || j >= lat.ny || cls[static_cast<std::size_t>(j) * lat.nx + i] != detail::CellClass::free;
