@@ -441,8 +441,12 @@ std::vector<char> unguarded_vertices(const Scene& scene, const FreeSpaceCover& c
   auto mark = [&](const Polygon& poly, double sign) {
     const std::size_t n = poly.size();
     if (n < 3) return;
-    double area = 0.0;
-    for (std::size_t i = 0; i < n; ++i) area += cross(poly[i], poly[(i + 1) % n]);
+    // signed_area sums relative to the first vertex: on raw coordinates a wall one ulp thick at
+    // x = 7 had its orientation's sign lost in rounding, every corner looked reflex and lost its
+    // guard (red team sliver scenes, paths refused by the certification).  An area that is zero
+    // leaves the orientation unknown: such a polygon keeps every guard.
+    const double area = signed_area(poly);
+    if (area == 0.0) return;
     const double orientation = area > 0.0 ? 1.0 : -1.0;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 a = poly[(i + n - 1) % n], o = poly[i], b = poly[(i + 1) % n];

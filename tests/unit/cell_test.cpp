@@ -417,6 +417,38 @@ TEST(UnguardedVertices, ReflexObstacleCornersAndConvexBoundaryCorners) {
   }
 }
 
+TEST(UnguardedVertices, WallsAnUlpThickFarFromTheOriginKeepEveryGuard) {
+  // The red team's sliver walls (x = 7 to the next double): their corners are convex, and an
+  // orientation summed on raw coordinates lost its sign in rounding, so that all four looked reflex
+  // and a robot swallowed a corner (certification refused the path).  Both orientations, several
+  // heights and offsets: every corner of every wall keeps its guard.
+  for (const double x : {3.0, 7.0, 1000.0}) {
+    for (const bool ccw : {true, false}) {
+      const double t = std::nextafter(x, 10 * x) - x;
+      // The heights of red team scene 334's wall (tests/regression/sliver_wall_ulp_corner_guard.json).
+      Polygon wall = {{x, 3.351007288871311}, {x + t, 3.351007288871311}, {x + t, 5.172092008517497}, {x, 5.172092008517497}};
+      if (!ccw) std::reverse(wall.begin(), wall.end());
+      Scene s;
+      s.robot = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+      s.obstacles.push_back(wall);
+      s.boundary = {{x - 5, 0}, {x + 5, 0}, {x + 5, 10}, {x - 5, 10}};
+      s.boundary_given = true;
+      s.start = {x - 2, 5, 0};
+      s.goal = {x + 2, 5, 0};
+      s = parse_scene(scene_to_json(s));
+      const FreeSpaceCover cover(s);
+      const std::vector<char> unguarded = unguarded_vertices(s, cover);
+      const auto& ovs = cover.obstacle_vertices();
+      for (std::size_t i = 0; i < ovs.size(); ++i) {
+        const bool wall_corner = ovs[i].x >= x && ovs[i].x <= x + t && ovs[i].y > 1 && ovs[i].y < 6;
+        if (wall_corner) {
+          EXPECT_EQ(unguarded[i], 0) << "x " << x << (ccw ? " ccw" : " cw") << " corner " << ovs[i].y;
+        }
+      }
+    }
+  }
+}
+
 TEST(UnguardedVertices, CertifiedStepsStayFreeWithoutTheirGuards) {
   // Beside the curved rail (its inner arc: 40 vertices where the obstacle is wider than a half-plane)
   // and the slotted cart, cells without those guards are larger, and every certified step out of
