@@ -343,18 +343,26 @@ TEST_F(CliLimits, APictureWithTheCoverIsNotRebuiltPastTheLimit) {
       "obstacles": [)" + obstacles + R"(], "boundary": [[-1,-1],[302,-1],[302,302],[-1,302]],
       "start": [0,0,0], "goal": [301,301,0]})");
   const double overhead = overhead_of_one_node(*this);
-  // Writing the picture of 10,000 obstacles comes after the limit (the path file is written first):
-  // its cost is measured by the same picture without the cover, after a one-node limit.
-  CliRun plain;
-  const double with_picture = timed_run(*this, {"plan", file, "-o", path("plain.json"), "--time-limit", "0.5",
-                                                "--svg", path("plain.svg")}, plain);
-  const double kSvgAllowance = std::max(0.0, with_picture - 0.5);
+  // The limit must expire while the cover is built, after loading: 0.5 s, doubled (up to 4 s) while
+  // the scene's loading alone takes longer (a sanitizer build on a loaded machine).
+  double limit = 0.5;
   CliRun r;
-  const double wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", "0.5", "--svg",
-                                        path("p.svg"), "--svg-cover"}, r);
+  double wall = 0.0;
+  for (;;) {
+    const std::string l = std::to_string(limit);
+    wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", l, "--svg", path("p.svg"), "--svg-cover"}, r);
+    if (limit >= 4.0 || read_json(path("out.json")).at("reason") != "time limit reached while loading the scene") break;
+    limit *= 2;
+  }
+  // Writing the picture of 10,000 obstacles comes after the limit (the path file is written first):
+  // its cost is measured by the same picture without the cover, at the same limit.
+  CliRun plain;
+  const double with_picture = timed_run(*this, {"plan", file, "-o", path("plain.json"), "--time-limit", std::to_string(limit),
+                                                "--svg", path("plain.svg")}, plain);
+  const double kSvgAllowance = std::max(0.0, with_picture - limit);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(read_json(path("out.json")).at("reason"), "time limit reached while building the free-space cover");
-  EXPECT_LE(wall, 1.1 * 0.5 + overhead + 0.1 + kSvgAllowance) << "the same picture without the cover: " << with_picture << " s";
+  EXPECT_LE(wall, 1.1 * limit + overhead + 0.1 + kSvgAllowance) << "the same picture without the cover: " << with_picture << " s";
   const std::string svg = slurp(path("p.svg"));
   EXPECT_NE(svg.find("(cover not drawn: time limit)"), std::string::npos);
 }
