@@ -165,7 +165,9 @@ HeuristicField::HeuristicField(const HeuristicGrid& grid, const InscribedDisc& d
     for (long current = 0; pending > 0; ++current) {
       std::vector<Item>& bucket = buckets[static_cast<std::size_t>(current % 3)];
       for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
-        const auto [dk, k32] = bucket[idx];
+        // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda below.
+        const float dk = bucket[idx].first;
+        const std::uint32_t k32 = bucket[idx].second;
         --pending;
         const std::ptrdiff_t k = k32;
         if (dk > dist[static_cast<std::size_t>(k)]) continue;  // improved since it was filed
