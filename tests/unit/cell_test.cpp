@@ -456,7 +456,8 @@ TEST(UnguardedVertices, CertifiedStepsStayFreeWithoutTheirGuards) {
   // for the whole polygon (validate_path).
   const Scene scene = curved_scene();
   const FreeSpaceCover cover(scene);
-  CellContext ctx = context_for(scene, cover, 0);
+  const CellContext guarded = context_for(scene, cover, 0);  // every vertex guarded, for the count
+  CellContext ctx = guarded;
   ctx.unguarded = unguarded_vertices(scene, cover);
   ASSERT_GE(std::count(ctx.unguarded.begin(), ctx.unguarded.end(), 1), 40);
   std::mt19937 rng(7);
@@ -465,7 +466,7 @@ TEST(UnguardedVertices, CertifiedStepsStayFreeWithoutTheirGuards) {
   for (const Pose& base : search_like_poses(scene, ctx, 3, 60)) {
     const LinearizedCell cell(ctx, base);
     if (cell.empty()) continue;
-    dropped += cell_name(context_for(scene, cover, 0), base).guards.size() - cell.name().guards.size();
+    dropped += cell_name(guarded, base).guards.size() - cell.name().guards.size();
     const Polytope& P = cell.polytope();
     std::vector<Vec3> targets;
     for (std::size_t f = 0; f < P.facets.size(); ++f) targets.push_back(P.facet_centroid(f));
