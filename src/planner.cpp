@@ -148,6 +148,10 @@ struct Node {
   bool closed = false;
 };
 
+std::string stop_reason(const Termination& t, const char* phase) {
+  return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
+}
+
 /// One query's A*: the nodes and open list, with its parts -- the heuristic field, the cell index,
 /// move generation and the budget -- each in its own unit under src/detail/.
 class Search {
@@ -155,11 +159,13 @@ class Search {
   /// Plans `query` from `from` to `to`: its start and goal, or the other way round (see
   /// Environment::plan).  `env` holds the per-scene parts (the cover, the cell context, the disc and
   /// the pose checker), shared read-only by every query.
+  /// `target_cell` is the cell about `to`, if the caller built it (search_from_goal's end cells);
+  /// run() builds it otherwise.
   Search(const Environment::Built& env, const Scene& scene, const PlannerOptions& opt, const Termination& term,
-         const Query& query, const Pose& from, const Pose& to)
+         const Query& query, const Pose& from, const Pose& to, std::optional<LinearizedCell> target_cell)
       : scene_(scene), query_(query), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term),
         env_(env), checker_(*env.checker), ctx_(env.context), disc_(env.disc),
-        index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
+        target_cell_(std::move(target_cell)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.
@@ -171,8 +177,13 @@ class Search {
     PlanResult res;
     res.stats.robot_points = static_cast<long>(ctx_.points.size());
     res.stats.alpha_max = ctx_.alpha_max;
+    // Each admission is an exact pose check and a point location, O(robot points) with a large
+    // constant: tens of milliseconds for a 20,000-vertex robot, so the termination is polled between.
+    if (stopped_before_search(res)) return res;
     if (!admit(query_.start, PlanStatus::invalid_start, "start", res)) return res;
+    if (stopped_before_search(res)) return res;
     if (!admit(query_.goal, PlanStatus::invalid_goal, "goal", res)) return res;
+    if (stopped_before_search(res)) return res;
     if (from_ == to_) {
       res.status = PlanStatus::solved;
       res.reason = "start equals goal";
@@ -184,7 +195,10 @@ class Search {
     // margin, so a tight constraint there has no slack to give), and only its own cell, built about
     // it, contains it: without this the search exhausts every cell next to it (a goal touching a
     // face: no_path after 10,180 cells; the same scene from that pose as the start: 5 cells).
-    target_cell_.emplace(ctx_, to_);
+    if (!target_cell_) {
+      target_cell_.emplace(ctx_, to_);
+      if (stopped_before_search(res)) return res;
+    }
     if (target_cell_->empty()) target_cell_.reset();
     {
       const auto t0 = Clock::now();
@@ -233,6 +247,15 @@ class Search {
   }
 
  private:
+  /// Whether the termination expired before the search began (the admissions and the target's cell
+  /// take O(robot points) each); if so, `res` says `limit`.
+  bool stopped_before_search(PlanResult& res) const {
+    if (!term_.expired()) return false;
+    res.status = PlanStatus::limit;
+    res.reason = stop_reason(term_, "admitting the start and goal");
+    return true;
+  }
+
   /// A start or goal pose must be free and every robot point must lie in a region.
   bool admit(const Pose& q, PlanStatus fail, const char* which, PlanResult& res) {
     const PoseCheck pc = checker_.check(q);
@@ -501,7 +524,7 @@ class Search {
   CellContext ctx_;
   const detail::InscribedDisc disc_;
   std::optional<detail::HeuristicField> field_;
-  std::optional<LinearizedCell> target_cell_;  ///< the cell about to_ (run()), if not empty
+  std::optional<LinearizedCell> target_cell_;  ///< the cell about to_, if not empty
   std::optional<detail::PoseField> pose_field_;
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /
@@ -599,11 +622,29 @@ double polytope_volume(const Polytope& P) {
 /// curved_rail_10 57 -> 95.  Clearance, the first measure tried, does not separate them: the
 /// keyhole's goal in its chamber has 11 % of D, the curved rail's at 10 % has 5 %, and the keyhole
 /// from its goal takes 7,881+ cells against 568.
-bool search_from_goal(const PoseChecker& checker, const CellContext& ctx, const Query& query) {
-  if (checker.check(query.start).collision || checker.check(query.goal).collision) return false;
-  const double at_start = polytope_volume(LinearizedCell(ctx, query.start).polytope());
-  const double at_goal = polytope_volume(LinearizedCell(ctx, query.goal).polytope());
-  return at_goal > 0.0 && at_goal < 1e-3 * at_start;
+///
+/// The two cells are kept: the search's target cell is one of them.  Each costs O(robot points)
+/// with a large constant (tens of milliseconds for a 20,000-vertex robot), so the termination is
+/// polled between them; expired, or with an end in collision, no cell is built and the search
+/// (which polls and admits the ends itself) says why.
+struct EndCells {
+  std::optional<LinearizedCell> start, goal;
+  bool from_goal = false;
+};
+
+EndCells search_from_goal(const PoseChecker& checker, const CellContext& ctx, const Query& query,
+                          const Termination& termination) {
+  EndCells ends;
+  if (termination.expired() || checker.check(query.start).collision || checker.check(query.goal).collision) {
+    return ends;
+  }
+  ends.start.emplace(ctx, query.start);
+  if (termination.expired()) return ends;
+  ends.goal.emplace(ctx, query.goal);
+  const double at_start = polytope_volume(ends.start->polytope());
+  const double at_goal = polytope_volume(ends.goal->polytope());
+  ends.from_goal = at_goal > 0.0 && at_goal < 1e-3 * at_start;
+  return ends;
 }
 
 /// Shortens a solved path in place (shorten.hpp) and records its measures before and after.  It gets
@@ -629,9 +670,6 @@ void shorten_solved_path(const Scene& scene, bool shorten, const Termination& te
   res.stats.poses = static_cast<long>(now.poses);
 }
 
-std::string stop_reason(const Termination& t, const char* phase) {
-  return std::string(t.stop_requested() ? "stopped on request" : "time limit reached") + " while " + phase;
-}
 
 /// Certifies a solved path with validate_path against the query's start and goal: a path that fails
 /// is an internal error (the cells are exact by construction), thrown with a reproducer; a
@@ -696,9 +734,10 @@ PlanResult Environment::plan(const Query& query, const Termination& termination)
     }
     env = state_->built.get();
     {
-      const bool from_goal = search_from_goal(*env->checker, env->context, query);
+      EndCells ends = search_from_goal(*env->checker, env->context, query, termination);
+      const bool from_goal = ends.from_goal;
       Search search(*env, scene, options, termination, query, from_goal ? query.goal : query.start,
-                    from_goal ? query.start : query.goal);
+                    from_goal ? query.start : query.goal, std::move(from_goal ? ends.start : ends.goal));
       res = search.run();
       if (from_goal) std::reverse(res.path.begin(), res.path.end());
       res.stats.searched_from_goal = from_goal;

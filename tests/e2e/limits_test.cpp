@@ -451,6 +451,29 @@ TEST(TimeLimit, AStarRobotOfTwentyThousandVerticesStopsWithinTheLimit) {
   EXPECT_TRUE(s.reason.starts_with("stopped on request while ")) << s.reason;
 }
 
+TEST(TimeLimit, ATerminationExpiringAtAnyPollEndsTheSolveWithLimit) {
+  // Every poll is a place where solve() may have to stop: count the polls of a whole solve, then
+  // expire the termination at each of the first ones in turn (the robot's decomposition, the cover,
+  // the admission of the start and goal, the target's cell, the fields, the first expansions).
+  // Each must end with limit and a reason, never a path, an exception or a crash.
+  const Scene scene = example("peg_slot_2");
+  long total = 0;
+  const PlanResult full = CellPlanner(scene).solve(Termination([&total] { return ++total < 0; }));
+  ASSERT_EQ(full.status, PlanStatus::solved) << full.reason;
+  ASSERT_GT(total, 20);
+  bool while_admitting = false;
+  const long last = std::min<long>(total - 1, 400);
+  for (long k = 0; k < last; ++k) {
+    long polls = 0;
+    const PlanResult r = CellPlanner(scene).solve(Termination([&polls, k] { return polls++ >= k; }));
+    ASSERT_EQ(r.status, PlanStatus::limit) << "expired at poll " << k << ": " << r.reason;
+    EXPECT_TRUE(r.path.empty()) << k;
+    EXPECT_TRUE(r.reason.starts_with("time limit reached")) << k << ": " << r.reason;
+    while_admitting = while_admitting || r.reason == "time limit reached while admitting the start and goal";
+  }
+  EXPECT_TRUE(while_admitting) << "no poll between the admissions and the target's cell";
+}
+
 // ---- loading a scene ------------------------------------------------------------------------------
 
 /// A scene text with one star obstacle of n vertices (and, if `cross`, one vertex moved beyond the far
