@@ -50,17 +50,36 @@ class Shortener {
         rng_(options.seed),
         path_(std::move(path)),
         sample_spacing_(0.05 * scene.robot_diameter()),
-        sample_cap_(1e-3 * scene.robot_diameter()) {}
+        sample_cap_(1e-3 * scene.robot_diameter()),
+        diameter_(scene.robot_diameter()) {}
 
   void run(ShortenResult& out) {
     for (int round = 0; round < options_.max_rounds && !stopped_; ++round) {
       const double before = length(path_);
-      reduce_vertices();
+      reduce_vertices(Gaps::halving);
       random_shortcuts();
-      for (int pass = 0; pass < options_.smoothing_passes && !stopped_; ++pass) smooth();
+      for (int pass = 0; pass < options_.smoothing_passes && !stopped_; ++pass) smooth(coarse_pulls);
       if (before - length(path_) < options_.min_gain * before) break;
     }
-    reduce_vertices();  // smoothing leaves nearly collinear runs behind
+    // The refinement works on the result of the rounds above and only accepts shorter stretches, so
+    // it can only improve on them.  Where the rounds stop, the path's poses are few and each one is
+    // pinned by a contact: pulling it towards its neighbours' midpoint collides, though sliding it
+    // along the wall would not.  More poses (densify) and pulls of one coordinate at a time (the
+    // compass directions of a pattern search) let the path slide; measured on fish, 18.52 -> 17.78
+    // (docs/paths.md).
+    for (int round = 0; round < options_.refine_rounds && !stopped_; ++round) {
+      const double before = length(path_);
+      densify();
+      for (int pass = 0; pass < options_.refine_passes && !stopped_; ++pass) {
+        const double pass_before = length(path_);
+        smooth(fine_pulls);
+        if (pass_before - length(path_) < options_.min_move_gain * pass_before) break;
+      }
+      reduce_vertices(Gaps::all);
+      random_shortcuts();
+      if (before - length(path_) < options_.min_gain * before) break;
+    }
+    reduce_vertices(Gaps::all);  // smoothing leaves nearly collinear runs behind
     out.path = std::move(path_);
     out.certifications = certifications_;
     out.accepted = accepted_;
@@ -131,7 +150,12 @@ class Shortener {
     return v.collisions == 0 && v.unresolved == 0;
   }
 
-  void reduce_vertices() {
+  /// Which later poses reduce_vertices tries from each kept pose: the gaps n, n/2, n/4, ... (O(n log n)
+  /// candidates), or every gap from n down to 2 (O(n^2), for the few poses of a shortened path: on
+  /// fish it finds a corner cut of 0.18 that the halving gaps skip).
+  enum class Gaps { halving, all };
+
+  void reduce_vertices(Gaps gaps) {
     if (path_.size() < 3 || stopped_) return;
     scale_ = length(path_);
     std::vector<Pose> out{path_.front()};
@@ -139,7 +163,7 @@ class Shortener {
     const std::size_t last = path_.size() - 1;
     while (i < last) {
       std::size_t next = i + 1;
-      for (std::size_t gap = last - i; gap >= 2 && !stopped_; gap /= 2) {
+      for (std::size_t gap = last - i; gap >= 2 && !stopped_; gap = gaps == Gaps::all ? gap - 1 : gap / 2) {
         const std::size_t j = i + gap;
         const Pose seg[2] = {path_[i], path_[j]};
         // A straight segment is never longer than the poses it skips (triangle inequality); equal
@@ -156,6 +180,28 @@ class Shortener {
       }
       out.push_back(path_[next]);
       i = next;
+    }
+    path_ = std::move(out);
+  }
+
+  /// Splits each segment longer than options_.densify_spacing robot diameters into equal pieces (at
+  /// most 64).  The split stretch is the same motion up to the rounding of the new poses, and it is
+  /// certified like every other candidate before it is put in; a segment whose split fails stays.
+  void densify() {
+    if (stopped_) return;
+    const double h = options_.densify_spacing * diameter_;
+    if (!(h > 0.0)) return;
+    std::vector<Pose> out{path_.front()};
+    for (std::size_t i = 0; i + 1 < path_.size(); ++i) {
+      const int pieces = static_cast<int>(std::min(64.0, std::ceil(dist(path_[i], path_[i + 1]) / h)));
+      if (pieces >= 2 && !stopped_) {
+        std::vector<Pose> split{path_[i]};
+        for (int j = 1; j < pieces; ++j)
+          split.push_back(interpolate(path_[i], path_[i + 1], static_cast<double>(j) / pieces));
+        split.push_back(path_[i + 1]);
+        if (certified(split)) out.insert(out.end(), split.begin() + 1, split.end() - 1);
+      }
+      out.push_back(path_[i + 1]);
     }
     path_ = std::move(out);
   }
@@ -222,9 +268,18 @@ class Shortener {
     }
   }
 
-  /// Pulls each interior pose towards its neighbours' midpoint: all coordinates, then only (x, y),
-  /// then only theta (the partial moves of random_shortcuts, for the same reason).
-  void smooth() {
+  /// The coordinates a pull moves: bit 0 x, bit 1 y, bit 2 theta.  The rounds pull all of them, then
+  /// (x, y), then theta (the partial moves of random_shortcuts, for the same reason); the refinement
+  /// adds x alone and y alone.  Measured against pulls along and across the chord of the neighbours
+  /// instead of the scene's axes: the same lengths within 0.1 % on fish, maze and keyhole_5
+  /// (docs/paths.md).
+  static constexpr int pull_x = 1, pull_y = 2, pull_theta = 4;
+  static constexpr int coarse_pulls[] = {pull_x | pull_y | pull_theta, pull_x | pull_y, pull_theta};
+  static constexpr int fine_pulls[] = {pull_x | pull_y | pull_theta, pull_x | pull_y, pull_theta, pull_x, pull_y};
+
+  /// Pulls each interior pose towards its neighbours' midpoint, 1, 1/2, 1/4 ... of the way, moving
+  /// the coordinates of each of `pulls` in turn until one is certified and shorter.
+  void smooth(std::span<const int> pulls) {
     if (path_.size() < 3 || stopped_) return;
     scale_ = length(path_);
     for (std::size_t i = 1; i + 1 < path_.size() && !stopped_; ++i) {
@@ -233,13 +288,14 @@ class Shortener {
       const Pose mid = interpolate(a, b, 0.5);
       const double old = dist(a, path_[i]) + dist(path_[i], b);
       bool moved = false;
-      for (const Dof dof : {Dof::all, Dof::xy, Dof::theta}) {
+      for (const int pull : pulls) {
         double lambda = 1.0;
         for (int step = 0; step < options_.smoothing_steps && !stopped_ && !moved; ++step, lambda *= 0.5) {
           const Pose pulled = interpolate(path_[i], mid, lambda);
           Pose q = path_[i];
-          if (dof != Dof::xy) q.theta = pulled.theta;
-          if (dof != Dof::theta) q.x = pulled.x, q.y = pulled.y;
+          if (pull & pull_x) q.x = pulled.x;
+          if (pull & pull_y) q.y = pulled.y;
+          if (pull & pull_theta) q.theta = pulled.theta;
           if (!shorter(dist(a, q) + dist(q, b), old)) continue;
           const Pose candidate[3] = {a, q, b};
           if (!certified(candidate)) continue;
@@ -259,6 +315,7 @@ class Shortener {
   std::mt19937_64 rng_;
   std::vector<Pose> path_;
   double sample_spacing_, sample_cap_;  ///< passes_samples: pose spacing, clearance not looked past
+  double diameter_;
   double scale_ = 0.0;
   long certifications_ = 0, accepted_ = 0;
   bool stopped_ = false;

@@ -52,6 +52,14 @@ struct ShortenOptions {
   /// neighbours' midpoint), and passes per round.
   int smoothing_steps = 3;
   int smoothing_passes = 2;
+  /// Refinement rounds after those: split the segments longer than densify_spacing robot diameters,
+  /// smooth (up to refine_passes passes, until a pass gains less than min_move_gain, with pulls of x
+  /// alone and y alone as well), vertex reduction trying every gap, random shortcuts; a round that
+  /// gains less than min_gain ends them.  Measured on the corpus (docs/paths.md): fish 18.52 ->
+  /// 17.78, no scene longer, shortening time 1.0 -> 2.2 s of CPU summed over 37 scenes.
+  int refine_rounds = 2;
+  int refine_passes = 10;
+  double densify_spacing = 0.25;
 };
 
 struct ShortenResult {
