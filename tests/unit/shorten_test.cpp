@@ -138,13 +138,40 @@ TEST(ShortenPath, SameInputSamePathBitForBit) {
   EXPECT_LE(c.after.length, c.before.length);
 }
 
+/// The refinement rounds start from the rounds' result and accept only certified, shorter stretches:
+/// with them the path is never longer than without, and on fish, whose rounds stop with poses pinned
+/// against the walls of its gaps, strictly shorter.
+TEST(ShortenPath, TheRefinementOnlyImprovesOnTheRounds) {
+  for (const char* name : {"fish", "wrench", "peg_slot_0.5"}) {
+    const Scene s = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
+    const std::vector<Pose> raw = raw_plan(s);
+    ShortenOptions rounds_only;
+    rounds_only.refine_rounds = 0;
+    const ShortenResult coarse = shorten_path(s, raw, rounds_only, Termination());
+    const ShortenResult fine = shorten_path(s, raw, ShortenOptions{}, Termination());
+    expect_certified(s, coarse.path);
+    expect_certified(s, fine.path);
+    EXPECT_EQ(fine.path.front(), s.start) << name;
+    EXPECT_EQ(fine.path.back(), s.goal) << name;
+    EXPECT_LE(fine.after.length, coarse.after.length) << name;
+    EXPECT_GT(fine.certifications, coarse.certifications) << name;
+    if (std::string(name) == "fish") {
+      EXPECT_LT(fine.after.length, coarse.after.length);
+    }
+  }
+}
+
 /// A stop requested from inside the work (after a number of polls) ends it with a certified path
 /// no longer than the input: the best so far.
 TEST(ShortenPath, AStopMidwayKeepsTheBestCertifiedPathSoFar) {
   const Scene s = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/fish.json");
   const std::vector<Pose> raw = raw_plan(s);
-  const ShortenResult full = shorten_path(s, raw, ShortenOptions{}, Termination());
-  for (const int polls : {1, 5, 40, 300}) {
+  long total = 0;  // the polls of a full run, so that some stops land in its refinement rounds
+  const ShortenResult full =
+      shorten_path(s, raw, ShortenOptions{}, Termination([&total] { return ++total < 0; }));
+  ASSERT_FALSE(full.stopped);
+  ASSERT_GT(total, 600);
+  for (const long polls : {1L, 5L, 40L, 300L, total / 2, total * 9 / 10, total - 1}) {
     int count = 0;
     const Termination after_polls([&count, polls] { return ++count > polls; });
     const ShortenResult r = shorten_path(s, raw, ShortenOptions{}, after_polls);
