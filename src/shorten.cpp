@@ -1,10 +1,12 @@
 // Certified path shortening (shorten.hpp).
 //
 // Three moves, each a candidate stretch that replaces part of the current path only when
-// validate_path certifies it for the whole robot polygon and it is shorter:
+// validate_path certifies it for the whole robot polygon and it is shorter, in rounds, then
+// refinement rounds (run()) that split long segments and add pulls of x alone and y alone:
 //  * reduce_vertices: from each kept pose, the farthest later pose reachable in one straight segment
 //    among the gaps n, n/2, n/4, ... (greedy, O(n log n) candidates; OMPL's reduceVertices picks pairs
-//    at random instead -- the greedy order removes the long runs of cell steps first);
+//    at random instead -- the greedy order removes the long runs of cell steps first); in the
+//    refinement, where the poses are few, every gap;
 //  * random_shortcuts: two random points of the path (uniform in its length, so long stretches get
 //    more tries), joined straight (OMPL's shortcutPath).  The points may lie inside segments, which
 //    reduce_vertices cannot use: a passage's corner is cut between its two walls' contacts;

@@ -4,7 +4,8 @@
 // forth.  shorten_path replaces stretches of it by shorter ones -- shortcuts between non-adjacent
 // poses (greedy, like OMPL's PathSimplifier::reduceVertices, then between random points of the path,
 // like shortcutPath, straightening all coordinates or only theta or only x and y), then local
-// smoothing that pulls each pose towards its neighbours' midpoint --
+// smoothing that pulls each pose towards its neighbours' midpoint, then refinement rounds that add
+// poses and pull one coordinate at a time, so that a path pinned against a wall slides along it --
 // and accepts a replacement only when validate_path certifies the new stretch for the whole robot
 // polygon and it is strictly shorter.  Length is the planner's metric: Euclidean in (x, y, R theta),
 // R = Scene::robot_radius(), so that turning counts as the distance a point at radius R travels.
@@ -56,7 +57,7 @@ struct ShortenOptions {
   /// smooth (up to refine_passes passes, until a pass gains less than min_move_gain, with pulls of x
   /// alone and y alone as well), vertex reduction trying every gap, random shortcuts; a round that
   /// gains less than min_gain ends them.  Measured on the corpus (docs/paths.md): fish 18.52 ->
-  /// 17.78, no scene longer, shortening time 1.0 -> 2.2 s of CPU summed over 37 scenes.
+  /// 17.78, no scene longer, shortening time 1.03 -> 2.14 s of CPU summed over 37 scenes.
   int refine_rounds = 2;
   int refine_passes = 10;
   double densify_spacing = 0.25;
@@ -87,7 +88,9 @@ struct ShortenResult {
 ///    already expired termination returns the input unchanged).
 /// Complexity: the work is bounded by the options, not by time: per round O(n log n) greedy and
 /// shortcuts_per_pose * n random candidate stretches, plus at most smoothing_passes * 3 *
-/// smoothing_steps * n pulls, each a validate_path of a stretch (its cost grows with length /
+/// smoothing_steps * n pulls; per refinement round n splits, at most refine_passes * 5 *
+/// smoothing_steps * n' pulls (n' the poses after the splits), O(n'^2) greedy and
+/// shortcuts_per_pose * n' random candidates.  Each candidate is a validate_path of a stretch (its cost grows with length /
 /// clearance: validate.hpp) after a few pose checks that reject most failing candidates cheaply.
 ShortenResult shorten_path(const Scene& scene, std::span<const Pose> path, const ShortenOptions& options,
                            const Termination& termination);
