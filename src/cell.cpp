@@ -10,6 +10,7 @@
 #include <limits>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -543,7 +544,8 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   thread_local std::vector<int> ids;
   batch.clear();
   ids.clear();
-  HalfSpaceClipper clipper(box.lo, box.hi, ctx.tol);
+  thread_local HalfSpaceClipper clipper(box.lo, box.hi, ctx.tol);
+  clipper.reset(box.lo, box.hi, ctx.tol);
   Envelope env(grow(box, delta), R);
   std::size_t in_batch = 0, batch_size = 16;
   auto flush = [&] {
@@ -652,17 +654,25 @@ double LinearizedCell::exact_value(const ConstraintSource& s, const Placement& a
   return dot(N, o - at(piece[e]));
 }
 
+namespace {
+/// Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
+/// against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
+inline double curvature_bound(const ConstraintSource& s, double alpha, double eps) {
+  return s.kind == ConstraintSource::Kind::point_in_region ? alpha * alpha * s.lever
+                                                           : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
+}
+/// f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
+/// relative to the turning robot.  With the chord bound losing at most M / 8, a constraint with that
+/// much slack holds along the whole step -- the verdict the exact test would give.
+inline bool holds_by_motion(const ConstraintSource& s, double alpha, double eps, double M) {
+  return s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0;
+}
+}  // namespace
+
 bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, double alpha, double eps,
                            bool quick) const {
-  // Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
-  // against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
-  const double M = s.kind == ConstraintSource::Kind::point_in_region
-                       ? alpha * alpha * s.lever
-                       : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
-  // f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
-  // relative to the turning robot.  With the chord bound below losing at most M / 8, a constraint
-  // with that much slack holds along the whole step -- the verdict the exact test would give.
-  if (quick && s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0) return true;
+  const double M = curvature_bound(s, alpha, eps);
+  if (quick && holds_by_motion(s, alpha, eps, M)) return true;
   const double f0 = std::max(s.slack0, 0.0);
   const double f1 = exact_value(s, at);
   // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
@@ -687,9 +697,14 @@ bool LinearizedCell::certified(const Vec3& x) const {
     for (std::size_t k = 0; k < 3; ++k)
       if (x[k] < envelope_lo_[k] || x[k] > envelope_hi_[k]) return certified_unpruned(x);
   const double eps = std::hypot(x[0], x[1]);
-  const Placement at(pose_at(x));  // one sine and cosine for all the constraints
-  for (const ConstraintSource& s : sources_)
-    if (!holds(s, at, alpha, eps, pruned_)) return false;
+  // The motion bound inline (it settles most constraints of a pruned cell), then one sine and
+  // cosine for all the constraints it does not.
+  std::optional<Placement> at;
+  for (const ConstraintSource& s : sources_) {
+    if (pruned_ && holds_by_motion(s, alpha, eps, curvature_bound(s, alpha, eps))) continue;
+    if (!at) at.emplace(pose_at(x));
+    if (!holds(s, *at, alpha, eps, false)) return false;
+  }
   return true;
 }
 

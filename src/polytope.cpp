@@ -76,7 +76,16 @@ namespace detail {
 
 class Clipper {
  public:
-  Clipper(const Vec3& lo, const Vec3& hi, double tol) : tol_(tol) {
+  Clipper(const Vec3& lo, const Vec3& hi, double tol) { reset(lo, hi, tol); }
+
+  /// Starts again from the box [lo, hi], keeping the buffers: a cell clips one polytope of a few
+  /// dozen planes, and growing every buffer afresh for it cost a tenth of the clipping (callgrind).
+  void reset(const Vec3& lo, const Vec3& hi, double tol) {
+    tol_ = tol;
+    empty_ = false;
+    pos_.clear();
+    faces_.clear();
+    loops_.clear();
     for (int k = 0; k < 3; ++k)
       if (!(hi[k] - lo[k] > tol)) empty_ = true;
     if (empty_) return;
@@ -173,6 +182,9 @@ class Clipper {
     double offset = 0.0;
     int begin = 0;
     int count = 0;
+    /// After a cut: the face was cut or has a vertex on the plane, so it may hold an edge of the
+    /// cap (chain_cap looks at no other face).
+    bool touched = false;
   };
 
   void mark_duplicate(const Plane& p, int id) {
@@ -235,11 +247,14 @@ bool Clipper::chain_cap(const Plane& p, int id) {
   is_cap_.assign(pos_.size(), 0);
   for (int v : cap_) is_cap_[v] = 1;
   cap_edges_.clear();
-  for (const Face& g : new_faces_)
+  for (const Face& g : new_faces_) {
+    // A cap edge joins two cap points: new points lie in cut faces, old ones on the plane.
+    if (!g.touched) continue;
     for (int j = 0; j < g.count; ++j) {
       const int u = new_loops_[g.begin + j], w = new_loops_[g.begin + (j + 1 == g.count ? 0 : j + 1)];
       if (is_cap_[u] && is_cap_[w]) cap_edges_.emplace_back(u, w);
     }
+  }
   open_edges_.clear();
   for (const auto& [u, w] : cap_edges_)
     if (std::find(cap_edges_.begin(), cap_edges_.end(), std::pair<int, int>{w, u}) == cap_edges_.end())
@@ -279,14 +294,16 @@ void Clipper::cut(const Plane& p, int id) {
   edge_cache_.clear();
   cap_.clear();
   for (const Face& f : faces_) {
-    bool any_out = false, any_in = false;
+    bool any_out = false, any_in = false, any_on = false;
     for (int j = 0; j < f.count; ++j) {
       const signed char c = side_[loops_[f.begin + j]];
       any_out |= c > 0;
       any_in |= c < 0;
+      any_on |= c == 0;
     }
     Face g = f;
     g.begin = static_cast<int>(new_loops_.size());
+    g.touched = any_out || any_on;
     if (!any_out) {
       new_loops_.insert(new_loops_.end(), loops_.begin() + f.begin, loops_.begin() + f.begin + f.count);
       new_faces_.push_back(g);
@@ -686,6 +703,8 @@ HalfSpaceClipper::HalfSpaceClipper(const Vec3& lo, const Vec3& hi, double tol)
     : clipper_(std::make_unique<detail::Clipper>(lo, hi, tol)) {}
 
 HalfSpaceClipper::~HalfSpaceClipper() = default;
+
+void HalfSpaceClipper::reset(const Vec3& lo, const Vec3& hi, double tol) { clipper_->reset(lo, hi, tol); }
 
 bool HalfSpaceClipper::clip(std::span<const HalfSpace> hs, std::span<const int> ids) {
   for (std::size_t i = 0; i < hs.size(); ++i) {

@@ -64,6 +64,8 @@ class HalfSpaceClipper {
   ~HalfSpaceClipper();
   HalfSpaceClipper(const HalfSpaceClipper&) = delete;
   HalfSpaceClipper& operator=(const HalfSpaceClipper&) = delete;
+  /// Starts again from the box [lo, hi], as a new clipper would, reusing the memory.
+  void reset(const Vec3& lo, const Vec3& hi, double tol = 1e-12);
 
   /// Cuts with hs[i] labelled ids[i] (ids >= 0, distinct over all batches), in the order given.
   /// Precondition: ids.size() == hs.size().  False once the polytope is empty (then it stays empty).

@@ -53,10 +53,16 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
     c.crossable.push_back(cell.facet_is_crossable(f) ? 1 : 0);
   }
   heap_bytes_ += c.facets.capacity() * sizeof(HalfSpace) + c.range_facet.capacity() + c.crossable.capacity() +
-                 c.name.regions.capacity() * sizeof(int) + c.name.guards.capacity() * sizeof(Guard) + sizeof(int);
+                 c.name.regions.capacity() * sizeof(int) + c.name.guards.capacity() * sizeof(Guard) + 27 * sizeof(int);
   const long key_a = c.name.angle_bucket, key_x = c.name.x_bucket, key_y = c.name.y_bucket;
   cells_.push_back(std::move(c));
-  by_range_[range_key(key_a, key_x, key_y)].push_back(static_cast<int>(cells_.size()) - 1);
+  // Filed under every range a query can come from (its own and the 26 around it), so that a query
+  // looks up its own range alone: the same cells, one hash lookup instead of 27 (explores_in_ranges
+  // was 4 % of Barriers' plan, most of it in the lookups).
+  const int index = static_cast<int>(cells_.size()) - 1;
+  for (long da = -1; da <= 1; ++da)
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) by_range_[range_key(key_a + da, key_x + dx, key_y + dy)].push_back(index);
 }
 
 bool CellIndex::explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const {
@@ -70,19 +76,15 @@ bool CellIndex::explores_by_any_name(const Pose& q, const CellName& range, int p
 bool CellIndex::explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
                                    int parent, bool careful) const {
   const Vec3 p{q.x, q.y, radius_ * q.theta};
-  for (long da = -1; da <= 1; ++da)
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = by_range_.find(range_key(range.angle_bucket + da, range.x_bucket + dx, range.y_bucket + dy));
-        if (it == by_range_.end()) continue;
-        for (int i : it->second) {
-          const FiledCell& c = cells_[static_cast<std::size_t>(i)];
-          if (p[0] < c.lo[0] || p[0] > c.hi[0] || p[1] < c.lo[1] || p[1] > c.hi[1] || p[2] < c.lo[2] || p[2] > c.hi[2])
-            continue;
-          // A child lies on its parent's boundary, so the parent is not asked.
-          if (c.id != parent && inside(c, q, name, digest, careful)) return true;
-        }
-      }
+  const auto it = by_range_.find(range_key(range.angle_bucket, range.x_bucket, range.y_bucket));
+  if (it == by_range_.end()) return false;
+  for (int i : it->second) {
+    const FiledCell& c = cells_[static_cast<std::size_t>(i)];
+    if (p[0] < c.lo[0] || p[0] > c.hi[0] || p[1] < c.lo[1] || p[1] > c.hi[1] || p[2] < c.lo[2] || p[2] > c.hi[2])
+      continue;
+    // A child lies on its parent's boundary, so the parent is not asked.
+    if (c.id != parent && inside(c, q, name, digest, careful)) return true;
+  }
   return false;
 }
 

@@ -10,7 +10,8 @@
 // poses deep inside it.
 //
 // Cells are filed by their base pose's rotation and translation range; a cell reaches one range
-// beyond its own, so a query looks at 27 ranges.
+// beyond its own, so it is filed under its own range and the 26 around it, and a query looks at its
+// own range alone.
 #pragma once
 
 #include <cstdint>
@@ -34,10 +35,10 @@ class CellIndex {
   CellIndex(double radius, double step, double locate_tol);
 
   /// Files the expanded cell of search node `id`, based at `base`, with its canonical form.  The name
-  /// is moved in (the node has no more use for it).  O(F) for F facets.
+  /// is moved in (the node has no more use for it).  O(F) for F facets, and 27 hash insertions.
   void file(int id, const Pose& base, CellName name, std::uint64_t digest, const LinearizedCell& cell);
   /// True when a filed cell other than `parent`'s explores q (see the file comment).  O(k F) for the k
-  /// cells filed in the 27 ranges around q's.
+  /// cells filed in the 27 ranges around q's (all filed under q's range), one hash lookup.
   bool explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const;
   /// The same with every filed cell taken as one of another name, whose rule is the stricter on every
   /// facet: true here implies explores() true whatever q's name, so the search can skip naming a pose
