@@ -486,6 +486,7 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
   thread_local std::vector<detail::CellCandidate> candidates;
   list_candidates(ctx, base_, name_, candidates);
   if (!ctx.prune || !build_pruned(candidates)) build_all(candidates);
+  index_rows();
 }
 
 void LinearizedCell::build_all(const std::vector<detail::CellCandidate>& candidates) {
@@ -690,8 +691,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
   if (!in_range(x)) return false;
   const double alpha = std::fabs(x[2]) / ctx_->radius;
   // Inside the linear cell: that bounds the reach, so the obstacle vertices left out are out of reach.
-  for (const HalfSpace& h : constraints_)
-    if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
+  if (!inside_rows(x)) return false;
   // The constraints a pruned cell left out provably hold inside its envelope only.
   if (pruned_)
     for (std::size_t k = 0; k < 3; ++k)
@@ -705,6 +705,40 @@ bool LinearizedCell::certified(const Vec3& x) const {
     if (!at) at.emplace(pose_at(x));
     if (!holds(s, *at, alpha, eps, false)) return false;
   }
+  return true;
+}
+
+void LinearizedCell::index_rows() {
+  const std::size_t n = constraints_.size();
+  rows_.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const HalfSpace& h = constraints_[i];
+    rows_[i] = h.a[0], rows_[n + i] = h.a[1], rows_[2 * n + i] = h.a[2], rows_[3 * n + i] = h.b + ctx_->tol;
+  }
+}
+
+bool LinearizedCell::inside_rows(const Vec3& x) const {
+  // Two rows at a time in SSE2's (or any target's) 2-wide vectors, the same products and sums as
+  // row by row, so the same verdict: a row's test a.x > b + tol was a quarter of a certification.
+  using V2 = double __attribute__((vector_size(16)));
+  using M2 = long long __attribute__((vector_size(16)));
+  const std::size_t n = constraints_.size();
+  const double* ax = rows_.data();
+  const double *ay = ax + n, *az = ay + n, *limit = az + n;
+  const V2 x0{x[0], x[0]}, x1{x[1], x[1]}, x2{x[2], x[2]};
+  M2 out{0, 0};
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) {
+    V2 a0, a1, a2, b;
+    std::memcpy(&a0, ax + i, sizeof a0);
+    std::memcpy(&a1, ay + i, sizeof a1);
+    std::memcpy(&a2, az + i, sizeof a2);
+    std::memcpy(&b, limit + i, sizeof b);
+    out |= a0 * x0 + a1 * x1 + a2 * x2 > b;
+  }
+  if (out[0] != 0 || out[1] != 0) return false;
+  for (; i < n; ++i)
+    if (ax[i] * x[0] + ay[i] * x[1] + az[i] * x[2] > limit[i]) return false;
   return true;
 }
 

@@ -165,7 +165,7 @@ class Search {
          const Query& query, const Pose& from, const Pose& to, std::optional<LinearizedCell> target_cell)
       : scene_(scene), query_(query), from_(from), to_(to), opt_(opt), term_(term), budget_(opt, term),
         env_(env), checker_(*env.checker), ctx_(env.context), disc_(env.disc),
-        target_cell_(std::move(target_cell)), index_(ctx_.radius, ctx_.step, ctx_.locate_tol) {
+        target_cell_(std::move(target_cell)), index_(ctx_.radius, ctx_.step, ctx_.alpha_max, ctx_.locate_tol) {
     min_step_ = 1e-3 * scene.robot_diameter();
     // theta is not wrapped (the path contract), so cells a turn apart are different cells; bound the
     // search to half a turn either way beyond the start and goal so that it is finite.

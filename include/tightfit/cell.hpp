@@ -196,6 +196,8 @@ class LinearizedCell {
   bool build_pruned(const std::vector<detail::CellCandidate>& candidates);
   bool in_range(const Vec3& x) const;  ///< within the cell's rotation and translation range
   bool certified(const Vec3& x) const;
+  void index_rows();                         ///< fills rows_ from constraints_
+  bool inside_rows(const Vec3& x) const;     ///< every row a.x <= b + tol
   /// The range, then every constraint the name implies, rows and exact values, as an unpruned cell
   /// checks them.
   bool certified_unpruned(const Vec3& x) const;
@@ -206,6 +208,8 @@ class LinearizedCell {
   Pose base_;
   CellName name_;
   std::vector<HalfSpace> constraints_;
+  /// constraints_ by coordinate, for inside_rows(): every a[0], every a[1], every a[2], every b + tol.
+  std::vector<double> rows_;
   std::vector<ConstraintSource> sources_;
   Polytope polytope_;
   bool pruned_ = false;           ///< some constraints were left out (build_pruned)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace tightfit::detail {
 
@@ -18,10 +19,13 @@ std::uint64_t name_digest(const CellName& name) {
   return h;
 }
 
-CellIndex::CellIndex(double radius, double step, double locate_tol)
-    : radius_(radius), step_(step), locate_tol_(locate_tol) {}
+CellIndex::CellIndex(double radius, double step, double alpha_max, double locate_tol)
+    : radius_(radius), step_(step), locate_tol_(locate_tol),
+      bucket_{0.5 * step, 0.5 * step, 0.5 * radius * alpha_max} {}
 
-std::uint64_t CellIndex::range_key(long a, long x, long y) {
+long CellIndex::bucket_of(double v, int axis) const { return static_cast<long>(std::floor(v / bucket_[axis])); }
+
+std::uint64_t CellIndex::bucket_key(long a, long x, long y) {
   auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffu; };
   return (u(a) << 42) | (u(x) << 21) | u(y);
 }
@@ -53,16 +57,30 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
     c.crossable.push_back(cell.facet_is_crossable(f) ? 1 : 0);
   }
   heap_bytes_ += c.facets.capacity() * sizeof(HalfSpace) + c.range_facet.capacity() + c.crossable.capacity() +
-                 c.name.regions.capacity() * sizeof(int) + c.name.guards.capacity() * sizeof(Guard) + 27 * sizeof(int);
-  const long key_a = c.name.angle_bucket, key_x = c.name.x_bucket, key_y = c.name.y_bucket;
+                 c.name.regions.capacity() * sizeof(int) + c.name.guards.capacity() * sizeof(Guard);
+  c.range = {c.name.angle_bucket, c.name.x_bucket, c.name.y_bucket};
+  const Vec3 lo = c.lo, hi = c.hi;
+  const bool empty = P.vertices.empty();  // its box is empty: it contains no pose, so it is not filed
   cells_.push_back(std::move(c));
-  // Filed under every range a query can come from (its own and the 26 around it), so that a query
-  // looks up its own range alone: the same cells, one hash lookup instead of 27 (explores_in_ranges
-  // was 4 % of Barriers' plan, most of it in the lookups).
+  if (empty) return;
+  // Filed under every bucket its box meets: a pose in the box is in one of them.  Buckets are half a
+  // range wide, so a query meets few cells whose box does not hold it (explores_in_ranges was 6 % of
+  // Barriers' search, most of it cells of the 27 ranges around a pose whose box missed it).
   const int index = static_cast<int>(cells_.size()) - 1;
-  for (long da = -1; da <= 1; ++da)
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) by_range_[range_key(key_a + da, key_x + dx, key_y + dy)].push_back(index);
+  long from[3], to[3];
+  long count = 1;
+  for (int k = 0; k < 3; ++k) {
+    from[k] = bucket_of(lo[k], k), to[k] = bucket_of(hi[k], k);
+    count *= to[k] - from[k] + 1;
+  }
+  if (count > kMaxBuckets) {  // not by construction (a cell spans at most 5 buckets each way)
+    wide_.push_back(index);
+    return;
+  }
+  for (long a = from[2]; a <= to[2]; ++a)
+    for (long x = from[0]; x <= to[0]; ++x)
+      for (long y = from[1]; y <= to[1]; ++y) by_bucket_[bucket_key(a, x, y)].push_back(index);
+  heap_bytes_ += static_cast<std::size_t>(count) * sizeof(int);
 }
 
 bool CellIndex::explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const {
@@ -76,15 +94,23 @@ bool CellIndex::explores_by_any_name(const Pose& q, const CellName& range, int p
 bool CellIndex::explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
                                    int parent, bool careful) const {
   const Vec3 p{q.x, q.y, radius_ * q.theta};
-  const auto it = by_range_.find(range_key(range.angle_bucket, range.x_bucket, range.y_bucket));
-  if (it == by_range_.end()) return false;
-  for (int i : it->second) {
+  // The cells of the 27 ranges around q's whose box holds p.
+  auto explores = [&](int i) {
     const FiledCell& c = cells_[static_cast<std::size_t>(i)];
     if (p[0] < c.lo[0] || p[0] > c.hi[0] || p[1] < c.lo[1] || p[1] > c.hi[1] || p[2] < c.lo[2] || p[2] > c.hi[2])
-      continue;
+      return false;
+    if (std::labs(c.range[0] - range.angle_bucket) > 1 || std::labs(c.range[1] - range.x_bucket) > 1 ||
+        std::labs(c.range[2] - range.y_bucket) > 1)
+      return false;
     // A child lies on its parent's boundary, so the parent is not asked.
-    if (c.id != parent && inside(c, q, name, digest, careful)) return true;
-  }
+    return c.id != parent && inside(c, q, name, digest, careful);
+  };
+  for (int i : wide_)
+    if (explores(i)) return true;
+  const auto it = by_bucket_.find(bucket_key(bucket_of(p[2], 2), bucket_of(p[0], 0), bucket_of(p[1], 1)));
+  if (it == by_bucket_.end()) return false;
+  for (int i : it->second)
+    if (explores(i)) return true;
   return false;
 }
 
@@ -105,13 +131,14 @@ bool CellIndex::inside(const FiledCell& c, const Pose& q, const CellName* name, 
 
 std::size_t CellIndex::memory_bytes() const {
   constexpr std::size_t map_entry = sizeof(std::uint64_t) + sizeof(std::vector<int>) + 2 * sizeof(void*);
-  return cells_.capacity() * sizeof(FiledCell) + heap_bytes_ + by_range_.bucket_count() * sizeof(void*) +
-         by_range_.size() * map_entry;
+  return cells_.capacity() * sizeof(FiledCell) + heap_bytes_ + by_bucket_.bucket_count() * sizeof(void*) +
+         by_bucket_.size() * map_entry + wide_.capacity() * sizeof(int);
 }
 
 void CellIndex::clear() {
   cells_ = {};  // not clear(): give the memory back
-  by_range_ = {};
+  by_bucket_ = {};
+  wide_ = {};
   heap_bytes_ = 0;
 }
 

@@ -9,11 +9,13 @@
 // careful variant, run before the search says no_path, lets a cell of another name explore only the
 // poses deep inside it.
 //
-// Cells are filed by their base pose's rotation and translation range; a cell reaches one range
-// beyond its own, so it is filed under its own range and the 26 around it, and a query looks at its
-// own range alone.
+// A query looks at the cells of the 27 ranges around the pose's rotation and translation range (a cell
+// reaches one range beyond its own) whose box of vertices holds the pose.  To find them, each cell is
+// filed under every bucket of a grid in (x, y, R theta) that its box meets -- buckets half a range
+// wide -- and a query reads the pose's bucket alone.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -30,15 +32,15 @@ std::uint64_t name_digest(const CellName& name);
 
 class CellIndex {
  public:
-  /// `radius` is R (the cell's third coordinate is R theta), `step` the cell's translation range,
-  /// `locate_tol` how far outside a facet a pose still counts as on it.
-  CellIndex(double radius, double step, double locate_tol);
+  /// `radius` is R (the cell's third coordinate is R theta), `step` the cell's translation range and
+  /// `alpha_max` its rotation range, `locate_tol` how far outside a facet a pose still counts as on it.
+  CellIndex(double radius, double step, double alpha_max, double locate_tol);
 
   /// Files the expanded cell of search node `id`, based at `base`, with its canonical form.  The name
-  /// is moved in (the node has no more use for it).  O(F) for F facets, and 27 hash insertions.
+  /// is moved in (the node has no more use for it).  O(F) for F facets, and at most 125 buckets.
   void file(int id, const Pose& base, CellName name, std::uint64_t digest, const LinearizedCell& cell);
   /// True when a filed cell other than `parent`'s explores q (see the file comment).  O(k F) for the k
-  /// cells filed in the 27 ranges around q's (all filed under q's range), one hash lookup.
+  /// cells filed in q's bucket, one hash lookup.
   bool explores(const Pose& q, const CellName& name, std::uint64_t digest, int parent, bool careful) const;
   /// The same with every filed cell taken as one of another name, whose rule is the stricter on every
   /// facet: true here implies explores() true whatever q's name, so the search can skip naming a pose
@@ -65,6 +67,7 @@ class CellIndex {
     /// tight passage thousands share a range; measured on a generated keyhole at 0.5 %, 30 % of the
     /// plan's time was those tests).  Only a filter: a pose in the box still takes every facet test.
     Vec3 lo{}, hi{};
+    std::array<long, 3> range{};  ///< the name's angle, x and y bucket
   };
   /// Offsetting a facet by t moves a vertex of the cell by t / sin(phi / 2) at a wedge of angle phi,
   /// so the margin covers wedges down to about 7 degrees.  A sharper wedge can at worst make a pose
@@ -75,11 +78,16 @@ class CellIndex {
   bool inside(const FiledCell& c, const Pose& q, const CellName* name, std::uint64_t digest, bool careful) const;
   bool explores_in_ranges(const Pose& q, const CellName& range, const CellName* name, std::uint64_t digest,
                           int parent, bool careful) const;
-  static std::uint64_t range_key(long a, long x, long y);
+  static std::uint64_t bucket_key(long a, long x, long y);
+  long bucket_of(double v, int axis) const;  ///< the grid bucket of coordinate v along axis (x, y, R theta)
+  /// More buckets than a cell's box can meet (5 a side); a cell that would is checked by every query.
+  static constexpr long kMaxBuckets = 1000;
 
   double radius_, step_, locate_tol_;
+  double bucket_[3];  ///< the grid's bucket size along x, y and R theta
   std::vector<FiledCell> cells_;
-  std::unordered_map<std::uint64_t, std::vector<int>> by_range_;  ///< indices into cells_
+  std::unordered_map<std::uint64_t, std::vector<int>> by_bucket_;  ///< indices into cells_
+  std::vector<int> wide_;  ///< cells in no bucket, checked by every query
   std::size_t heap_bytes_ = 0;
 };
 

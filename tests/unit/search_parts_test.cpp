@@ -54,7 +54,7 @@ TEST(CellIndex, AFiledCellExploresItsInteriorButNotItsRangeSides) {
   const Pose base{0, 0, 0};
   const LinearizedCell cell(ctx, base);
   ASSERT_FALSE(cell.empty());
-  detail::CellIndex index(ctx.radius, ctx.step, ctx.locate_tol);
+  detail::CellIndex index(ctx.radius, ctx.step, ctx.alpha_max, ctx.locate_tol);
   const CellName name = cell.name();
   const std::uint64_t digest = detail::name_digest(name);
   index.file(7, base, name, digest, cell);
@@ -96,7 +96,7 @@ TEST(CellIndex, ExploredByAnyNameImpliesExploredByItsOwnName) {
   const Scene s = test_scene();
   const FreeSpaceCover cover(s);
   const CellContext ctx = context(s, cover);
-  detail::CellIndex index(ctx.radius, ctx.step, ctx.locate_tol);
+  detail::CellIndex index(ctx.radius, ctx.step, ctx.alpha_max, ctx.locate_tol);
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> x(-4, 7), y(-4, 0.4), th(-0.5, 0.5), small(-0.3, 0.3);
   std::vector<Pose> bases;
