@@ -487,6 +487,9 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
   list_candidates(ctx, base_, name_, candidates);
   if (!ctx.prune || !build_pruned(candidates)) build_all(candidates);
   index_rows();
+  // Once per facet: the moves and the cell index both ask, and each answer places a robot point.
+  crossable_.resize(polytope_.facets.size());
+  for (std::size_t f = 0; f < polytope_.facets.size(); ++f) crossable_[f] = crossable_at(f) ? 1 : 0;
 }
 
 void LinearizedCell::build_all(const std::vector<detail::CellCandidate>& candidates) {
@@ -607,7 +610,7 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   return true;
 }
 
-bool LinearizedCell::facet_is_crossable(std::size_t f) const {
+bool LinearizedCell::crossable_at(std::size_t f) const {
   const int c = polytope_.facets[f].constraint;
   if (c < 0) return true;  // the cell's own rotation or translation range
   const ConstraintSource& s = source(c);

@@ -176,7 +176,7 @@ class LinearizedCell {
   }
   /// True when facet f is a way out of the cell: an artificial wall, a guard's extension, or the
   /// cell's rotation or translation range.
-  bool facet_is_crossable(std::size_t f) const;
+  bool facet_is_crossable(std::size_t f) const { return crossable_[f] != 0; }
 
   Vec3 step_to(const Pose& q) const;   ///< the step x that moves base() to q
   Pose pose_at(const Vec3& x) const;   ///< the pose base() + x
@@ -196,6 +196,7 @@ class LinearizedCell {
   bool build_pruned(const std::vector<detail::CellCandidate>& candidates);
   bool in_range(const Vec3& x) const;  ///< within the cell's rotation and translation range
   bool certified(const Vec3& x) const;
+  bool crossable_at(std::size_t f) const;  ///< facet_is_crossable, computed
   void index_rows();                         ///< fills rows_ from constraints_
   bool inside_rows(const Vec3& x) const;     ///< every row a.x <= b + tol
   /// The range, then every constraint the name implies, rows and exact values, as an unpruned cell
@@ -210,6 +211,7 @@ class LinearizedCell {
   std::vector<HalfSpace> constraints_;
   /// constraints_ by coordinate, for inside_rows(): every a[0], every a[1], every a[2], every b + tol.
   std::vector<double> rows_;
+  std::vector<char> crossable_;  ///< per facet: facet_is_crossable
   std::vector<ConstraintSource> sources_;
   Polytope polytope_;
   bool pruned_ = false;           ///< some constraints were left out (build_pruned)

@@ -398,6 +398,43 @@ TEST(HalfSpaceClipper, BatchesGiveTheFacetsOfTheWhole) {
   EXPECT_GT(facets, 300 * 10);
 }
 
+TEST(HalfSpaceClipper, ResetIsAFreshClipper) {
+  // One clipper reset for every cell, as LinearizedCell keeps one per thread, against a new clipper
+  // per cell: the same polytopes to the bit, also after a cell that ended empty.
+  std::mt19937_64 gen(91);
+  auto uniform = [&](double a, double b) { return a + (b - a) * static_cast<double>(gen() >> 11) * 0x1p-53; };
+  HalfSpaceClipper reused({0, 0, 0}, {1, 1, 1});
+  int nonempty = 0, emptied = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 lo{-uniform(0.2, 2.0), -uniform(0.2, 2.0), -uniform(0.2, 2.0)};
+    const Vec3 hi{uniform(0.2, 2.0), uniform(0.2, 2.0), uniform(0.2, 2.0)};
+    std::vector<HalfSpace> hs;
+    std::vector<int> ids;
+    const int n = 4 + static_cast<int>(gen() % 80);
+    for (int i = 0; i < n; ++i) {
+      const Vec3 a{uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)};
+      // Every fifth cell has a plane that misses the box: it ends empty.
+      const double b = (t % 5 == 4 && i == n / 2) ? -10.0 : uniform(0.05, 1.5);
+      hs.push_back({a, b, i});
+      ids.push_back(2 * i);
+    }
+    HalfSpaceClipper fresh(lo, hi, 1e-12);
+    reused.reset(lo, hi, 1e-12);
+    const bool a = fresh.clip(hs, ids), b = reused.clip(hs, ids);
+    ASSERT_EQ(a, b) << "cell " << t;
+    const Polytope pa = fresh.result(), pb = reused.result();
+    ASSERT_EQ(pa.vertices, pb.vertices) << "cell " << t;
+    ASSERT_EQ(pa.facets.size(), pb.facets.size()) << "cell " << t;
+    for (std::size_t f = 0; f < pa.facets.size(); ++f) {
+      EXPECT_EQ(pa.facets[f].constraint, pb.facets[f].constraint);
+      EXPECT_EQ(pa.facets[f].vertices, pb.facets[f].vertices);
+    }
+    (pa.empty() ? emptied : nonempty) += 1;
+  }
+  EXPECT_GE(emptied, 40);
+  EXPECT_GE(nonempty, 100);
+}
+
 TEST(HalfSpaceClipper, EmptyStaysEmpty) {
   HalfSpaceClipper clipper({0, 0, 0}, {1, 1, 1});
   const std::vector<HalfSpace> away{{{1, 0, 0}, -0.5, 0}};  // x <= -0.5 misses the box
