@@ -21,7 +21,7 @@ std::uint64_t name_digest(const CellName& name) {
 
 CellIndex::CellIndex(double radius, double step, double alpha_max, double locate_tol)
     : radius_(radius), step_(step), locate_tol_(locate_tol),
-      bucket_{0.5 * step, 0.5 * step, 0.5 * radius * alpha_max} {}
+      bucket_{step, step, radius * alpha_max} {}
 
 long CellIndex::bucket_of(double v, int axis) const { return static_cast<long>(std::floor(v / bucket_[axis])); }
 
@@ -63,9 +63,10 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
   const bool empty = P.vertices.empty();  // its box is empty: it contains no pose, so it is not filed
   cells_.push_back(std::move(c));
   if (empty) return;
-  // Filed under every bucket its box meets: a pose in the box is in one of them.  Buckets are half a
-  // range wide, so a query meets few cells whose box does not hold it (explores_in_ranges was 6 % of
-  // Barriers' search, most of it cells of the 27 ranges around a pose whose box missed it).
+  // Filed under every bucket its box meets: a pose in the box is in one of them.  Buckets are a range
+  // wide, so a query meets fewer cells whose box does not hold it than the 27 ranges around it hold
+  // (queries on Barriers 26.4 M -> 18.2 M instructions).  Half a range saved 1.7 M more there but
+  // cost small searches more in filing than it saved (BugTrap_planar, 55 cells: 0.4 -> 2.0 M).
   const int index = static_cast<int>(cells_.size()) - 1;
   long from[3], to[3];
   long count = 1;
@@ -73,7 +74,7 @@ void CellIndex::file(int id, const Pose& base, CellName name, std::uint64_t dige
     from[k] = bucket_of(lo[k], k), to[k] = bucket_of(hi[k], k);
     count *= to[k] - from[k] + 1;
   }
-  if (count > kMaxBuckets) {  // not by construction (a cell spans at most 5 buckets each way)
+  if (count > kMaxBuckets) {  // not by construction (a cell's box meets at most 4 buckets each way)
     wide_.push_back(index);
     return;
   }

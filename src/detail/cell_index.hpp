@@ -11,8 +11,8 @@
 //
 // A query looks at the cells of the 27 ranges around the pose's rotation and translation range (a cell
 // reaches one range beyond its own) whose box of vertices holds the pose.  To find them, each cell is
-// filed under every bucket of a grid in (x, y, R theta) that its box meets -- buckets half a range
-// wide -- and a query reads the pose's bucket alone.
+// filed under every bucket of a grid in (x, y, R theta) that its box meets -- buckets a range wide --
+// and a query reads the pose's bucket alone.
 #pragma once
 
 #include <array>
@@ -37,7 +37,7 @@ class CellIndex {
   CellIndex(double radius, double step, double alpha_max, double locate_tol);
 
   /// Files the expanded cell of search node `id`, based at `base`, with its canonical form.  The name
-  /// is moved in (the node has no more use for it).  O(F) for F facets, and at most 125 buckets.
+  /// is moved in (the node has no more use for it).  O(F) for F facets, and at most 64 buckets.
   void file(int id, const Pose& base, CellName name, std::uint64_t digest, const LinearizedCell& cell);
   /// True when a filed cell other than `parent`'s explores q (see the file comment).  O(k F) for the k
   /// cells filed in q's bucket, one hash lookup.
@@ -80,7 +80,7 @@ class CellIndex {
                           int parent, bool careful) const;
   static std::uint64_t bucket_key(long a, long x, long y);
   long bucket_of(double v, int axis) const;  ///< the grid bucket of coordinate v along axis (x, y, R theta)
-  /// More buckets than a cell's box can meet (5 a side); a cell that would is checked by every query.
+  /// More buckets than a cell's box can meet (4 a side); a cell that would is checked by every query.
   static constexpr long kMaxBuckets = 1000;
 
   double radius_, step_, locate_tol_;
