@@ -10,6 +10,7 @@
 #include <limits>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -485,6 +486,10 @@ LinearizedCell::LinearizedCell(const CellContext& ctx, const Pose& base, CellNam
   thread_local std::vector<detail::CellCandidate> candidates;
   list_candidates(ctx, base_, name_, candidates);
   if (!ctx.prune || !build_pruned(candidates)) build_all(candidates);
+  index_rows();
+  // Once per facet: the moves and the cell index both ask, and each answer places a robot point.
+  crossable_.resize(polytope_.facets.size());
+  for (std::size_t f = 0; f < polytope_.facets.size(); ++f) crossable_[f] = crossable_at(f) ? 1 : 0;
 }
 
 void LinearizedCell::build_all(const std::vector<detail::CellCandidate>& candidates) {
@@ -543,7 +548,8 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   thread_local std::vector<int> ids;
   batch.clear();
   ids.clear();
-  HalfSpaceClipper clipper(box.lo, box.hi, ctx.tol);
+  thread_local HalfSpaceClipper clipper(box.lo, box.hi, ctx.tol);
+  clipper.reset(box.lo, box.hi, ctx.tol);
   Envelope env(grow(box, delta), R);
   std::size_t in_batch = 0, batch_size = 16;
   auto flush = [&] {
@@ -604,7 +610,7 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
   return true;
 }
 
-bool LinearizedCell::facet_is_crossable(std::size_t f) const {
+bool LinearizedCell::crossable_at(std::size_t f) const {
   const int c = polytope_.facets[f].constraint;
   if (c < 0) return true;  // the cell's own rotation or translation range
   const ConstraintSource& s = source(c);
@@ -652,17 +658,25 @@ double LinearizedCell::exact_value(const ConstraintSource& s, const Placement& a
   return dot(N, o - at(piece[e]));
 }
 
+namespace {
+/// Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
+/// against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
+inline double curvature_bound(const ConstraintSource& s, double alpha, double eps) {
+  return s.kind == ConstraintSource::Kind::point_in_region ? alpha * alpha * s.lever
+                                                           : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
+}
+/// f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
+/// relative to the turning robot.  With the chord bound losing at most M / 8, a constraint with that
+/// much slack holds along the whole step -- the verdict the exact test would give.
+inline bool holds_by_motion(const ConstraintSource& s, double alpha, double eps, double M) {
+  return s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0;
+}
+}  // namespace
+
 bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, double alpha, double eps,
                            bool quick) const {
-  // Bound on |f''| along the step: alpha^2 |u| for a point in a region; for an obstacle vertex
-  // against a turning edge, alpha^2 (|d| + |eps|) + 2 |alpha| |eps| (the cross term).
-  const double M = s.kind == ConstraintSource::Kind::point_in_region
-                       ? alpha * alpha * s.lever
-                       : alpha * alpha * (s.lever + eps) + 2.0 * alpha * eps;
-  // f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
-  // relative to the turning robot.  With the chord bound below losing at most M / 8, a constraint
-  // with that much slack holds along the whole step -- the verdict the exact test would give.
-  if (quick && s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0) return true;
+  const double M = curvature_bound(s, alpha, eps);
+  if (quick && holds_by_motion(s, alpha, eps, M)) return true;
   const double f0 = std::max(s.slack0, 0.0);
   const double f1 = exact_value(s, at);
   // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
@@ -680,16 +694,54 @@ bool LinearizedCell::certified(const Vec3& x) const {
   if (!in_range(x)) return false;
   const double alpha = std::fabs(x[2]) / ctx_->radius;
   // Inside the linear cell: that bounds the reach, so the obstacle vertices left out are out of reach.
-  for (const HalfSpace& h : constraints_)
-    if (h.a[0] * x[0] + h.a[1] * x[1] + h.a[2] * x[2] > h.b + ctx_->tol) return false;
+  if (!inside_rows(x)) return false;
   // The constraints a pruned cell left out provably hold inside its envelope only.
   if (pruned_)
     for (std::size_t k = 0; k < 3; ++k)
       if (x[k] < envelope_lo_[k] || x[k] > envelope_hi_[k]) return certified_unpruned(x);
   const double eps = std::hypot(x[0], x[1]);
-  const Placement at(pose_at(x));  // one sine and cosine for all the constraints
-  for (const ConstraintSource& s : sources_)
-    if (!holds(s, at, alpha, eps, pruned_)) return false;
+  // The motion bound inline (it settles most constraints of a pruned cell), then one sine and
+  // cosine for all the constraints it does not.
+  std::optional<Placement> at;
+  for (const ConstraintSource& s : sources_) {
+    if (pruned_ && holds_by_motion(s, alpha, eps, curvature_bound(s, alpha, eps))) continue;
+    if (!at) at.emplace(pose_at(x));
+    if (!holds(s, *at, alpha, eps, false)) return false;
+  }
+  return true;
+}
+
+void LinearizedCell::index_rows() {
+  const std::size_t n = constraints_.size();
+  rows_.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const HalfSpace& h = constraints_[i];
+    rows_[i] = h.a[0], rows_[n + i] = h.a[1], rows_[2 * n + i] = h.a[2], rows_[3 * n + i] = h.b + ctx_->tol;
+  }
+}
+
+bool LinearizedCell::inside_rows(const Vec3& x) const {
+  // Two rows at a time in SSE2's (or any target's) 2-wide vectors, the same products and sums as
+  // row by row, so the same verdict: a row's test a.x > b + tol was a quarter of a certification.
+  using V2 = double __attribute__((vector_size(16)));
+  using M2 = long long __attribute__((vector_size(16)));
+  const std::size_t n = constraints_.size();
+  const double* ax = rows_.data();
+  const double *ay = ax + n, *az = ay + n, *limit = az + n;
+  const V2 x0{x[0], x[0]}, x1{x[1], x[1]}, x2{x[2], x[2]};
+  M2 out{0, 0};
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) {
+    V2 a0, a1, a2, b;
+    std::memcpy(&a0, ax + i, sizeof a0);
+    std::memcpy(&a1, ay + i, sizeof a1);
+    std::memcpy(&a2, az + i, sizeof a2);
+    std::memcpy(&b, limit + i, sizeof b);
+    out |= a0 * x0 + a1 * x1 + a2 * x2 > b;
+  }
+  if (out[0] != 0 || out[1] != 0) return false;
+  for (; i < n; ++i)
+    if (ax[i] * x[0] + ay[i] * x[1] + az[i] * x[2] > limit[i]) return false;
   return true;
 }
 
