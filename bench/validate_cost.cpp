@@ -1,6 +1,8 @@
 // The cost of certifying a path per segment (tightfit::validate_path, as `tightfit validate` runs it),
 // on the Table I scenes' planned paths written and read back in OMPL's path format, and on OMPL.app's
-// shipped solution paths; and the cost of one state validity check (what an OMPL planner asks of
+// shipped solution paths, beside the same segments certified by conservative advancement alone
+// (check_motion_by_advancement: the bisection without the closed-form motion test, pose checks of the
+// segments' end poses counted per segment, one run); and the cost of one state validity check (what an OMPL planner asks of
 // every state) on OMPL.app's problems.  Prints markdown tables; every figure is measured on this
 // machine.
 //
@@ -62,11 +64,24 @@ Timing time_validation(const Scene& scene, const std::vector<Pose>& path, int di
   return t;
 }
 
+/// The same segments by conservative advancement alone (check_motion_by_advancement, without the
+/// closed-form motion test): pose checks and time, one run.
+std::pair<long, double> by_advancement(const Scene& scene, const std::vector<Pose>& path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PoseChecker checker(scene);
+  long checks = 0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) checks += check_motion_by_advancement(checker, path[i], path[i + 1]).checks;
+  return {checks, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
 void row(const std::string& name, const std::string& source, const Scene& scene, const std::vector<Pose>& path, int digits) {
   const Timing t = time_validation(scene, path, digits);
-  const double per_segment = t.v.segments ? t.median_s / static_cast<double>(t.v.segments) : 0.0;
-  std::printf("| %s | %s | %zu | %ld | %s | %.3f | %.2f | %.3f |\n", name.c_str(), source.c_str(), t.v.segments,
-              t.v.checks, t.v.valid ? "valid" : "INVALID", 1e3 * t.median_s, 1e6 * per_segment, 1e3 * per_segment * 99.0);
+  const double segments = std::max(1.0, static_cast<double>(t.v.segments));
+  const double per_segment = t.median_s / segments;
+  const auto [adv_checks, adv_s] = by_advancement(scene, path);
+  std::printf("| %s | %s | %zu | %ld | %s | %.3f | %.2f | %.3f | %ld | %.2f |\n", name.c_str(), source.c_str(),
+              t.v.segments, t.v.checks, t.v.valid ? "valid" : "INVALID", 1e3 * t.median_s, 1e6 * per_segment,
+              1e3 * per_segment * 99.0, adv_checks, 1e6 * adv_s / segments);
 }
 
 /// The contact policy by the exact predicates alone (the reference the filter of collides avoids).
@@ -152,8 +167,9 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("## Path certification cost (validate_path, median of >= 5 runs)\n\n");
-  std::printf("| path | source | segments | pose checks | verdict | ms per path | us per segment | ms per 100-state path |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| path | source | segments | pose checks | verdict | ms per path | us per segment | ms per 100-state path "
+              "| pose checks, advancement alone | us per segment, advancement alone |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"wrench", "feeder", "rail", "fish", "rail_6", "rail_2"}) {
     const std::string file = scenes + "/" + name + ".json";
     if (!fs::exists(file)) continue;

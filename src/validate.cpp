@@ -32,6 +32,39 @@
 // when inside F.  Where an end pose is itself in (allowed, <= tol) contact the bound degrades to 2 tol.
 // Obstacles are treated one at a time: a robot point on the seam of two overlapping obstacles is measured
 // against each, not against their union.
+//
+// What the motion test guarantees
+// -------------------------------
+// motion_certified decides an interval [s, u] of a segment at once where the distance bound cannot
+// (d = 0 in sliding contact).  Its claim, with tau = tol for an exact checker and 2 tol for a tolerant
+// one (whose checked poses may already be tol deep): if the pose at s passes the pose check, then for
+// every t in [s, u] and every forbidden set F (an obstacle, the outside of the boundary), no point of the
+// robot lies in F deeper than tau and no point of F lies in the robot deeper than tau -- the same bound
+// as the distance test (tol; 2 tol from tolerant end poses).
+//
+// Proof.  Let D = {x in F : dist(x, bd F) > tau} (open) and suppose some pose of [s, u] has a robot
+// point in D.  New points enter the robot only through its boundary, so there is a first time t* at which
+// a boundary point x of the robot touches the closure of D without the robot meeting D; then x is at
+// depth exactly tau.  Either
+//   (1) x is a robot vertex.  Its nearest boundary point of F is inside an edge e (x is at signed
+//       distance tau behind e's line and projects onto e, beyond the projections of e's convex ends'
+//       eroded corners -- nearer to them another edge is closer than tau) or a reflex vertex w of F
+//       (|x - w| = tau with x - w in the cone of the two edge normals: x lies in the window of one of
+//       the two chords that split that arc at the bisector);
+//   (2) or x is inside a robot edge E that touches the closure of D from outside: the depth along E has
+//       a local maximum tau at x, so x has two nearest features of bd F.  If F is regular at tau (no vertex
+//       within 3 tau of an edge it is not an end of: FeatureRing::regular, checked once per polygon), the
+//       two are the edges at a convex vertex w and x is its eroded corner (the miter point at depth tau
+//       from both lines); an edge and its reflex end meet smoothly and cannot give a maximum.
+// The same holds with robot and F exchanged (in the robot's frame F moves rigidly).  So it suffices that
+// none of these events happens on [s, u]: a robot vertex at depth tau behind an obstacle edge within its
+// trimmed extent, or in a chord window of an obstacle reflex vertex, an obstacle's eroded corner on a
+// robot edge, and the three mirrored ones.  Each is a pair of functions of t (signed distance f to a
+// line, position g along it) of the form K + B t + Re[(Z0 + Z1 t) e^{i theta(t)}]; their ranges come from
+// the Bernstein hull of the cubic Hermite interpolant plus its remainder and a rounding margin (see
+// motion_certified), refined by halving where undecided.  A pair is decided when either range misses its
+// window.  An irregular polygon within reach, an irregular robot, more than 2^12 halvings or the pair
+// budget leave the interval undecided, and it is bisected as before.
 #include "tightfit/validate.hpp"
 
 #include "detail/scene_input.hpp"
@@ -42,6 +75,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -514,6 +548,343 @@ bool ObstacleGrid::query(const Box& b, double radius, std::vector<int>& out) con
 
 }  // namespace detail
 
+// ---- The closed-form motion test ------------------------------------------------------------------
+//
+// (validate.cpp's header, "What the motion test guarantees", states the claim and its proof.)  Along a
+// segment q(t) = q0 + t (q1 - q0), a robot-frame point r is at pos(t) + Rot(theta(t)) r, so its signed
+// distance to a fixed line is f(t) = K + B t + Re[Z e^{i theta(t)}]; a fixed point against a robot-frame
+// line gives f(t) = K + Re[(Z0 + Z1 t) e^{i theta(t)}].  Over an interval of width h, f lies within the
+// Bernstein hull of its cubic Hermite interpolant (end values and derivatives, computed exactly in
+// closed form) widened by the Hermite remainder max|f''''| h^4 / 384, with
+// |f''''| <= omega^4 |Z| + 4 |omega|^3 |Z1|: an interval bound that is tight to fourth order, so a
+// vertex sliding along an edge (f = 0 throughout) is decided in one or a few evaluations, where a
+// distance bound needs hundreds of bisections.
+
+namespace detail {
+
+struct FeatureRing {
+  std::vector<Vec2> v;       ///< vertices
+  std::vector<Vec2> n, t;    ///< per edge k (v[k] -> v[k+1]): unit normal into the forbidden side, unit tangent
+  std::vector<double> len;   ///< edge lengths
+  std::vector<Box> ebox;     ///< edge boxes
+  std::vector<char> convex;  ///< per vertex: convex toward the forbidden side
+  std::vector<Vec2> miter;   ///< per convex vertex: the corner of the polygon eroded by tau
+  /// Per edge: the part of it (from its start, from its end) where a point at depth tau can have the
+  /// edge as its nearest feature: beyond the projection of a convex end's eroded corner.
+  std::vector<double> trim0, trim1;
+  struct Chord {
+    Vec2 w, m, t;  ///< reflex vertex, chord normal (away from w), chord tangent
+    double f_lo, f_hi, g_lo, g_hi;
+    int vertex;
+  };
+  std::vector<Chord> chords;  ///< two per reflex vertex: the arc of radius tau around it lies in their windows
+  Box box;
+  bool regular = false;  ///< every vertex farther than 3 tau from every edge not incident to it
+};
+
+struct MotionFeatures {
+  double tau = 0.0;
+  FeatureRing robot;
+  std::vector<double> vertex_norm, miter_norm;  ///< |r| of the robot's vertices and miter corners
+  std::vector<FeatureRing> obstacles;
+  FeatureRing boundary;
+  bool has_boundary = false;
+};
+
+}  // namespace detail
+
+namespace {
+
+/// Regularity of a ring at tau (the premise of the medial-axis step of the proof): no vertex within
+/// 3 tau of an edge it is not an end of.  Vertices sorted by x; each edge looks at those in its box.
+bool ring_regular(const Polygon& p, double tau) {
+  const std::size_t m = p.size();
+  if (m < 3) return false;
+  std::vector<int> order(m);
+  for (std::size_t k = 0; k < m; ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return p[static_cast<std::size_t>(a)].x < p[static_cast<std::size_t>(b)].x; });
+  const double r = 3.0 * tau;
+  for (std::size_t j = 0; j < m; ++j) {
+    const Vec2 a = p[j], b = p[(j + 1) % m];
+    const Box e = segment_box(a, b);
+    auto it = std::lower_bound(order.begin(), order.end(), e.lo.x - r,
+                               [&](int k, double x) { return p[static_cast<std::size_t>(k)].x < x; });
+    for (; it != order.end() && p[static_cast<std::size_t>(*it)].x <= e.hi.x + r; ++it) {
+      const std::size_t u = static_cast<std::size_t>(*it);
+      if (u == j || u == (j + 1) % m) continue;
+      const Vec2 w = p[u];
+      if (w.y < e.lo.y - r || w.y > e.hi.y + r) continue;
+      if (!(point_segment_distance(w, a, b) > r)) return false;
+    }
+  }
+  return true;
+}
+
+/// `forbid_left`: the forbidden side is left of the counter-clockwise ring (an obstacle, the robot's
+/// interior); else right of it (outside the boundary).
+detail::FeatureRing build_ring(const Polygon& p, bool forbid_left, double tau) {
+  detail::FeatureRing f;
+  const std::size_t m = p.size();
+  f.v = p;
+  f.box = bounding_box(p);
+  f.n.resize(m), f.t.resize(m), f.len.resize(m), f.ebox.resize(m), f.convex.assign(m, 0), f.miter.resize(m);
+  bool ok = m >= 3;
+  for (std::size_t k = 0; k < m && ok; ++k) {
+    const Vec2 d = p[(k + 1) % m] - p[k];
+    f.len[k] = norm(d);
+    if (!(f.len[k] > 0.0)) ok = false;
+    else {
+      f.t[k] = (1.0 / f.len[k]) * d;
+      f.n[k] = forbid_left ? perp(f.t[k]) : -perp(f.t[k]);
+      f.ebox[k] = segment_box(p[k], p[(k + 1) % m]);
+    }
+  }
+  for (std::size_t k = 0; k < m && ok; ++k) {
+    const Vec2 n1 = f.n[(k + m - 1) % m], n2 = f.n[k];
+    const double turn = cross(f.t[(k + m - 1) % m], f.t[k]);
+    const Vec2 w = p[k];
+    if (forbid_left ? turn >= 0.0 : turn <= 0.0) {
+      f.convex[k] = 1;
+      const double c = 1.0 + dot(n1, n2);
+      if (!(c > 1e-12)) {
+        ok = false;  // a needle: its eroded corner is undefined
+        break;
+      }
+      f.miter[k] = w + (tau / c) * (n1 + n2);
+    } else {
+      // The eroded polygon's boundary near a reflex vertex is the arc of radius tau around it, over the
+      // cone between the two edge normals (angle phi < pi); split at the bisector b, each half lies in
+      // the window of its chord: distance along the chord normal in [tau cos(phi/4), tau], position
+      // along the chord between its end points.
+      const double phi = std::atan2(cross(n1, n2), dot(n1, n2));
+      const Vec2 b = rotate(n1, 0.5 * phi);
+      for (const auto& [a, c] : {std::pair{n1, b}, std::pair{b, n2}}) {
+        const Vec2 s = a + c, d = c - a;
+        const double ls = norm(s), ld = norm(d);
+        if (!(ls > 0.0) || !(ld > 0.0)) {
+          ok = false;
+          break;
+        }
+        detail::FeatureRing::Chord ch;
+        ch.w = w;
+        ch.m = (1.0 / ls) * s;
+        ch.t = (1.0 / ld) * d;
+        ch.f_lo = tau * dot(a, ch.m);
+        ch.f_hi = tau;
+        ch.g_lo = tau * dot(a, ch.t);
+        ch.g_hi = tau * dot(c, ch.t);
+        ch.vertex = static_cast<int>(k);
+        f.chords.push_back(ch);
+      }
+    }
+  }
+  // A point x = foot + tau n at distance g < g_c from a convex start w of edge k (g_c: where the eroded
+  // corner projects) is strictly closer than tau to the previous edge -- its distance to that edge's
+  // line runs linearly from tau |cos gamma| (g = 0) to tau (g = g_c), and its foot stays on the edge
+  // when the edge is at least max(tau, g_c) long -- so the edge is not its nearest feature.
+  f.trim0.assign(m, 0.0), f.trim1.assign(m, 0.0);
+  for (std::size_t k = 0; k < m && ok; ++k) {
+    const std::size_t prev = (k + m - 1) % m, next = (k + 1) % m;
+    if (f.convex[k]) {
+      const double g = dot(f.miter[k] - p[k], f.t[k]);
+      if (g > 0.0 && f.len[prev] >= 2.0 * std::max(tau, g)) f.trim0[k] = g * (1.0 - 1e-6);
+    }
+    if (f.convex[next]) {
+      const double g = dot(p[next] - f.miter[next], f.t[k]);
+      if (g > 0.0 && f.len[next] >= 2.0 * std::max(tau, g)) f.trim1[k] = g * (1.0 - 1e-6);
+    }
+  }
+  f.regular = ok && ring_regular(p, tau);
+  return f;
+}
+
+/// The pose at parameter t of the segment, as interpolate() computes it, with its rotation.
+struct Frame {
+  Vec2 pos;
+  double c, s;
+  Vec2 rot(Vec2 a) const { return {c * a.x - s * a.y, s * a.x + c * a.y}; }
+};
+
+Frame frame_at(const Pose& q0, const Pose& q1, double t) {
+  const Pose q = interpolate(q0, q1, t);
+  return {{q.x, q.y}, std::cos(q.theta), std::sin(q.theta)};
+}
+
+/// One feature pair: f = signed distance (into the forbidden side) and g = position along the line; the
+/// event is f in [f_lo, f_hi] and g in [g_lo, g_hi] at one time.
+struct Probe {
+  bool point_moves;  ///< robot-frame point p against the world line (o, n, t); else world point p against
+                     ///< the robot-frame line (o, n, t)
+  Vec2 p, o, n, t;
+  double f_lo, f_hi, g_lo, g_hi;
+  double m4;     ///< bound of |f''''| and |g''''| over the interval (per unit of segment parameter^4)
+  double round;  ///< bound of the rounding error of f, g and h f' / 3
+};
+
+struct Jet {
+  double f, df, g, dg;
+};
+
+Jet evaluate(const Probe& pr, const Frame& F, Vec2 dp, double omega) {
+  if (pr.point_moves) {
+    const Vec2 rp = F.rot(pr.p);
+    const Vec2 d = F.pos + rp - pr.o;
+    const Vec2 vel = dp + omega * perp(rp);
+    return {dot(pr.n, d), dot(pr.n, vel), dot(pr.t, d), dot(pr.t, vel)};
+  }
+  const Vec2 N = F.rot(pr.n), T = F.rot(pr.t), ro = F.rot(pr.o);
+  const Vec2 d = pr.p - (F.pos + ro);
+  const Vec2 dO = dp + omega * perp(ro);
+  return {dot(N, d), omega * dot(perp(N), d) - dot(N, dO), dot(T, d), omega * dot(perp(T), d) - dot(T, dO)};
+}
+
+/// Whether the event is ruled out on an interval of width h with jets a (start) and b (end).
+bool decided(const Probe& pr, const Jet& a, const Jet& b, double h) {
+  const double h2 = h * h;
+  const double err = pr.m4 * h2 * h2 / 384.0 + pr.round;
+  const auto misses = [&](double f0, double d0, double f1, double d1, double lo, double hi) {
+    const double b1 = f0 + h * d0 / 3.0, b2 = f1 - h * d1 / 3.0;
+    return std::max({f0, b1, b2, f1}) + err < lo || std::min({f0, b1, b2, f1}) - err > hi;
+  };
+  return misses(a.f, a.df, b.f, b.df, pr.f_lo, pr.f_hi) || misses(a.g, a.dg, b.g, b.dg, pr.g_lo, pr.g_hi);
+}
+
+constexpr int kMotionMaxDepth = 12;
+
+}  // namespace
+
+bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1, double s, double u, long budget) {
+  const detail::MotionFeatures& mf = checker.motion_features();
+  if (!mf.robot.regular || !(u > s)) return !(u > s);
+  const detail::FeatureRing& robot = mf.robot;
+  const double tau = mf.tau;
+  const Vec2 dp{q1.x - q0.x, q1.y - q0.y};
+  const double omega = q1.theta - q0.theta;
+  const double h = u - s;
+  const Frame fs = frame_at(q0, q1, s), fu = frame_at(q0, q1, u);
+  const double pmax = std::max(norm(fs.pos), norm(fu.pos));
+  const double theta_max = std::max(std::fabs(q0.theta), std::fabs(q1.theta));
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double radius = checker.robot_radius();
+  // The swept robot: each vertex's path over [s, u] lies within |r| (omega h)^2 / 8 of its chord.
+  const double place_err = 64.0 * eps * (pmax + radius * (2.0 + theta_max));
+  const double reach = tau + place_err;
+  const std::size_t n = robot.v.size();
+  thread_local std::vector<Box> vbox, mbox, ebox_r;
+  vbox.resize(n), mbox.resize(n), ebox_r.resize(n);
+  Box swept;
+  const double bend = 0.125 * omega * omega * h * h;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto grown = [&](Vec2 r, double rn) {
+      Box b = segment_box(fs.pos + fs.rot(r), fu.pos + fu.rot(r));
+      const double g = bend * rn + place_err;
+      return Box{{b.lo.x - g, b.lo.y - g}, {b.hi.x + g, b.hi.y + g}};
+    };
+    vbox[k] = grown(robot.v[k], mf.vertex_norm[k]);
+    if (robot.convex[k]) mbox[k] = grown(robot.miter[k], mf.miter_norm[k]);
+    swept.add(vbox[k].lo), swept.add(vbox[k].hi);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    ebox_r[k] = vbox[k];
+    ebox_r[k].add(vbox[(k + 1) % n].lo), ebox_r[k].add(vbox[(k + 1) % n].hi);
+  }
+  const auto point_gap = [](const Box& b, Vec2 p) { return box_gap(b, Box{p, p}); };
+  thread_local std::vector<Probe> probes;
+  probes.clear();
+  // Rounding: f and g are sums of products of coordinates (scene and placed robot, up to pmax + radius),
+  // rotated with cos/sin of |theta| <= theta_max (error eps (1 + theta_max) each).
+  const double w4 = omega * omega * omega * omega, w3 = std::fabs(omega * omega * omega);
+  const double speed = norm(dp) + std::fabs(omega) * radius;
+  const auto moving_point = [&](Vec2 r, double rn, Vec2 o, Vec2 nn, Vec2 tt, double flo, double fhi, double glo,
+                                double ghi) {
+    const double scale = pmax + norm(o) + rn * (2.0 + theta_max) + speed + std::fabs(omega) * rn;
+    probes.push_back({true, r, o, nn, tt, flo, fhi, glo, ghi, w4 * rn, 256.0 * eps * scale});
+  };
+  const auto fixed_point = [&](Vec2 p, Vec2 o, Vec2 nn, Vec2 tt, double flo, double fhi, double glo, double ghi) {
+    const double z = std::max(norm(p - fs.pos), norm(p - fu.pos));
+    const double scale = (norm(p) + pmax + norm(o)) * (2.0 + theta_max) + speed + std::fabs(omega) * (z + norm(o));
+    probes.push_back({false, p, o, nn, tt, flo, fhi, glo, ghi, w4 * z + 4.0 * w3 * norm(dp), 256.0 * eps * scale});
+  };
+  const auto add_ring = [&](const detail::FeatureRing& F) {
+    const std::size_t m = F.v.size();
+    bool any = false;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (box_gap(F.ebox[j], swept) > reach) continue;
+      any = true;
+      // Robot vertices at depth tau behind the edge, robot eroded corners on it.
+      for (std::size_t k = 0; k < n; ++k) {
+        if (box_gap(vbox[k], F.ebox[j]) <= reach)
+          moving_point(robot.v[k], mf.vertex_norm[k], F.v[j], F.n[j], F.t[j], tau, tau, F.trim0[j], F.len[j] - F.trim1[j]);
+        if (robot.convex[k] && box_gap(mbox[k], F.ebox[j]) <= reach)
+          moving_point(robot.miter[k], mf.miter_norm[k], F.v[j], F.n[j], F.t[j], 0.0, 0.0, 0.0, F.len[j]);
+      }
+      // Its start vertex: at depth tau behind a robot edge or on the arc around a robot reflex vertex;
+      // its eroded corner on a robot edge, or robot vertices on the arc around it.
+      const Vec2 w = F.v[j];
+      if (point_gap(swept, w) <= reach) {
+        for (std::size_t i = 0; i < n; ++i)
+          if (point_gap(ebox_r[i], w) <= reach)
+            fixed_point(w, robot.v[i], robot.n[i], robot.t[i], tau, tau, robot.trim0[i], robot.len[i] - robot.trim1[i]);
+        for (const auto& ch : robot.chords)
+          if (point_gap(vbox[static_cast<std::size_t>(ch.vertex)], w) <= reach)
+            fixed_point(w, ch.w, ch.m, ch.t, ch.f_lo, ch.f_hi, ch.g_lo, ch.g_hi);
+      }
+      if (F.convex[j]) {
+        const Vec2 c = F.miter[j];
+        if (point_gap(swept, c) <= reach)
+          for (std::size_t i = 0; i < n; ++i)
+            if (point_gap(ebox_r[i], c) <= reach)
+              fixed_point(c, robot.v[i], robot.n[i], robot.t[i], 0.0, 0.0, 0.0, robot.len[i]);
+      }
+    }
+    // Robot vertices on the arcs around the ring's reflex vertices (those within reach of an edge above
+    // are the only ones that can be near: a reflex vertex is the end of two edges).
+    if (any) {
+      for (const auto& ch : F.chords) {
+        if (point_gap(swept, ch.w) > reach) continue;
+        for (std::size_t k = 0; k < n; ++k)
+          if (point_gap(vbox[k], ch.w) <= reach)
+            moving_point(robot.v[k], mf.vertex_norm[k], ch.w, ch.m, ch.t, ch.f_lo, ch.f_hi, ch.g_lo, ch.g_hi);
+      }
+    }
+    return !any || F.regular;
+  };
+  if (mf.has_boundary && !add_ring(mf.boundary)) return false;
+  thread_local std::vector<int> near;
+  const detail::ObstacleGrid& grid = checker.grid();
+  const bool some = grid.query(swept, reach, near);
+  const std::size_t count = some ? near.size() : mf.obstacles.size();
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t k = some ? static_cast<std::size_t>(near[c]) : c;
+    if (box_gap(mf.obstacles[k].box, swept) > reach) continue;
+    if (!add_ring(mf.obstacles[k])) return false;
+  }
+  if (probes.empty()) return true;
+  // Refine: an interval's undecided pairs go to both halves, down to 2^-kMotionMaxDepth of [s, u].
+  // live[d] holds the pairs undecided on the enclosing interval of depth d - 1; a child only writes
+  // live[d + 1], so both halves read the same live[d].
+  thread_local std::vector<int> live[kMotionMaxDepth + 2];
+  long evaluations = 0;
+  const auto refine = [&](const auto& self, double a, double b, const Frame& fa, const Frame& fb, int depth) -> bool {
+    const double w = b - a;
+    std::vector<int>& out = live[depth + 1];
+    out.clear();
+    for (const int idx : live[depth]) {
+      const Probe& pr = probes[static_cast<std::size_t>(idx)];
+      if (++evaluations > budget) return false;
+      if (!decided(pr, evaluate(pr, fa, dp, omega), evaluate(pr, fb, dp, omega), w)) out.push_back(idx);
+    }
+    if (out.empty()) return true;
+    if (depth >= kMotionMaxDepth) return false;
+    const double mid = a + 0.5 * w;
+    const Frame fm = frame_at(q0, q1, mid);
+    return self(self, a, mid, fa, fm, depth + 1) && self(self, mid, b, fm, fb, depth + 1);
+  };
+  live[0].resize(probes.size());
+  for (std::size_t i = 0; i < probes.size(); ++i) live[0][i] = static_cast<int>(i);
+  return refine(refine, s, u, fs, fu, 0);
+}
+
 PoseChecker::PoseChecker(const Scene& scene, double tol)
     : scene_(scene), tol_(default_tol(scene, tol)), exact_(!(tol > 0.0)) {
   obstacle_boxes_.reserve(scene.obstacles.size());
@@ -521,6 +892,22 @@ PoseChecker::PoseChecker(const Scene& scene, double tol)
   grid_.build(obstacle_boxes_);
   boundary_box_ = bounding_box(scene.boundary);
   robot_pole_ = deep_point(scene.robot);
+  auto mf = std::make_shared<detail::MotionFeatures>();
+  // Exact checks leave no penetration at the checked poses, a tolerant one up to tol: the motion test
+  // certifies depth tau beyond that (the proof's premise is a start pose less deep than tau).
+  mf->tau = exact_ ? tol_ : 2.0 * tol_;
+  mf->robot = build_ring(scene.robot, true, mf->tau);
+  for (std::size_t k = 0; k < scene.robot.size(); ++k) {
+    mf->vertex_norm.push_back(norm(scene.robot[k]));
+    mf->miter_norm.push_back(k < mf->robot.miter.size() ? norm(mf->robot.miter[k]) : 0.0);
+  }
+  mf->obstacles.reserve(scene.obstacles.size());
+  for (const Polygon& o : scene.obstacles) mf->obstacles.push_back(build_ring(o, true, mf->tau));
+  if (!scene.boundary.empty()) {
+    mf->boundary = build_ring(scene.boundary, false, mf->tau);
+    mf->has_boundary = true;
+  }
+  motion_ = std::move(mf);
 }
 
 PoseCheck PoseChecker::check(const Pose& q, double cap) const {
@@ -733,10 +1120,13 @@ struct SegmentOutcome {
 };
 
 /// Conservative advancement over the segment q0 -> q1 whose end poses are free with clearances d0, d1
-/// (validate.hpp); stops at the first colliding pose found.  `stop_now` is polled before each step.
+/// (validate.hpp), with the closed-form motion test on every interval the distance bound leaves open
+/// (unless `closed_form` is false: the reference of the differential tests); stops at the first
+/// colliding pose found.  `stop_now` is polled before each step.
 template <class StopNow>
 SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const Pose& q1, double d0, double d1,
-                               double radius, long max_checks, double& min_clearance, StopNow&& stop_now) {
+                               double radius, long max_checks, double& min_clearance, StopNow&& stop_now,
+                               bool closed_form = true) {
   SegmentOutcome out;
   const double tol = checker.tolerance();
   const double dth = q1.theta - q0.theta;
@@ -778,6 +1168,8 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
     // Conservative advancement: no robot point moves farther than `bound` over the interval.
     if (it.ds + it.dt + 2.0 * tol >= bound) continue;
     if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
+    // Its start pose is free (checked): the premise of the motion test.
+    if (closed_form && motion_certified(checker, q0, q1, it.s, it.t)) continue;
     // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
     // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
     const double rho = 0.5 * radius * std::fabs(dth) * w;
@@ -897,6 +1289,23 @@ double penetration_depth(const Scene& scene, const Pose& q) {
     depth = std::max({depth, vertex_depth(a, o, 1), vertex_depth(o, a, 1)});
   }
   return depth;
+}
+
+MotionCheck check_motion_by_advancement(const PoseChecker& checker, const Pose& a, const Pose& b, long max_checks) {
+  MotionCheck m;
+  const PoseCheck ca = checker.check(a), cb = checker.check(b);
+  m.checks = 2;
+  if (ca.collision || cb.collision) {
+    m.t_free = 0.0;
+    return m;
+  }
+  double unused = kInf;
+  const SegmentOutcome o = certify_segment(checker, a, b, ca.clearance, cb.clearance, checker.robot_radius(), max_checks,
+                                           unused, [] { return false; }, false);
+  m.checks += o.checks;
+  m.free = !o.collided && !o.unresolved;
+  m.t_free = m.free ? 1.0 : 0.0;
+  return m;
 }
 
 MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free, long max_checks) {

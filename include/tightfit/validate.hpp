@@ -5,14 +5,18 @@
 // Over a sub-interval [a, b] of a segment no robot point moves more than L * (b - a), with
 // L = |dp| + R * |dtheta| and R = the largest distance of a robot vertex from the robot-frame origin.
 // So an interval whose end poses are collision-free with d(a) + d(b) + 2 tol >= L (b - a) cannot
-// penetrate deeper than tol anywhere inside; otherwise it is bisected.  A pose in collision (interiors
-// overlap deeper than tol) makes the path invalid.
+// penetrate deeper than tol anywhere inside.  Where that bound fails (the robot in contact: d = 0),
+// the closed-form motion test decides the interval from the feature pairs near the swept robot
+// (validate.cpp, "What the motion test guarantees": no vertex reaches depth tol behind an edge, and
+// no corner of the tol-eroded polygons reaches the other's boundary); what it leaves undecided is
+// bisected.  A pose in collision (interiors overlap deeper than tol) makes the path invalid.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 #include <span>
@@ -37,6 +41,8 @@ struct ObstacleGrid {
   bool query(const Box& b, double radius, std::vector<int>& out) const;
   std::array<int, 4> cells_of(const Box& b, double grow) const;  ///< x0, x1, y0, y1
 };
+/// The robot's and every forbidden polygon's features for the closed-form motion test (validate.cpp).
+struct MotionFeatures;
 }  // namespace detail
 
 /// What the robot at one pose touches or enters.
@@ -82,6 +88,8 @@ class PoseChecker {
   double robot_radius() const { return scene_.robot_radius(); }  ///< Scene::robot_radius of its scene
   const Scene& scene() const { return scene_; }
   bool exact() const { return exact_; }
+  const detail::MotionFeatures& motion_features() const { return *motion_; }
+  const detail::ObstacleGrid& grid() const { return grid_; }
 
  private:
   /// The exact test of a placed robot already found within tol_ of something; sets r to the collision.
@@ -93,6 +101,7 @@ class PoseChecker {
   detail::ObstacleGrid grid_;
   Box boundary_box_;
   Vec2 robot_pole_;  ///< a point deep inside the robot (robot frame), a witness for containment
+  std::shared_ptr<const detail::MotionFeatures> motion_;  ///< built once per checker (O(total vertices))
 };
 
 struct ValidationOptions {
@@ -162,13 +171,28 @@ struct MotionCheck {
 /// `need_t_free`: also find where the free part ends when it collides (about 20 more certified
 /// sub-motions; otherwise t_free is only a lower bound: 0).  `max_checks` as
 /// ValidationOptions::max_checks_per_segment.  Thread-safe for one checker from several threads.
-/// Cost: two exact pose checks plus O(motion / clearance) bounded ones.
+/// Cost: two exact pose checks, then the closed-form motion test (O(feature pairs within the tolerance
+/// of the swept robot)) on every interval whose end clearances do not cover its motion, bisecting
+/// (O(motion / clearance) bounded pose checks) only where that test cannot decide.
 MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free = false,
                          long max_checks = 1'000'000);
 
+/// The closed-form motion test alone, on the part [s, t] of the motion a -> b (linear interpolation of
+/// x, y, theta): true when it certifies that no pose of it penetrates deeper than the checker's
+/// tolerance (2 tolerances for a checker made with tol > 0), given that the pose at s is free by
+/// checker.check; false when it cannot decide (then check_motion bisects).  It looks at the feature
+/// pairs within reach of the swept robot, refining each pair's interval at most to 2^-12 of [s, t] and
+/// giving up after `budget` pair evaluations.  validate.cpp, "What the motion test guarantees".
+bool motion_certified(const PoseChecker& checker, const Pose& a, const Pose& b, double s = 0.0, double t = 1.0,
+                      long budget = 4096);
+/// check_motion by conservative advancement alone, without the closed-form test: the slow reference
+/// the differential tests compare motion_certified and check_motion with.
+MotionCheck check_motion_by_advancement(const PoseChecker& checker, const Pose& a, const Pose& b,
+                                        long max_checks = 1'000'000);
+
 /// Certified check of `path` (poses joined by linear interpolation of x, y, theta).  The path must
-/// start at scene.start and end at scene.goal.  Cost: O(n m) per evaluated pose; the number of poses
-/// grows with length / clearance, and with length / tol where the robot slides in contact.
+/// start at scene.start and end at scene.goal.  Cost: O(n m) per evaluated pose; each segment costs its
+/// end poses plus check_motion's work (sliding contact is decided by the motion test, not by poses).
 Validation validate_path(const Scene& scene, std::span<const Pose> path,
                          const ValidationOptions& options = {});
 /// validate_path with the per-scene work of `checker` done once, for many checks in one scene (the

@@ -1,0 +1,255 @@
+// The closed-form motion test (motion_certified, validate.cpp "What the motion test guarantees")
+// against conservative advancement alone (check_motion_by_advancement, the slow reference), on hand-made
+// sliding contacts, random segments and contact-to-contact segments of the corpus scenes, and against
+// the independent Python checker on a sample of the segments it certifies.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tightfit/validate.hpp"
+
+namespace tightfit {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Polygon rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+Scene floor_scene() {
+  Scene s;
+  s.name = "floor";
+  s.robot = rect(-0.5, -0.5, 0.5, 0.5);
+  s.obstacles = {rect(-10, -10, 10, -0.5)};
+  s.boundary = rect(-10, -10, 10, 10);
+  s.boundary_given = true;
+  return s;
+}
+
+TEST(MotionTest, SlidingAlongAFloorIsCertifiedWithoutPoseChecks) {
+  const Scene s = floor_scene();
+  const PoseChecker checker(s);
+  const Pose a{-6, 0, 0}, b{6, 0, 0};
+  EXPECT_TRUE(motion_certified(checker, a, b));
+  const MotionCheck m = check_motion(checker, a, b);
+  EXPECT_TRUE(m.free);
+  EXPECT_EQ(m.checks, 2);  // the two end poses
+  // Conservative advancement needs one pose check per 2 tol of sliding at the mid-orientation sweep's
+  // resolution; it agrees, with more checks.
+  const MotionCheck r = check_motion_by_advancement(checker, a, b);
+  EXPECT_TRUE(r.free);
+  EXPECT_GT(r.checks, m.checks);
+}
+
+TEST(MotionTest, TurningOnTheFloorIsNotCertified) {
+  // Flat on the floor at both ends, a quarter turn about the centre in between: the corners dip 0.2
+  // into the floor.
+  const Scene s = floor_scene();
+  const PoseChecker checker(s);
+  const Pose a{0, 0, 0}, b{0, 0, kPi / 2};
+  EXPECT_FALSE(checker.check(a).collision);
+  EXPECT_FALSE(checker.check(b).collision);
+  EXPECT_FALSE(motion_certified(checker, a, b));
+  EXPECT_FALSE(check_motion(checker, a, b).free);
+  EXPECT_FALSE(check_motion_by_advancement(checker, a, b).free);
+}
+
+TEST(MotionTest, ABumpDeeperThanTheToleranceIsRefusedAndAShallowerOneIsInTheBand) {
+  // The robot slides flat along a floor with a bump of height `bump` under its path: the bump's apex
+  // enters the robot's bottom edge by `bump`.  3 tol is a collision; 0.5 tol lies in the band the
+  // certificates leave open (penetration <= tol between checked poses, though the exact check refuses
+  // the pose over the bump): the closed-form test certifies it and every pose passes the tolerant
+  // check.
+  for (const double factor : {3.0, 0.5}) {
+    Scene s = floor_scene();
+    const double tol = PoseChecker(s).tolerance();
+    const double bump = factor * tol;
+    s.obstacles = {{{-10, -10}, {10, -10}, {10, -0.5}, {0.1, -0.5}, {0.0, -0.5 + bump}, {-0.1, -0.5}, {-10, -0.5}}};
+    const PoseChecker checker(s), tolerant(s, tol);
+    const Pose a{-3, 0, 0}, b{3, 0, 0};
+    ASSERT_FALSE(checker.check(a).collision);
+    ASSERT_FALSE(checker.check(b).collision);
+    EXPECT_TRUE(checker.check({0, 0, 0}).collision);  // the exact policy: any overlap
+    if (factor > 1.0) {
+      EXPECT_FALSE(check_motion_by_advancement(checker, a, b).free);
+      EXPECT_TRUE(tolerant.check({0, 0, 0}).collision);
+      EXPECT_FALSE(motion_certified(checker, a, b));
+      EXPECT_FALSE(check_motion(checker, a, b).free);
+    } else {
+      EXPECT_FALSE(tolerant.check({0, 0, 0}).collision);
+      EXPECT_TRUE(motion_certified(checker, a, b));
+      for (int k = 0; k <= 256; ++k) EXPECT_FALSE(tolerant.check(interpolate(a, b, k / 256.0)).collision) << k;
+    }
+  }
+}
+
+/// Deterministic across standard libraries.
+struct Rng {
+  std::mt19937_64 g;
+  explicit Rng(std::uint64_t seed) : g(seed) {}
+  double uniform(double a, double b) { return a + (b - a) * (static_cast<double>(g() >> 11) * 0x1.0p-53); }
+  std::size_t below(std::size_t n) { return static_cast<std::size_t>(g() % n); }
+};
+
+/// The free pose within rounding of contact on the way from free pose f to colliding pose h.
+Pose contact_between(const PoseChecker& checker, const Pose& f, const Pose& h) {
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 80 && std::nextafter(lo, 1.0) < hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (checker.collides(interpolate(f, h, mid)) ? hi : lo) = mid;
+  }
+  return interpolate(f, h, lo);
+}
+
+struct Tally {
+  int segments = 0, certified = 0, reference_free = 0, reference_collides = 0, within_band = 0;
+};
+
+/// One segment a -> b with both ends free: the closed-form test, check_motion and the reference must
+/// agree -- the closed-form test and check_motion never accept a motion the reference refuses, unless
+/// every one of 4097 evenly spaced poses passes the tolerant pose check (penetration <= tol, the
+/// band the certificates leave open between checked poses).
+void compare(const Scene& scene, const PoseChecker& checker, const PoseChecker& tolerant, const Pose& a, const Pose& b,
+             Tally& tally) {
+  ++tally.segments;
+  const bool fast = motion_certified(checker, a, b);
+  const MotionCheck hybrid = check_motion(checker, a, b);
+  const MotionCheck reference = check_motion_by_advancement(checker, a, b);
+  tally.certified += fast ? 1 : 0;
+  (reference.free ? tally.reference_free : tally.reference_collides)++;
+  if (fast) {
+    EXPECT_TRUE(hybrid.free);
+  }
+  if (reference.free) {
+    // check_motion's bisection tree is the reference's, pruned where the closed-form test decides.
+    EXPECT_TRUE(hybrid.free) << scene.name;
+    EXPECT_LE(hybrid.checks, reference.checks) << scene.name;
+  } else if (hybrid.free || fast) {
+    ++tally.within_band;
+    for (int k = 0; k <= 4096; ++k) {
+      const Pose q = interpolate(a, b, k / 4096.0);
+      const PoseCheck c = tolerant.check(q);
+      EXPECT_FALSE(c.collision) << scene.name << " certified " << a.x << " " << a.y << " " << a.theta << " -> " << b.x
+                                << " " << b.y << " " << b.theta << " collides deeper than tol at t=" << k / 4096.0
+                                << ": " << c.what;
+      if (c.collision) break;
+    }
+  }
+}
+
+TEST(MotionTest, AgreesWithConservativeAdvancementOnRandomAndContactSegments) {
+  Tally random_tally, contact_tally;
+  for (const char* name : {"wrench", "feeder", "rail", "fish", "peg_slot_0.5", "keyhole_2", "maze", "bend_0.5"}) {
+    SCOPED_TRACE(name);
+    const Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
+    const PoseChecker checker(scene);
+    const PoseChecker tolerant(scene, checker.tolerance());
+    const double d = scene.robot_diameter();
+    const Box box = bounding_box(scene.boundary);
+    Rng rng(11);
+    std::vector<Pose> free_poses, colliding;
+    while (free_poses.size() < 200 || colliding.size() < 200) {
+      const Pose q{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), rng.uniform(-kPi, kPi)};
+      (checker.collides(q) ? colliding : free_poses).push_back(q);
+    }
+    // Random short segments between free poses (most free, some through obstacles).
+    for (int k = 0, compared = 0; k < 3000 && compared < 40; ++k) {
+      const Pose a = free_poses[rng.below(free_poses.size())];
+      const Pose b{a.x + rng.uniform(-0.6, 0.6) * d, a.y + rng.uniform(-0.6, 0.6) * d, a.theta + rng.uniform(-1.0, 1.0)};
+      if (checker.collides(b)) continue;
+      compare(scene, checker, tolerant, a, b, random_tally);
+      ++compared;
+    }
+    // Contact to contact: two contact poses found by bisecting nearly parallel free-to-colliding lines, so
+    // the robot touches at both ends and slides, rolls or dips in between -- the segments of shortened
+    // paths, at the boundary of the verdict.
+    for (int k = 0; k < 100; ++k) {
+      const Pose f = free_poses[rng.below(free_poses.size())], h = colliding[rng.below(colliding.size())];
+      const double scale = rng.uniform(0.0, 1.0) < 0.7 ? 0.005 : 0.05;
+      const Pose delta{rng.uniform(-scale, scale) * d, rng.uniform(-scale, scale) * d, rng.uniform(-scale, scale)};
+      const Pose f2{f.x + delta.x, f.y + delta.y, f.theta + delta.theta}, h2{h.x + delta.x, h.y + delta.y, h.theta + delta.theta};
+      if (checker.collides(f2) || !checker.collides(h2)) continue;
+      const Pose a = contact_between(checker, f, h), b = contact_between(checker, f2, h2);
+      compare(scene, checker, tolerant, a, b, contact_tally);
+    }
+  }
+  for (const auto& [label, t] : {std::pair{"random", &random_tally}, std::pair{"contact", &contact_tally}}) {
+    std::printf("%s segments: %d, certified by the closed-form test: %d, reference free: %d, reference collides: %d, "
+                "accepted within the tolerance band: %d\n",
+                label, t->segments, t->certified, t->reference_free, t->reference_collides, t->within_band);
+  }
+  // Both verdicts exercised, and the closed-form test deciding most contact segments the reference
+  // certifies (the point of it).
+  EXPECT_GE(contact_tally.reference_free, 60);
+  EXPECT_GE(contact_tally.reference_collides, 50);
+  EXPECT_GE(random_tally.reference_collides, 10);
+  EXPECT_GE(contact_tally.certified, contact_tally.reference_free / 2);
+}
+
+std::string python() {
+  return access("/usr/bin/python3", X_OK) == 0 ? std::string("/usr/bin/python3") : std::string(TIGHTFIT_PYTHON);
+}
+
+TEST(MotionTest, SegmentsItCertifiesPassTheIndependentChecker) {
+  // Contact-to-contact segments of two corpus scenes that the closed-form test certifies, each written as a
+  // two-pose path with the scene's start and goal moved to its ends, checked by the Python checker.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("tightfit_motion_oracle_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  int checked = 0;
+  for (const char* name : {"wrench", "peg_slot_0.5"}) {
+    Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
+    const PoseChecker checker(scene);
+    const double d = scene.robot_diameter();
+    const Box box = bounding_box(scene.boundary);
+    Rng rng(5);
+    std::vector<Pose> free_poses, colliding;
+    while (free_poses.size() < 100 || colliding.size() < 100) {
+      const Pose q{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), rng.uniform(-kPi, kPi)};
+      (checker.collides(q) ? colliding : free_poses).push_back(q);
+    }
+    int here = 0;
+    for (int attempt = 0; attempt < 400 && here < 6; ++attempt) {
+      const Pose f = free_poses[rng.below(free_poses.size())], h = colliding[rng.below(colliding.size())];
+      const Pose delta{rng.uniform(-0.1, 0.1) * d, rng.uniform(-0.1, 0.1) * d, rng.uniform(-0.1, 0.1)};
+      const Pose f2{f.x + delta.x, f.y + delta.y, f.theta + delta.theta}, h2{h.x + delta.x, h.y + delta.y, h.theta + delta.theta};
+      if (checker.collides(f2) || !checker.collides(h2)) continue;
+      const Pose a = contact_between(checker, f, h), b = contact_between(checker, f2, h2);
+      if (!motion_certified(checker, a, b)) continue;
+      scene.start = a;
+      scene.goal = b;
+      const fs::path scene_file = dir / ("scene" + std::to_string(checked) + ".json");
+      const fs::path path_file = dir / ("path" + std::to_string(checked) + ".json");
+      std::ofstream(scene_file) << scene_to_json(scene).dump();
+      nlohmann::json jp;
+      jp["status"] = "solved";
+      jp["path"] = nlohmann::json::array({{a.x, a.y, a.theta}, {b.x, b.y, b.theta}});
+      std::ofstream(path_file) << jp.dump();
+      const std::string cmd = python() + " " + TIGHTFIT_ORACLE + " " + scene_file.string() + " " + path_file.string() +
+                              " > " + (dir / "out.json").string();
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status));
+      std::ifstream in(dir / "out.json");
+      const std::string line((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_EQ(WEXITSTATUS(status), 0) << name << " segment " << checked << ": " << line;
+      ++here;
+      ++checked;
+    }
+    EXPECT_EQ(here, 6) << name;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tightfit
