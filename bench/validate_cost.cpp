@@ -1,10 +1,10 @@
 // The cost of certifying a path per segment (tightfit::validate_path, as `tightfit validate` runs it),
 // on the Table I scenes' planned paths written and read back in OMPL's path format, and on OMPL.app's
 // shipped solution paths, beside the same segments certified by conservative advancement alone
-// (check_motion_by_advancement: the bisection without the closed-form motion test, pose checks of the
-// segments' end poses counted per segment, one run); and the cost of one state validity check (what an OMPL planner asks of
-// every state) on OMPL.app's problems.  Prints markdown tables; every figure is measured on this
-// machine.
+// (check_motion_by_advancement: bisection without the closed-form motion test; one run, its pose
+// checks including each segment's two end poses); and the cost of one state validity check (what an
+// OMPL planner asks of every state) on OMPL.app's problems.  Prints markdown tables; every figure is
+// measured on this machine.
 //
 //   validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S]
 //

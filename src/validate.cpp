@@ -1361,7 +1361,8 @@ Validation validate_path(const PoseChecker& checker, std::span<const Pose> path,
   v.start_ok = same_endpoint(path.front(), scene.start, options.endpoint_digits, v.start_offset);
   v.goal_ok = same_endpoint(path.back(), scene.goal, options.endpoint_digits, v.goal_offset);
 
-  detail::StopPoll poll(options.termination, 64);
+  // A step is a pose check or a motion test (microseconds each): a certified path is tens of steps.
+  detail::StopPoll poll(options.termination, 8);
   const auto stop_now = [&] {
     v.stopped = poll.expired_tick();
     return v.stopped;

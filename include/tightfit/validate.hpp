@@ -107,7 +107,8 @@ class PoseChecker {
 struct ValidationOptions {
   double tolerance = 0.0;             ///< allowed penetration; 0: none at checked poses (PoseChecker)
   long max_checks_per_segment = 1'000'000;  ///< beyond this a segment is "unresolved" (invalid)
-  /// Polled every 64 pose checks (a check is microseconds): once it has expired the check stops, and
+  /// Polled every 8 steps (a step: a pose check or an interval's motion test, microseconds each): once
+  /// it has expired the check stops, and
   /// the result is invalid with `stopped` set (the planner passes its own, so that certifying honours
   /// the time limit).  The default never expires.
   Termination termination = Termination();

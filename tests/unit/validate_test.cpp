@@ -225,10 +225,10 @@ TEST(ValidatePath, SinglePose) {
 TEST(ValidatePath, CheckBudgetExhaustedIsUnresolved) {
   // A free quarter turn while passing under a ceiling 0.7 away: the end distances cannot cover the
   // motion and the corner comes within 0.5, so the distance bound needs a few checks.  A sliver
-  // obstacle (a triangle 2e-9 high, thinner than the tolerance) lies in the swept robot's box, so the
-  // closed-form motion test, which needs every polygon within reach regular at the tolerance, declines
-  // and the segment is bisected.
-  const Scene s = make_scene(rect(-0.5, -0.5, 0.5, 0.5), {rect(-3, 1.2, 3, 2), {{-0.1, 0.9}, {0.1, 0.9}, {0.0, 0.9 + 2e-9}}},
+  // obstacle (a triangle 2e-9 high, thinner than the tolerance) 0.005 above the corner's highest point
+  // lies in the swept robot's box, so the closed-form motion test, which needs every polygon within
+  // reach regular at the tolerance, declines and the segment is bisected.
+  const Scene s = make_scene(rect(-0.5, -0.5, 0.5, 0.5), {rect(-3, 1.2, 3, 2), {{-0.1, 0.712}, {0.1, 0.712}, {0.0, 0.712 + 2e-9}}},
                              rect(-10, -10, 10, 10), {-1, 0, 0}, {1, 0, kPi / 2});
   EXPECT_TRUE(run(s, {s.start, s.goal}).valid);
   ValidationOptions o;
