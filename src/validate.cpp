@@ -596,26 +596,52 @@ struct MotionFeatures {
 namespace {
 
 /// Regularity of a ring at tau (the premise of the medial-axis step of the proof): no vertex within
-/// 3 tau of an edge it is not an end of.  Vertices sorted by x; each edge looks at those in its box.
+/// 3 tau of an edge it is not an end of.  Vertices are filed in a uniform grid of about m cells over
+/// the ring's box; each edge looks at the cells its box (grown by 3 tau) meets, O(m) work at most.
 bool ring_regular(const Polygon& p, double tau) {
   const std::size_t m = p.size();
   if (m < 3) return false;
-  std::vector<int> order(m);
-  for (std::size_t k = 0; k < m; ++k) order[k] = static_cast<int>(k);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return p[static_cast<std::size_t>(a)].x < p[static_cast<std::size_t>(b)].x; });
+  const Box box = bounding_box(p);
+  const double w = std::max(box.hi.x - box.lo.x, 1e-300), h = std::max(box.hi.y - box.lo.y, 1e-300);
+  const double cells = static_cast<double>(m);
+  const int nx = std::clamp(static_cast<int>(std::lround(std::sqrt(cells * w / h))), 1, 1 << 12);
+  const int ny = std::clamp(static_cast<int>(std::lround(cells / nx)), 1, 1 << 12);
+  const auto cell = [&](double v, double lo, double extent, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / extent * n), 0.0, n - 1.0));
+  };
+  std::vector<int> start(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) + 1, 0), items(m);
+  std::vector<int> home(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    home[k] = cell(p[k].y, box.lo.y, h, ny) * nx + cell(p[k].x, box.lo.x, w, nx);
+    ++start[static_cast<std::size_t>(home[k]) + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) items[static_cast<std::size_t>(fill[static_cast<std::size_t>(home[k])]++)] = static_cast<int>(k);
+  }
   const double r = 3.0 * tau;
+  // The work is bounded: a ring whose edge boxes hold too many vertices (a 20,000-vertex star's
+  // radial edges) is called irregular -- the motion test then leaves it to bisection, as before.
+  long budget = 64 * static_cast<long>(m) + 4096;
   for (std::size_t j = 0; j < m; ++j) {
     const Vec2 a = p[j], b = p[(j + 1) % m];
     const Box e = segment_box(a, b);
-    auto it = std::lower_bound(order.begin(), order.end(), e.lo.x - r,
-                               [&](int k, double x) { return p[static_cast<std::size_t>(k)].x < x; });
-    for (; it != order.end() && p[static_cast<std::size_t>(*it)].x <= e.hi.x + r; ++it) {
-      const std::size_t u = static_cast<std::size_t>(*it);
-      if (u == j || u == (j + 1) % m) continue;
-      const Vec2 w = p[u];
-      if (w.y < e.lo.y - r || w.y > e.hi.y + r) continue;
-      if (!(point_segment_distance(w, a, b) > r)) return false;
-    }
+    const int x0 = cell(e.lo.x - r, box.lo.x, w, nx), x1 = cell(e.hi.x + r, box.lo.x, w, nx);
+    const int y0 = cell(e.lo.y - r, box.lo.y, h, ny), y1 = cell(e.hi.y + r, box.lo.y, h, ny);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix) {
+        const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+        budget -= 1 + (start[c + 1] - start[c]);
+        if (budget < 0) return false;
+        for (int q = start[c]; q < start[c + 1]; ++q) {
+          const std::size_t u = static_cast<std::size_t>(items[static_cast<std::size_t>(q)]);
+          if (u == j || u == (j + 1) % m) continue;
+          const Vec2 v = p[u];
+          if (v.x < e.lo.x - r || v.x > e.hi.x + r || v.y < e.lo.y - r || v.y > e.hi.y + r) continue;
+          if (!(point_segment_distance(v, a, b) > r)) return false;
+        }
+      }
   }
   return true;
 }
