@@ -374,7 +374,10 @@ class Search {
       return std::unique_ptr<const detail::PoseLattice>(std::move(l));
     });
     static const detail::PoseLattice kNoLattice;  // incomplete: the field is not available
-    pose_field_.emplace(lattice != nullptr ? *lattice : kNoLattice, from_, to_, po);
+    // Falls back to a lattice of this query's own where the scene's misses a passage narrower than a
+    // pixel (detail/pose_field.hpp, "Levels").
+    pose_field_.emplace(detail::pose_field_for_query(scene_, *ctx_.cover, disc_.radius / 2,
+                                                     lattice != nullptr ? *lattice : kNoLattice, from_, to_, po));
     res.stats.field_time_s += seconds_since(t0);
     if (!pose_field_->available()) return;
     open_ = {};

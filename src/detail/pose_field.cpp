@@ -34,6 +34,16 @@ double boundary_distance(const Polygon& poly, Vec2 p) {
 
 double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
+/// The PoseLattice::index of q's node; -1 outside the lattice.
+long lattice_node(const Box& box, double s, double dtheta, int nx, int ny, int nk, const Pose& q) {
+  const double fx = (q.x - box.lo.x) / s, fy = (q.y - box.lo.y) / s;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx && fy < ny && std::isfinite(q.theta))) return -1;
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta) % nk;
+  if (k < 0) k += nk;
+  return (k * (ny + 2) + j + 1) * static_cast<long>(nx + 2) + i + 1;
+}
+
 }  // namespace
 
 std::size_t PoseLattice::index(int i, int j, int k) const {
@@ -112,64 +122,75 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
   std::vector<char> inside(static_cast<std::size_t>(span));
   std::vector<double> crossings;
-  for (int k = 0; k < nk; ++k) {
-    const Pose q{0.0, 0.0, k * L.dtheta};
-    const Polygon placed = place(q, scene.robot);
-    const double depth = options.footprint_depth * s;
-    for (int dj = -P; dj <= P; ++dj) {
-      // Inside by the parity of the row line's crossings to the right of the centre: a centre at
-      // least `depth` > 0 from the boundary is at least that far from every crossing, so rounding
-      // cannot flip it, and a nearer one is dropped by the distance test anyway.  One pass over the
-      // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
-      // instructions of curved_rail_5's lattice, callgrind).
-      const double y = dj * s;
-      crossings.clear();
-      for (std::size_t e = 0; e < placed.size(); ++e) {
-        const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
-        if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-      }
-      for (int di = -P; di <= P; ++di) {
-        const Vec2 c{di * s, dj * s};
-        bool odd = false;
-        for (const double x : crossings) odd ^= x > c.x;
-        inside[static_cast<std::size_t>(di + P)] = odd && boundary_distance(placed, c) >= depth;
-      }
-      for (int a = 0; a < span;) {
-        if (!inside[static_cast<std::size_t>(a)]) {
-          ++a;
-          continue;
-        }
-        int b = a;
-        while (b + 1 < span && inside[static_cast<std::size_t>(b + 1)]) ++b;
-        const int n = b - a + 1;
-        int e = 0;
-        while ((2 << e) <= n) ++e;
-        const long second = n - (1L << e);  // the second window's offset from the run's start
-        for (int j = 0; j < ny; ++j) {
-          const std::uint64_t* src = window_row(e, j + dj + P);
-          std::uint64_t* dst = blocked_row(k, j);
-          for (long wd = 0; wd < node_words; ++wd)
-            dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
-        }
-        if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
-        a = b + 1;
-      }
-    }
-  }
-  // 3. The free nodes as bytes, padded by one blocked node on every side of each orientation's plane:
-  // the search then reads a neighbour with no bounds check and no bit arithmetic.
+  // 3. The free nodes as bytes (the lowest level free, plus one; 0 where blocked at every level), padded
+  // by one blocked node on every side of each orientation's plane: the search then reads a neighbour
+  // with no bounds check and no bit arithmetic.  A deeper footprint is a subset of a shallower one, so
+  // a node free at one level is free at every deeper level, and each level only fills nodes the
+  // shallower ones left blocked.
   const int W = nx + 2, H = ny + 2;
   L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
-  for (int k = 0; k < nk; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::uint64_t* src = blocked_row(k, j);
-      unsigned char* dst = &L.free[L.index(0, j, k)];
-      for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
-        const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
-        const int count = std::min(8, nx - i);
-        for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
+  L.levels = std::max(1, options.depth_levels);
+  for (int level = 0; level < L.levels; ++level) {
+    std::fill(blocked.begin(), blocked.end(), 0);
+    const double depth = (options.footprint_depth + level * options.depth_step) * s;
+    for (int k = 0; k < nk; ++k) {
+      const Pose q{0.0, 0.0, k * L.dtheta};
+      const Polygon placed = place(q, scene.robot);
+      for (int dj = -P; dj <= P; ++dj) {
+        // Inside by the parity of the row line's crossings to the right of the centre: a centre at
+        // least `depth` > 0 from the boundary is at least that far from every crossing, so rounding
+        // cannot flip it, and a nearer one is dropped by the distance test anyway.  One pass over the
+        // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
+        // instructions of curved_rail_5's lattice, callgrind).
+        const double y = dj * s;
+        crossings.clear();
+        for (std::size_t e = 0; e < placed.size(); ++e) {
+          const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
+          if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+        }
+        for (int di = -P; di <= P; ++di) {
+          const Vec2 c{di * s, dj * s};
+          bool odd = false;
+          for (const double x : crossings) odd ^= x > c.x;
+          inside[static_cast<std::size_t>(di + P)] = odd && boundary_distance(placed, c) >= depth;
+        }
+        for (int a = 0; a < span;) {
+          if (!inside[static_cast<std::size_t>(a)]) {
+            ++a;
+            continue;
+          }
+          int b = a;
+          while (b + 1 < span && inside[static_cast<std::size_t>(b + 1)]) ++b;
+          const int n = b - a + 1;
+          int e = 0;
+          while ((2 << e) <= n) ++e;
+          const long second = n - (1L << e);  // the second window's offset from the run's start
+          for (int j = 0; j < ny; ++j) {
+            const std::uint64_t* src = window_row(e, j + dj + P);
+            std::uint64_t* dst = blocked_row(k, j);
+            for (long wd = 0; wd < node_words; ++wd)
+              dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
+          }
+          if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
+          a = b + 1;
+        }
       }
     }
+    const auto mark = static_cast<unsigned char>(level + 1);
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const std::uint64_t* src = blocked_row(k, j);
+        unsigned char* dst = &L.free[L.index(0, j, k)];
+        for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
+          const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
+          const int count = std::min(8, nx - i);
+          for (int b = 0; b < count; ++b)
+            if (dst[i + b] == 0 && ((bits >> b) & 1u) == 0) dst[i + b] = mark;
+        }
+        if (level == 0)
+          for (int i = 0; i < nx; ++i) L.base_free += dst[i] != 0;
+      }
+  }
   L.complete = true;
   return L;
 }
@@ -190,7 +211,8 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
   // a padding node is never free, so no step needs a bounds check.
   const auto rot_cost = static_cast<std::uint32_t>(
       std::max(1L, std::lround(kUnit * rotation_weight_ * dtheta_ / s_)));
-  const std::uint32_t max_cost = std::max(kDiagonal, rot_cost);
+  const auto level_cost = static_cast<std::uint32_t>(std::lround(kUnit * std::max(0.0, options.level_penalty)));
+  const std::uint32_t max_cost = std::max(kDiagonal, rot_cost) + static_cast<std::uint32_t>(lattice.levels - 1) * level_cost;
   const std::ptrdiff_t W = nx_ + 2, plane = W * (ny_ + 2);
   const std::size_t n = static_cast<std::size_t>(nk_) * static_cast<std::size_t>(plane);
   const std::size_t last_plane = n - static_cast<std::size_t>(plane);
@@ -224,7 +246,7 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
       }
       const auto relax = [&](std::size_t m, std::uint32_t cost) {
         if (!free[m]) return;
-        const std::uint32_t nd = current + cost;
+        const std::uint32_t nd = current + cost + (free[m] - 1u) * level_cost;
         if (nd < dist[m]) {
           dist[m] = nd;
           ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
@@ -248,14 +270,25 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
   max_distance_ = far * (s_ / kUnit);
 }
 
-long PoseField::node_of(const Pose& q) const {
-  const double fx = (q.x - box_.lo.x) / s_, fy = (q.y - box_.lo.y) / s_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_ && std::isfinite(q.theta))) return -1;
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta_) % nk_;
-  if (k < 0) k += nk_;
-  return (k * (ny_ + 2) + j + 1) * static_cast<long>(nx_ + 2) + i + 1;
+PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseLattice& lattice, const Pose& start, const Pose& goal,
+                               const PoseFieldOptions& options) {
+  PoseField field(lattice, start, goal, options);
+  if (field.available() || !lattice.complete || lattice.levels > 1) return field;
+  const double nodes = static_cast<double>(lattice.nx) * lattice.ny * lattice.nk;
+  const auto resolved = [&](const Pose& q) {
+    const long id = lattice_node(lattice.box, lattice.s, lattice.dtheta, lattice.nx, lattice.ny, lattice.nk, q);
+    return id >= 0 && lattice.free[static_cast<std::size_t>(id)] != 0;
+  };
+  if (static_cast<double>(lattice.base_free) < PoseFieldOptions::kGradedMinShare * nodes || !resolved(start) ||
+      !resolved(goal))
+    return field;
+  PoseFieldOptions graded = options;
+  graded.depth_levels = PoseFieldOptions::kGradedLevels;
+  return PoseField(build_pose_lattice(scene, cover, min_pixel, graded), start, goal, graded);
 }
+
+long PoseField::node_of(const Pose& q) const { return lattice_node(box_, s_, dtheta_, nx_, ny_, nk_, q); }
 
 double PoseField::node_distance(int i, int j, int k) const {
   // (i, j) may be one step outside the lattice: a padding node, never reached.

@@ -46,6 +46,15 @@ struct PoseFieldOptions {
   int orientations = 24;
   /// The robot footprint's inset, in pixels (see above).
   double footprint_depth = 0.35;
+  /// Footprint levels: level l has the inset footprint_depth + l * depth_step (see above); a node free
+  /// only at level l costs l * level_penalty pixels more to enter.
+  int depth_levels = 1;
+  static constexpr int kGradedLevels = 3;
+  /// pose_field_for_query builds the graded lattice only when the base level holds the robot at this
+  /// share of the lattice's nodes or more (see "Levels" above).
+  static constexpr double kGradedMinShare = 0.01;
+  double depth_step = 0.35;
+  double level_penalty = 4.0;
   /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
   double rotation_weight = 1.0;
   /// Polled every few thousand nodes; once expired, the construction stops (the field is then
@@ -62,8 +71,11 @@ struct PoseLattice {
   double s = 1.0;
   double dtheta = 0.0;
   int nx = 0, ny = 0, nk = 0;
-  /// Per node, 1 where free: entry index(i, j, k), each orientation's plane padded by one blocked
-  /// node on every side (i in [-1, nx], j in [-1, ny]).
+  int levels = 1;  ///< PoseFieldOptions::depth_levels
+  long base_free = 0;  ///< nodes free at level 0
+  /// Per node, 0 where blocked at every level, else 1 + the shallowest level at which it is free:
+  /// entry index(i, j, k), each orientation's plane padded by one blocked node on every side (i in
+  /// [-1, nx], j in [-1, ny]).
   std::vector<unsigned char> free;
   bool complete = false;             ///< false when options.termination stopped the construction
   std::size_t index(int i, int j, int k) const;
@@ -110,5 +122,14 @@ class PoseField {
   long node_of(const Pose& q) const;  ///< the node's PoseLattice::index; -1 outside the lattice
   double node_distance(int i, int j, int k) const;
 };
+
+/// The query's field on the scene's `lattice` (of one level, built with `min_pixel` and `options`).
+/// When that does not connect start and goal although start's and goal's nodes are free and its base
+/// level holds the robot at kGradedMinShare of its nodes or more (a passage narrower than a pixel's
+/// optimism between two ends the lattice resolves, in a scene it resolves), the field on this
+/// query's own lattice of kGradedLevels levels instead (which may again be unavailable).
+PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseLattice& lattice, const Pose& start, const Pose& goal,
+                               const PoseFieldOptions& options = {});
 
 }  // namespace tightfit::detail

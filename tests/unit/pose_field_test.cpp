@@ -37,19 +37,22 @@ detail::PoseField field_of(const Scene& s, const FreeSpaceCover& cover) {
 
 const Polygon kBar = rect(-2, -0.5, 2, 0.5);  // 4 x 1: R = sqrt(4.25)
 
-// The lattice's blocked nodes against brute force: node (i, j, k) is blocked when a pixel whose centre
-// lies footprint_depth pixels deep inside the robot turned by theta_k about (i, j) is an obstacle
-// pixel (an edge or forbidden pixel, or outside the lattice).  A non-convex robot, so that footprint
-// rows have several runs.
-TEST(PoseLattice, BlockedNodesAreTheFootprintsMeetingAnObstaclePixel) {
+// The lattice's nodes against brute force: node (i, j, k) is blocked at level l when a pixel whose
+// centre lies footprint_depth + l * depth_step pixels deep inside the robot turned by theta_k about
+// (i, j) is an obstacle pixel (an edge or forbidden pixel, or outside the lattice), and its entry is 1
+// + the shallowest level at which it is not blocked, 0 when it is blocked at every level.  A
+// non-convex robot, so that footprint rows have several runs.
+TEST(PoseLattice, NodesAreFreeAtTheShallowestLevelWhoseFootprintMissesTheObstaclePixels) {
   const Polygon l = {{-1.2, -0.6}, {1.2, -0.6}, {1.2, -0.25}, {-0.4, -0.25}, {-0.4, 0.25}, {0.6, 0.25}, {0.6, 0.6}, {-1.2, 0.6}};
   const Scene s = box_scene(14, 9, {rect(4, 0, 5, 5), {{8, 9}, {9, 4}, {10, 9}}, rect(11, 2, 12.5, 3)}, l, {2, 2, 0}, {12, 7, 0});
   const FreeSpaceCover cover(s);
   detail::PoseFieldOptions o;
   o.max_pixels = 1L << 13;
+  o.depth_levels = 3;
   const double min_pixel = detail::inscribed_disc(s.robot).radius / 2;
   const detail::PoseLattice lat = detail::build_pose_lattice(s, cover, min_pixel, o);
   ASSERT_TRUE(lat.complete);
+  ASSERT_EQ(lat.levels, 3);
   const detail::GridFrame grid{lat.box.lo, lat.s, lat.nx, lat.ny};
   const Termination never;
   detail::StopPoll poll{never};
@@ -58,30 +61,40 @@ TEST(PoseLattice, BlockedNodesAreTheFootprintsMeetingAnObstaclePixel) {
     return i < 0 || j < 0 || i >= lat.nx || j >= lat.ny || cls[static_cast<std::size_t>(j) * lat.nx + i] != detail::CellClass::free;
   };
   const int P = static_cast<int>(std::ceil(s.robot_radius() / lat.s)) + 1;
-  long blocked = 0, free = 0, split_rows = 0;
+  long count[4] = {0, 0, 0, 0}, split_rows = 0, base_free = 0;
   for (int k = 0; k < lat.nk; ++k) {
     const Polygon placed = place(Pose{0, 0, k * lat.dtheta}, s.robot);
-    std::vector<std::pair<int, int>> footprint;
-    for (int dj = -P; dj <= P; ++dj)
-      for (int di = -P; di <= P; ++di) {
-        const Vec2 c{di * lat.s, dj * lat.s};
-        double d = INFINITY;
-        for (std::size_t e = 0; e < placed.size(); ++e) d = std::min(d, point_segment_distance(c, placed[e], placed[(e + 1) % placed.size()]));
-        if (point_in_polygon(placed, c) > 0 && d >= o.footprint_depth * lat.s) footprint.emplace_back(di, dj);
-      }
-    ASSERT_FALSE(footprint.empty());
+    std::vector<std::vector<std::pair<int, int>>> footprints(3);
+    for (int level = 0; level < 3; ++level) {
+      for (int dj = -P; dj <= P; ++dj)
+        for (int di = -P; di <= P; ++di) {
+          const Vec2 c{di * lat.s, dj * lat.s};
+          double d = INFINITY;
+          for (std::size_t e = 0; e < placed.size(); ++e) d = std::min(d, point_segment_distance(c, placed[e], placed[(e + 1) % placed.size()]));
+          if (point_in_polygon(placed, c) > 0 && d >= (o.footprint_depth + level * o.depth_step) * lat.s)
+            footprints[static_cast<std::size_t>(level)].emplace_back(di, dj);
+        }
+      ASSERT_FALSE(footprints[static_cast<std::size_t>(level)].empty());
+    }
+    const auto& footprint = footprints[0];
     for (std::size_t f = 1; f < footprint.size(); ++f)  // a gap within a row: a second run
       split_rows += footprint[f].second == footprint[f - 1].second && footprint[f].first > footprint[f - 1].first + 1;
     for (int j = 0; j < lat.ny; ++j)
       for (int i = 0; i < lat.nx; ++i) {
-        bool expected = false;
-        for (const auto& [di, dj] : footprint) expected = expected || obstacle(i + di, j + dj);
-        EXPECT_EQ(lat.is_blocked(i, j, k), expected) << i << " " << j << " " << k;
-        (expected ? blocked : free) += 1;
+        int expected = 0;
+        for (int level = 2; level >= 0; --level) {
+          bool hit = false;
+          for (const auto& [di, dj] : footprints[static_cast<std::size_t>(level)]) hit = hit || obstacle(i + di, j + dj);
+          if (!hit) expected = level + 1;
+        }
+        EXPECT_EQ(lat.free[lat.index(i, j, k)], expected) << i << " " << j << " " << k;
+        EXPECT_EQ(lat.is_blocked(i, j, k), expected == 0);
+        count[expected] += 1;
+        base_free += expected == 1;
       }
   }
-  EXPECT_GT(blocked, 0);
-  EXPECT_GT(free, 0);
+  EXPECT_EQ(lat.base_free, base_free);
+  for (long c : count) EXPECT_GT(c, 0);  // blocked, and free first at each level
   EXPECT_GT(split_rows, 0);
 }
 
@@ -150,6 +163,35 @@ TEST(PoseField, UnavailableWhenTheLatticeCutsStartFromGoal) {
   EXPECT_FALSE(f.available());
   EXPECT_TRUE(std::isinf(f.distance(s.start)));
   EXPECT_EQ(f.max_distance(), 0.0);
+}
+
+TEST(PoseField, AQueryLatticeOfDeeperFootprintsBridgesAGapThePixelsClose) {
+  // A bar 4 x 1.2 and a wall with a gap 1.21 wide, which it passes upright.  With no footprint inset
+  // the lattice's footprint is 5 pixels across (s = 0.3 = rho / 2) and the gap holds at most 4 free
+  // pixels, so the scene's lattice cuts start from goal; the query's lattice of deeper levels does
+  // not, and charges the nodes it needs them for.
+  const Polygon bar = rect(-2, -0.6, 2, 0.6);
+  const Scene s = box_scene(20, 20, {rect(0, 9, 9.4, 11), rect(10.61, 9, 20, 11)}, bar, {10.005, 4, M_PI / 2},
+                            {10.005, 16, M_PI / 2});
+  const FreeSpaceCover cover(s);
+  detail::PoseFieldOptions o;
+  o.rotation_weight = s.robot_radius();
+  o.footprint_depth = 0.0;
+  const double min_pixel = detail::inscribed_disc(s.robot).radius / 2;
+  const detail::PoseLattice lat = detail::build_pose_lattice(s, cover, min_pixel, o);
+  ASSERT_TRUE(lat.complete);
+  EXPECT_FALSE(detail::PoseField(lat, s.start, s.goal, o).available());
+  const detail::PoseField f = detail::pose_field_for_query(s, cover, min_pixel, lat, s.start, s.goal, o);
+  ASSERT_TRUE(f.available());
+  // Through the gap (12 long), more the penalty of the deeper nodes in it: less than the way round,
+  // which does not exist.
+  EXPECT_GT(f.distance(s.start), f.open_distance(s.start) + o.level_penalty * lat.s);
+  EXPECT_TRUE(std::isfinite(f.distance(s.start)));
+  // With no gap the query's lattice cannot connect them either.
+  const Scene closed = box_scene(20, 20, {rect(0, 9, 20, 11)}, bar, s.start, s.goal);
+  const FreeSpaceCover closed_cover(closed);
+  const detail::PoseLattice closed_lat = detail::build_pose_lattice(closed, closed_cover, min_pixel, o);
+  EXPECT_FALSE(detail::pose_field_for_query(closed, closed_cover, min_pixel, closed_lat, closed.start, closed.goal, o).available());
 }
 
 TEST(PoseField, StopsWhenAsked) {
