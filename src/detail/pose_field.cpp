@@ -2,8 +2,11 @@
 #include "detail/pose_field.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "detail/free_space_grid.hpp"
 
@@ -15,6 +18,16 @@ constexpr std::uint32_t kUnreached = std::numeric_limits<std::uint32_t>::max();
 /// Lattice costs are integers, kUnit per pixel of translation, so that Dial's buckets are exact.
 constexpr std::uint32_t kUnit = 10;
 constexpr std::uint32_t kDiagonal = 14;  // kUnit sqrt 2, rounded down: the field stays optimistic
+
+/// The eight free-node bytes of a byte of blocked bits (bit b blocked: byte b is 0, else 1): a copy of
+/// eight bytes per eight nodes (RandomPolygons_planar's lattice: 2.6 M instructions bit by bit, of
+/// its 6.7 M, callgrind).
+const std::array<std::array<unsigned char, 8>, 256> kFreeBytes = [] {
+  std::array<std::array<unsigned char, 8>, 256> table{};
+  for (unsigned v = 0; v < 256; ++v)
+    for (unsigned b = 0; b < 8; ++b) table[v][b] = static_cast<unsigned char>(((v >> b) & 1u) ^ 1u);
+  return table;
+}();
 
 /// Bits [pos, pos + 64) of a bit row (bit b is word b / 64, bit b % 64).  The row has a spare word at
 /// its end.
@@ -131,7 +144,7 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
   L.levels = std::max(1, options.depth_levels);
   for (int level = 0; level < L.levels; ++level) {
-    std::fill(blocked.begin(), blocked.end(), 0);
+    if (level > 0) std::fill(blocked.begin(), blocked.end(), 0);
     const double depth = (options.footprint_depth + level * options.depth_step) * s;
     for (int k = 0; k < nk; ++k) {
       const Pose q{0.0, 0.0, k * L.dtheta};
@@ -184,11 +197,15 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
         for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
           const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
           const int count = std::min(8, nx - i);
-          for (int b = 0; b < count; ++b)
-            if (dst[i + b] == 0 && ((bits >> b) & 1u) == 0) dst[i + b] = mark;
+          if (level == 0 && count == 8) {
+            std::memcpy(dst + i, kFreeBytes[bits].data(), 8);
+          } else if (level == 0) {
+            for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
+          } else {
+            for (int b = 0; b < count; ++b)
+              if (dst[i + b] == 0 && ((bits >> b) & 1u) == 0) dst[i + b] = mark;
+          }
         }
-        if (level == 0)
-          for (int i = 0; i < nx; ++i) L.base_free += dst[i] != 0;
       }
   }
   L.complete = true;
@@ -213,60 +230,76 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
       std::max(1L, std::lround(kUnit * rotation_weight_ * dtheta_ / s_)));
   const auto level_cost = static_cast<std::uint32_t>(std::lround(kUnit * std::max(0.0, options.level_penalty)));
   const std::uint32_t max_cost = std::max(kDiagonal, rot_cost) + static_cast<std::uint32_t>(lattice.levels - 1) * level_cost;
-  const std::ptrdiff_t W = nx_ + 2, plane = W * (ny_ + 2);
-  const std::size_t n = static_cast<std::size_t>(nk_) * static_cast<std::size_t>(plane);
-  const std::size_t last_plane = n - static_cast<std::size_t>(plane);
+  const std::size_t W = static_cast<std::size_t>(nx_) + 2, plane = W * (static_cast<std::size_t>(ny_) + 2);
+  const std::size_t n = static_cast<std::size_t>(nk_) * plane;
+  const std::size_t last_plane = n - plane;
   const std::size_t wrap = static_cast<std::size_t>(nk_ - 1) * static_cast<std::size_t>(plane);
-  dist_.assign(n, kUnreached);
   const long seed = node_of(goal);
-  if (seed < 0) {
-    dist_.clear();
-    return;
-  }
+  if (seed < 0) return;
+  const unsigned char* free = lattice.free.data();
+  // A blocked node starts at distance 0, so that no step improves it: the relaxation needs no test of
+  // `free` (on RandomPolygons_planar's field 4.2 M of 31 M instructions, callgrind); they are set to
+  // kUnreached once the field is done.
+  dist_.resize(n);
+  std::uint32_t* dist = dist_.data();
+  for (std::size_t i = 0; i < n; ++i) dist[i] = free[i] ? kUnreached : 0;
   std::size_t ring_size = 1;
   while (ring_size < max_cost + 1) ring_size *= 2;
   const std::size_t mask = ring_size - 1;
   std::vector<std::vector<std::uint32_t>> ring(ring_size);
-  dist_[static_cast<std::size_t>(seed)] = 0;
+  dist[seed] = 0;
   ring[0].push_back(static_cast<std::uint32_t>(seed));
   std::size_t pending = 1;
-  const unsigned char* free = lattice.free.data();
-  std::uint32_t* dist = dist_.data();
-  const std::ptrdiff_t step[8] = {-W - 1, -W, -W + 1, -1, 1, W - 1, W, W + 1};
-  const std::uint32_t step_cost[8] = {kDiagonal, kUnit, kDiagonal, kUnit, kUnit, kDiagonal, kUnit, kDiagonal};
-  for (std::uint32_t current = 0; pending > 0; ++current) {
-    std::vector<std::uint32_t>& bucket = ring[current & mask];
-    for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
-      const std::size_t id = bucket[idx];
-      --pending;
-      if (dist[id] != current) continue;  // improved since it was filed
-      if (poll.expired_tick()) {
-        dist_.clear();
-        return;
+  std::uint32_t far = 0;  // the last distance settled: Dial settles them in increasing order
+  // Entering a node of level l costs l * level_cost more; on a lattice of one level that term is
+  // compiled out (it cost RandomPolygons_planar's field 20 % more instructions, callgrind).
+  const auto dial = [&](auto graded) {
+    for (std::uint32_t current = 0; pending > 0; ++current) {
+      std::vector<std::uint32_t>& bucket = ring[current & mask];
+      for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
+        const std::size_t id = bucket[idx];
+        --pending;
+        if (dist[id] != current) continue;  // improved since it was filed
+        if (poll.expired_tick()) return false;
+        far = current;
+        const auto relax = [&](std::size_t m, std::uint32_t cost) {
+          std::uint32_t nd = current + cost;
+          if constexpr (decltype(graded)::value) nd += (free[m] - 1u) * level_cost;
+          if (nd < dist[m]) {
+            dist[m] = nd;
+            ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
+            ++pending;
+          }
+        };
+        // The 8 translations, written out: as a loop over a table of offsets they took 8.4 M
+        // instructions of loop overhead on RandomPolygons_planar (callgrind).
+        relax(id - W - 1, kDiagonal);
+        relax(id - W, kUnit);
+        relax(id - W + 1, kDiagonal);
+        relax(id - 1, kUnit);
+        relax(id + 1, kUnit);
+        relax(id + W - 1, kDiagonal);
+        relax(id + W, kUnit);
+        relax(id + W + 1, kDiagonal);
+        relax(id >= last_plane ? id - wrap : id + plane, rot_cost);
+        relax(id < plane ? id + wrap : id - plane, rot_cost);
       }
-      const auto relax = [&](std::size_t m, std::uint32_t cost) {
-        if (!free[m]) return;
-        const std::uint32_t nd = current + cost + (free[m] - 1u) * level_cost;
-        if (nd < dist[m]) {
-          dist[m] = nd;
-          ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
-          ++pending;
-        }
-      };
-      for (int d = 0; d < 8; ++d) relax(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(id) + step[d]), step_cost[d]);
-      relax(id >= last_plane ? id - wrap : id + static_cast<std::size_t>(plane), rot_cost);
-      relax(id < static_cast<std::size_t>(plane) ? id + wrap : id - static_cast<std::size_t>(plane), rot_cost);
+      bucket.clear();
     }
-    bucket.clear();
+    return true;
+  };
+  if (!(lattice.levels > 1 ? dial(std::true_type{}) : dial(std::false_type{}))) {
+    dist_.clear();
+    return;
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!free[i]) dist[i] = kUnreached;
+  if (!free[seed]) dist[seed] = 0;  // a goal the lattice marks blocked keeps its own node
   available_ = std::isfinite(distance(start));
   if (!available_) {
     dist_.clear();
     return;
   }
-  std::uint32_t far = 0;
-  for (std::uint32_t d : dist_)
-    if (d != kUnreached) far = std::max(far, d);
   max_distance_ = far * (s_ / kUnit);
 }
 
@@ -280,9 +313,9 @@ PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, 
     const long id = lattice_node(lattice.box, lattice.s, lattice.dtheta, lattice.nx, lattice.ny, lattice.nk, q);
     return id >= 0 && lattice.free[static_cast<std::size_t>(id)] != 0;
   };
-  if (static_cast<double>(lattice.base_free) < PoseFieldOptions::kGradedMinShare * nodes || !resolved(start) ||
-      !resolved(goal))
-    return field;
+  if (!resolved(start) || !resolved(goal)) return field;
+  const auto free_nodes = std::count_if(lattice.free.begin(), lattice.free.end(), [](unsigned char f) { return f != 0; });
+  if (static_cast<double>(free_nodes) < PoseFieldOptions::kGradedMinShare * nodes) return field;
   PoseFieldOptions graded = options;
   graded.depth_levels = PoseFieldOptions::kGradedLevels;
   return PoseField(build_pose_lattice(scene, cover, min_pixel, graded), start, goal, graded);

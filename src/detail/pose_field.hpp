@@ -72,7 +72,6 @@ struct PoseLattice {
   double dtheta = 0.0;
   int nx = 0, ny = 0, nk = 0;
   int levels = 1;  ///< PoseFieldOptions::depth_levels
-  long base_free = 0;  ///< nodes free at level 0
   /// Per node, 0 where blocked at every level, else 1 + the shallowest level at which it is free:
   /// entry index(i, j, k), each orientation's plane padded by one blocked node on every side (i in
   /// [-1, nx], j in [-1, ny]).

@@ -61,7 +61,7 @@ TEST(PoseLattice, NodesAreFreeAtTheShallowestLevelWhoseFootprintMissesTheObstacl
     return i < 0 || j < 0 || i >= lat.nx || j >= lat.ny || cls[static_cast<std::size_t>(j) * lat.nx + i] != detail::CellClass::free;
   };
   const int P = static_cast<int>(std::ceil(s.robot_radius() / lat.s)) + 1;
-  long count[4] = {0, 0, 0, 0}, split_rows = 0, base_free = 0;
+  long count[4] = {0, 0, 0, 0}, split_rows = 0;
   for (int k = 0; k < lat.nk; ++k) {
     const Polygon placed = place(Pose{0, 0, k * lat.dtheta}, s.robot);
     std::vector<std::vector<std::pair<int, int>>> footprints(3);
@@ -90,10 +90,8 @@ TEST(PoseLattice, NodesAreFreeAtTheShallowestLevelWhoseFootprintMissesTheObstacl
         EXPECT_EQ(lat.free[lat.index(i, j, k)], expected) << i << " " << j << " " << k;
         EXPECT_EQ(lat.is_blocked(i, j, k), expected == 0);
         count[expected] += 1;
-        base_free += expected == 1;
       }
   }
-  EXPECT_EQ(lat.base_free, base_free);
   for (long c : count) EXPECT_GT(c, 0);  // blocked, and free first at each level
   EXPECT_GT(split_rows, 0);
 }
