@@ -49,12 +49,12 @@ struct PoseFieldOptions {
   /// Footprint levels: level l has the inset footprint_depth + l * depth_step (see above); a node free
   /// only at level l costs l * level_penalty pixels more to enter.
   int depth_levels = 1;
-  static constexpr int kGradedLevels = 3;
+  static constexpr int kGradedLevels = 7;
   /// pose_field_for_query builds the graded lattice only when the base level holds the robot at this
   /// share of the lattice's nodes or more (see "Levels" above).
   static constexpr double kGradedMinShare = 0.01;
-  double depth_step = 0.35;
-  double level_penalty = 4.0;
+  double depth_step = 0.35 / 3;
+  double level_penalty = 4.0 / 3;
   /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
   double rotation_weight = 1.0;
   /// Polled every few thousand nodes; once expired, the construction stops (the field is then

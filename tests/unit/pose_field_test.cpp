@@ -49,6 +49,7 @@ TEST(PoseLattice, NodesAreFreeAtTheShallowestLevelWhoseFootprintMissesTheObstacl
   detail::PoseFieldOptions o;
   o.max_pixels = 1L << 13;
   o.depth_levels = 3;
+  o.depth_step = 0.35;
   const double min_pixel = detail::inscribed_disc(s.robot).radius / 2;
   const detail::PoseLattice lat = detail::build_pose_lattice(s, cover, min_pixel, o);
   ASSERT_TRUE(lat.complete);
