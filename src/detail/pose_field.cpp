@@ -131,56 +131,63 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
       for (long wd = 0; wd < words; ++wd) cur[wd] = prev[wd] | bits_at(prev, wd * 64 + (1L << (e - 1)));
     }
   }
-  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk) * ny * node_words, 0);
-  auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
-  std::vector<char> inside(static_cast<std::size_t>(span));
-  std::vector<double> crossings;
   // 3. The free nodes as bytes (the lowest level free, plus one; 0 where blocked at every level), padded
   // by one blocked node on every side of each orientation's plane: the search then reads a neighbour
   // with no bounds check and no bit arithmetic.  A deeper footprint is a subset of a shallower one, so
   // a node free at one level is free at every deeper level, and each level only fills nodes the
-  // shallower ones left blocked.
+  // shallower ones left blocked.  Per orientation, each footprint pixel's depth inside the robot is
+  // computed once for every level (curved_rail_5's 65-vertex cart: 7 levels cost 176 M instructions
+  // with the depths computed per level, callgrind).
   const int W = nx + 2, H = ny + 2;
   L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
   L.levels = std::max(1, options.depth_levels);
-  for (int level = 0; level < L.levels; ++level) {
-    if (level > 0) std::fill(blocked.begin(), blocked.end(), 0);
-    const double depth = (options.footprint_depth + level * options.depth_step) * s;
-    for (int k = 0; k < nk; ++k) {
-      const Pose q{0.0, 0.0, k * L.dtheta};
-      const Polygon placed = place(q, scene.robot);
+  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(ny) * node_words, 0);  // one orientation's
+  auto blocked_row = [&](int j) { return &blocked[static_cast<std::size_t>(j) * node_words]; };
+  std::vector<double> pixel_depth(static_cast<std::size_t>(span) * span);  // -1 outside the robot
+  std::vector<double> crossings;
+  for (int k = 0; k < nk; ++k) {
+    const Pose q{0.0, 0.0, k * L.dtheta};
+    const Polygon placed = place(q, scene.robot);
+    for (int dj = -P; dj <= P; ++dj) {
+      // Inside by the parity of the row line's crossings to the right of the centre: a centre at
+      // least the inset > 0 from the boundary is at least that far from every crossing, so rounding
+      // cannot flip it, and a nearer one is dropped by the depth test anyway.  One pass over the
+      // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
+      // instructions of curved_rail_5's lattice, callgrind).
+      const double y = dj * s;
+      crossings.clear();
+      for (std::size_t e = 0; e < placed.size(); ++e) {
+        const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
+        if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
+      double* row = &pixel_depth[static_cast<std::size_t>(dj + P) * span];
+      for (int di = -P; di <= P; ++di) {
+        const Vec2 c{di * s, dj * s};
+        bool odd = false;
+        for (const double x : crossings) odd ^= x > c.x;
+        row[di + P] = odd ? boundary_distance(placed, c) : -1.0;
+      }
+    }
+    for (int level = 0; level < L.levels; ++level) {
+      if (level > 0) std::fill(blocked.begin(), blocked.end(), 0);
+      const double depth = (options.footprint_depth + level * options.depth_step) * s;
       for (int dj = -P; dj <= P; ++dj) {
-        // Inside by the parity of the row line's crossings to the right of the centre: a centre at
-        // least `depth` > 0 from the boundary is at least that far from every crossing, so rounding
-        // cannot flip it, and a nearer one is dropped by the distance test anyway.  One pass over the
-        // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
-        // instructions of curved_rail_5's lattice, callgrind).
-        const double y = dj * s;
-        crossings.clear();
-        for (std::size_t e = 0; e < placed.size(); ++e) {
-          const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
-          if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-        }
-        for (int di = -P; di <= P; ++di) {
-          const Vec2 c{di * s, dj * s};
-          bool odd = false;
-          for (const double x : crossings) odd ^= x > c.x;
-          inside[static_cast<std::size_t>(di + P)] = odd && boundary_distance(placed, c) >= depth;
-        }
+        const double* row = &pixel_depth[static_cast<std::size_t>(dj + P) * span];
+        const auto inside = [&](int a) { return row[a] >= 0.0 && row[a] >= depth; };
         for (int a = 0; a < span;) {
-          if (!inside[static_cast<std::size_t>(a)]) {
+          if (!inside(a)) {
             ++a;
             continue;
           }
           int b = a;
-          while (b + 1 < span && inside[static_cast<std::size_t>(b + 1)]) ++b;
+          while (b + 1 < span && inside(b + 1)) ++b;
           const int n = b - a + 1;
           int e = 0;
           while ((2 << e) <= n) ++e;
           const long second = n - (1L << e);  // the second window's offset from the run's start
           for (int j = 0; j < ny; ++j) {
             const std::uint64_t* src = window_row(e, j + dj + P);
-            std::uint64_t* dst = blocked_row(k, j);
+            std::uint64_t* dst = blocked_row(j);
             for (long wd = 0; wd < node_words; ++wd)
               dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
           }
@@ -188,11 +195,9 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
           a = b + 1;
         }
       }
-    }
-    const auto mark = static_cast<unsigned char>(level + 1);
-    for (int k = 0; k < nk; ++k)
+      const auto mark = static_cast<unsigned char>(level + 1);
       for (int j = 0; j < ny; ++j) {
-        const std::uint64_t* src = blocked_row(k, j);
+        const std::uint64_t* src = blocked_row(j);
         unsigned char* dst = &L.free[L.index(0, j, k)];
         for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
           const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
@@ -207,6 +212,8 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
           }
         }
       }
+    }
+    if (k + 1 < nk) std::fill(blocked.begin(), blocked.end(), 0);
   }
   L.complete = true;
   return L;
