@@ -269,6 +269,7 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
         if (dist[id] != current) continue;  // improved since it was filed
         if (poll.expired_tick()) return false;
         far = current;
+        ++reached_;
         const auto relax = [&](std::size_t m, std::uint32_t cost) {
           std::uint32_t nd = current + cost;
           if constexpr (decltype(graded)::value) nd += (free[m] - 1u) * level_cost;
@@ -297,6 +298,7 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
   };
   if (!(lattice.levels > 1 ? dial(std::true_type{}) : dial(std::false_type{}))) {
     dist_.clear();
+    reached_ = 0;
     return;
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -315,14 +317,11 @@ PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, 
                                const PoseFieldOptions& options) {
   PoseField field(lattice, start, goal, options);
   if (field.available() || !lattice.complete || lattice.levels > 1) return field;
-  const double nodes = static_cast<double>(lattice.nx) * lattice.ny * lattice.nk;
-  const auto resolved = [&](const Pose& q) {
-    const long id = lattice_node(lattice.box, lattice.s, lattice.dtheta, lattice.nx, lattice.ny, lattice.nk, q);
-    return id >= 0 && lattice.free[static_cast<std::size_t>(id)] != 0;
-  };
-  if (!resolved(start) || !resolved(goal)) return field;
-  const auto free_nodes = std::count_if(lattice.free.begin(), lattice.free.end(), [](unsigned char f) { return f != 0; });
-  if (static_cast<double>(free_nodes) < PoseFieldOptions::kGradedMinShare * nodes) return field;
+  // Both ends must lie in components of the base level that hold kGradedMinShare of the nodes or
+  // more; the goal's is the field's own, the start's costs one more run over its component.
+  const double least = PoseFieldOptions::kGradedMinShare * static_cast<double>(lattice.nx) * lattice.ny * lattice.nk;
+  if (static_cast<double>(field.reached_nodes()) < least) return field;
+  if (static_cast<double>(PoseField(lattice, start, start, options).reached_nodes()) < least) return field;
   PoseFieldOptions graded = options;
   graded.depth_levels = PoseFieldOptions::kGradedLevels;
   return PoseField(build_pose_lattice(scene, cover, min_pixel, graded), start, goal, graded);

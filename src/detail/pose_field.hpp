@@ -50,9 +50,9 @@ struct PoseFieldOptions {
   /// only at level l costs l * level_penalty pixels more to enter.
   int depth_levels = 1;
   static constexpr int kGradedLevels = 7;
-  /// pose_field_for_query builds the graded lattice only when the base level holds the robot at this
-  /// share of the lattice's nodes or more (see "Levels" above).
-  static constexpr double kGradedMinShare = 0.01;
+  /// pose_field_for_query builds the graded lattice only when start's and goal's components of the
+  /// base level each hold this share of the lattice's nodes or more.
+  static constexpr double kGradedMinShare = 0.005;
   double depth_step = 0.35 / 3;
   double level_penalty = 4.0 / 3;
   /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
@@ -107,6 +107,9 @@ class PoseField {
   double open_distance(const Pose& q) const;
   /// The largest finite distance in the field (0 when not available).
   double max_distance() const { return max_distance_; }
+  /// The nodes the field reached from the goal (its component of the lattice), also when it is not
+  /// available; 0 when stopped.
+  long reached_nodes() const { return reached_; }
 
  private:
   Box box_;  ///< the lattice's pixels tile this box (the boundary's, padded by the robot's radius)
@@ -117,16 +120,17 @@ class PoseField {
   Pose goal_;
   std::vector<std::uint32_t> dist_;  ///< per node (PoseLattice::index), in units of s / kUnit; kUnreached where unreached
   double max_distance_ = 0.0;
+  long reached_ = 0;
   bool available_ = false;
   long node_of(const Pose& q) const;  ///< the node's PoseLattice::index; -1 outside the lattice
   double node_distance(int i, int j, int k) const;
 };
 
 /// The query's field on the scene's `lattice` (of one level, built with `min_pixel` and `options`).
-/// When that does not connect start and goal although start's and goal's nodes are free and its base
-/// level holds the robot at kGradedMinShare of its nodes or more (a passage narrower than a pixel's
-/// optimism between two ends the lattice resolves, in a scene it resolves), the field on this
-/// query's own lattice of kGradedLevels levels instead (which may again be unavailable).
+/// When that does not connect start and goal although each lies in a component of it that holds
+/// kGradedMinShare of its nodes or more (a passage narrower than a pixel's optimism between two
+/// regions the lattice resolves), the field on this query's own lattice of kGradedLevels levels
+/// instead (which may again be unavailable).
 PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
                                const PoseLattice& lattice, const Pose& start, const Pose& goal,
                                const PoseFieldOptions& options = {});
