@@ -23,6 +23,14 @@
 // orientation is periodic (K steps over a turn), so the field does not see which way round the robot
 // turns; the Euclidean part of the heuristic does.
 //
+// Levels.  The two approximations cancel about where the clearance is zero, so a passage of 0.5 %
+// may or may not let the lattice through, by how it falls on the pixels (the generated keyholes'
+// cavity, where the key turns).  A lattice of several levels enters each node at the shallowest
+// inset at which its footprint misses the obstacle pixels, and charges level_penalty pixels per
+// level; pose_field_for_query builds one for a query whose start and goal the scene's lattice (one
+// level) resolves but does not connect.  Keyholes at 0.5 %: 5,568 / 6,997 -> 541 / 799 closed cells
+// (docs/planner.md, "The pose field").
+//
 // Cost: O(P log D / 64 + K (P r / 64 + (D + F) m) + N) to build, for P pixels, a footprint of F
 // pixels, D across, with r runs along x, a robot of m vertices and N = K P lattice nodes (bit-parallel
 // dilation of the obstacle bitmap by each footprint, two shifted ORs per run, then Dial's algorithm
