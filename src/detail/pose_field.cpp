@@ -2,8 +2,11 @@
 #include "detail/pose_field.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "detail/free_space_grid.hpp"
 
@@ -15,6 +18,16 @@ constexpr std::uint32_t kUnreached = std::numeric_limits<std::uint32_t>::max();
 /// Lattice costs are integers, kUnit per pixel of translation, so that Dial's buckets are exact.
 constexpr std::uint32_t kUnit = 10;
 constexpr std::uint32_t kDiagonal = 14;  // kUnit sqrt 2, rounded down: the field stays optimistic
+
+/// The eight free-node bytes of a byte of blocked bits (bit b blocked: byte b is 0, else 1): a copy of
+/// eight bytes per eight nodes (RandomPolygons_planar's lattice: 2.6 M instructions bit by bit, of
+/// its 6.7 M, callgrind).
+const std::array<std::array<unsigned char, 8>, 256> kFreeBytes = [] {
+  std::array<std::array<unsigned char, 8>, 256> table{};
+  for (unsigned v = 0; v < 256; ++v)
+    for (unsigned b = 0; b < 8; ++b) table[v][b] = static_cast<unsigned char>(((v >> b) & 1u) ^ 1u);
+  return table;
+}();
 
 /// Bits [pos, pos + 64) of a bit row (bit b is word b / 64, bit b % 64).  The row has a spare word at
 /// its end.
@@ -33,6 +46,16 @@ double boundary_distance(const Polygon& poly, Vec2 p) {
 }
 
 double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+/// The PoseLattice::index of q's node; -1 outside the lattice.
+long lattice_node(const Box& box, double s, double dtheta, int nx, int ny, int nk, const Pose& q) {
+  const double fx = (q.x - box.lo.x) / s, fy = (q.y - box.lo.y) / s;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx && fy < ny && std::isfinite(q.theta))) return -1;
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta) % nk;
+  if (k < 0) k += nk;
+  return (k * (ny + 2) + j + 1) * static_cast<long>(nx + 2) + i + 1;
+}
 
 }  // namespace
 
@@ -108,18 +131,27 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
       for (long wd = 0; wd < words; ++wd) cur[wd] = prev[wd] | bits_at(prev, wd * 64 + (1L << (e - 1)));
     }
   }
-  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(nk) * ny * node_words, 0);
-  auto blocked_row = [&](int k, int j) { return &blocked[(static_cast<std::size_t>(k) * ny + j) * node_words]; };
-  std::vector<char> inside(static_cast<std::size_t>(span));
+  // 3. The free nodes as bytes (the lowest level free, plus one; 0 where blocked at every level), padded
+  // by one blocked node on every side of each orientation's plane: the search then reads a neighbour
+  // with no bounds check and no bit arithmetic.  A deeper footprint is a subset of a shallower one, so
+  // a node free at one level is free at every deeper level, and each level only fills nodes the
+  // shallower ones left blocked.  Per orientation, each footprint pixel's depth inside the robot is
+  // computed once for every level (curved_rail_5's 65-vertex cart: 7 levels cost 176 M instructions
+  // with the depths computed per level, callgrind).
+  const int W = nx + 2, H = ny + 2;
+  L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
+  L.levels = std::max(1, options.depth_levels);
+  std::vector<std::uint64_t> blocked(static_cast<std::size_t>(ny) * node_words, 0);  // one orientation's
+  auto blocked_row = [&](int j) { return &blocked[static_cast<std::size_t>(j) * node_words]; };
+  std::vector<double> pixel_depth(static_cast<std::size_t>(span) * span);  // -1 outside the robot
   std::vector<double> crossings;
   for (int k = 0; k < nk; ++k) {
     const Pose q{0.0, 0.0, k * L.dtheta};
     const Polygon placed = place(q, scene.robot);
-    const double depth = options.footprint_depth * s;
     for (int dj = -P; dj <= P; ++dj) {
       // Inside by the parity of the row line's crossings to the right of the centre: a centre at
-      // least `depth` > 0 from the boundary is at least that far from every crossing, so rounding
-      // cannot flip it, and a nearer one is dropped by the distance test anyway.  One pass over the
+      // least the inset > 0 from the boundary is at least that far from every crossing, so rounding
+      // cannot flip it, and a nearer one is dropped by the depth test anyway.  One pass over the
       // edges per row instead of one per pixel (point_in_polygon per pixel took 66 M of the 91 M
       // instructions of curved_rail_5's lattice, callgrind).
       const double y = dj * s;
@@ -128,48 +160,61 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
         const Vec2 a = placed[e], b = placed[(e + 1) % placed.size()];
         if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
       }
+      double* row = &pixel_depth[static_cast<std::size_t>(dj + P) * span];
       for (int di = -P; di <= P; ++di) {
         const Vec2 c{di * s, dj * s};
         bool odd = false;
         for (const double x : crossings) odd ^= x > c.x;
-        inside[static_cast<std::size_t>(di + P)] = odd && boundary_distance(placed, c) >= depth;
-      }
-      for (int a = 0; a < span;) {
-        if (!inside[static_cast<std::size_t>(a)]) {
-          ++a;
-          continue;
-        }
-        int b = a;
-        while (b + 1 < span && inside[static_cast<std::size_t>(b + 1)]) ++b;
-        const int n = b - a + 1;
-        int e = 0;
-        while ((2 << e) <= n) ++e;
-        const long second = n - (1L << e);  // the second window's offset from the run's start
-        for (int j = 0; j < ny; ++j) {
-          const std::uint64_t* src = window_row(e, j + dj + P);
-          std::uint64_t* dst = blocked_row(k, j);
-          for (long wd = 0; wd < node_words; ++wd)
-            dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
-        }
-        if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
-        a = b + 1;
+        row[di + P] = odd ? boundary_distance(placed, c) : -1.0;
       }
     }
+    for (int level = 0; level < L.levels; ++level) {
+      if (level > 0) std::fill(blocked.begin(), blocked.end(), 0);
+      const double depth = (options.footprint_depth + level * options.depth_step) * s;
+      for (int dj = -P; dj <= P; ++dj) {
+        const double* row = &pixel_depth[static_cast<std::size_t>(dj + P) * span];
+        const auto inside = [&](int a) { return row[a] >= 0.0 && row[a] >= depth; };
+        for (int a = 0; a < span;) {
+          if (!inside(a)) {
+            ++a;
+            continue;
+          }
+          int b = a;
+          while (b + 1 < span && inside(b + 1)) ++b;
+          const int n = b - a + 1;
+          int e = 0;
+          while ((2 << e) <= n) ++e;
+          const long second = n - (1L << e);  // the second window's offset from the run's start
+          for (int j = 0; j < ny; ++j) {
+            const std::uint64_t* src = window_row(e, j + dj + P);
+            std::uint64_t* dst = blocked_row(j);
+            for (long wd = 0; wd < node_words; ++wd)
+              dst[wd] |= bits_at(src, wd * 64 + a) | bits_at(src, wd * 64 + a + second);
+          }
+          if (poll.expired_tick(static_cast<unsigned long>(ny * node_words))) return L;
+          a = b + 1;
+        }
+      }
+      const auto mark = static_cast<unsigned char>(level + 1);
+      for (int j = 0; j < ny; ++j) {
+        const std::uint64_t* src = blocked_row(j);
+        unsigned char* dst = &L.free[L.index(0, j, k)];
+        for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
+          const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
+          const int count = std::min(8, nx - i);
+          if (level == 0 && count == 8) {
+            std::memcpy(dst + i, kFreeBytes[bits].data(), 8);
+          } else if (level == 0) {
+            for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
+          } else {
+            for (int b = 0; b < count; ++b)
+              if (dst[i + b] == 0 && ((bits >> b) & 1u) == 0) dst[i + b] = mark;
+          }
+        }
+      }
+    }
+    if (k + 1 < nk) std::fill(blocked.begin(), blocked.end(), 0);
   }
-  // 3. The free nodes as bytes, padded by one blocked node on every side of each orientation's plane:
-  // the search then reads a neighbour with no bounds check and no bit arithmetic.
-  const int W = nx + 2, H = ny + 2;
-  L.free.assign(static_cast<std::size_t>(nk) * H * W, 0);
-  for (int k = 0; k < nk; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::uint64_t* src = blocked_row(k, j);
-      unsigned char* dst = &L.free[L.index(0, j, k)];
-      for (int i = 0; i < nx; i += 8) {  // eight nodes at a time: a byte of bits to eight bytes
-        const unsigned bits = static_cast<unsigned>(src[i >> 6] >> (i & 63)) & 0xffu;
-        const int count = std::min(8, nx - i);
-        for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
-      }
-    }
   L.complete = true;
   return L;
 }
@@ -190,72 +235,99 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
   // a padding node is never free, so no step needs a bounds check.
   const auto rot_cost = static_cast<std::uint32_t>(
       std::max(1L, std::lround(kUnit * rotation_weight_ * dtheta_ / s_)));
-  const std::uint32_t max_cost = std::max(kDiagonal, rot_cost);
-  const std::ptrdiff_t W = nx_ + 2, plane = W * (ny_ + 2);
-  const std::size_t n = static_cast<std::size_t>(nk_) * static_cast<std::size_t>(plane);
-  const std::size_t last_plane = n - static_cast<std::size_t>(plane);
+  const auto level_cost = static_cast<std::uint32_t>(std::lround(kUnit * std::max(0.0, options.level_penalty)));
+  const std::uint32_t max_cost = std::max(kDiagonal, rot_cost) + static_cast<std::uint32_t>(lattice.levels - 1) * level_cost;
+  const std::size_t W = static_cast<std::size_t>(nx_) + 2, plane = W * (static_cast<std::size_t>(ny_) + 2);
+  const std::size_t n = static_cast<std::size_t>(nk_) * plane;
+  const std::size_t last_plane = n - plane;
   const std::size_t wrap = static_cast<std::size_t>(nk_ - 1) * static_cast<std::size_t>(plane);
-  dist_.assign(n, kUnreached);
   const long seed = node_of(goal);
-  if (seed < 0) {
-    dist_.clear();
-    return;
-  }
+  if (seed < 0) return;
+  const unsigned char* free = lattice.free.data();
+  // A blocked node starts at distance 0, so that no step improves it: the relaxation needs no test of
+  // `free` (on RandomPolygons_planar's field 4.2 M of 31 M instructions, callgrind); they are set to
+  // kUnreached once the field is done.
+  dist_.resize(n);
+  std::uint32_t* dist = dist_.data();
+  for (std::size_t i = 0; i < n; ++i) dist[i] = free[i] ? kUnreached : 0;
   std::size_t ring_size = 1;
   while (ring_size < max_cost + 1) ring_size *= 2;
   const std::size_t mask = ring_size - 1;
   std::vector<std::vector<std::uint32_t>> ring(ring_size);
-  dist_[static_cast<std::size_t>(seed)] = 0;
+  dist[seed] = 0;
   ring[0].push_back(static_cast<std::uint32_t>(seed));
   std::size_t pending = 1;
-  const unsigned char* free = lattice.free.data();
-  std::uint32_t* dist = dist_.data();
-  const std::ptrdiff_t step[8] = {-W - 1, -W, -W + 1, -1, 1, W - 1, W, W + 1};
-  const std::uint32_t step_cost[8] = {kDiagonal, kUnit, kDiagonal, kUnit, kUnit, kDiagonal, kUnit, kDiagonal};
-  for (std::uint32_t current = 0; pending > 0; ++current) {
-    std::vector<std::uint32_t>& bucket = ring[current & mask];
-    for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
-      const std::size_t id = bucket[idx];
-      --pending;
-      if (dist[id] != current) continue;  // improved since it was filed
-      if (poll.expired_tick()) {
-        dist_.clear();
-        return;
+  std::uint32_t far = 0;  // the last distance settled: Dial settles them in increasing order
+  // Entering a node of level l costs l * level_cost more; on a lattice of one level that term is
+  // compiled out (it cost RandomPolygons_planar's field 20 % more instructions, callgrind).
+  const auto dial = [&](auto graded) {
+    for (std::uint32_t current = 0; pending > 0; ++current) {
+      std::vector<std::uint32_t>& bucket = ring[current & mask];
+      for (std::size_t idx = 0; idx < bucket.size(); ++idx) {
+        const std::size_t id = bucket[idx];
+        --pending;
+        if (dist[id] != current) continue;  // improved since it was filed
+        if (poll.expired_tick()) return false;
+        far = current;
+        ++reached_;
+        const auto relax = [&](std::size_t m, std::uint32_t cost) {
+          std::uint32_t nd = current + cost;
+          if constexpr (decltype(graded)::value) nd += (free[m] - 1u) * level_cost;
+          if (nd < dist[m]) {
+            dist[m] = nd;
+            ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
+            ++pending;
+          }
+        };
+        // The 8 translations, written out: as a loop over a table of offsets they took 8.4 M
+        // instructions of loop overhead on RandomPolygons_planar (callgrind).
+        relax(id - W - 1, kDiagonal);
+        relax(id - W, kUnit);
+        relax(id - W + 1, kDiagonal);
+        relax(id - 1, kUnit);
+        relax(id + 1, kUnit);
+        relax(id + W - 1, kDiagonal);
+        relax(id + W, kUnit);
+        relax(id + W + 1, kDiagonal);
+        relax(id >= last_plane ? id - wrap : id + plane, rot_cost);
+        relax(id < plane ? id + wrap : id - plane, rot_cost);
       }
-      const auto relax = [&](std::size_t m, std::uint32_t cost) {
-        if (!free[m]) return;
-        const std::uint32_t nd = current + cost;
-        if (nd < dist[m]) {
-          dist[m] = nd;
-          ring[nd & mask].push_back(static_cast<std::uint32_t>(m));
-          ++pending;
-        }
-      };
-      for (int d = 0; d < 8; ++d) relax(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(id) + step[d]), step_cost[d]);
-      relax(id >= last_plane ? id - wrap : id + static_cast<std::size_t>(plane), rot_cost);
-      relax(id < static_cast<std::size_t>(plane) ? id + wrap : id - static_cast<std::size_t>(plane), rot_cost);
+      bucket.clear();
     }
-    bucket.clear();
+    return true;
+  };
+  if (!(lattice.levels > 1 ? dial(std::true_type{}) : dial(std::false_type{}))) {
+    dist_.clear();
+    reached_ = 0;
+    return;
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!free[i]) dist[i] = kUnreached;
+  if (!free[seed]) dist[seed] = 0;  // a goal the lattice marks blocked keeps its own node
   available_ = std::isfinite(distance(start));
   if (!available_) {
     dist_.clear();
     return;
   }
-  std::uint32_t far = 0;
-  for (std::uint32_t d : dist_)
-    if (d != kUnreached) far = std::max(far, d);
   max_distance_ = far * (s_ / kUnit);
 }
 
-long PoseField::node_of(const Pose& q) const {
-  const double fx = (q.x - box_.lo.x) / s_, fy = (q.y - box_.lo.y) / s_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_ && std::isfinite(q.theta))) return -1;
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  long k = std::lround(std::remainder(q.theta, 2.0 * M_PI) / dtheta_) % nk_;
-  if (k < 0) k += nk_;
-  return (k * (ny_ + 2) + j + 1) * static_cast<long>(nx_ + 2) + i + 1;
+PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseLattice& lattice, const Pose& start, const Pose& goal,
+                               const PoseFieldOptions& options) {
+  PoseField field(lattice, start, goal, options);
+  if (field.available() || !lattice.complete || lattice.levels > 1) return field;
+  // Both ends must lie in components of the base level that hold kGradedMinShare of the nodes or
+  // more; the goal's is the field's own, the start's costs one more run over its component.
+  const double least = PoseFieldOptions::kGradedMinShare * static_cast<double>(lattice.nx) * lattice.ny * lattice.nk;
+  if (static_cast<double>(field.reached_nodes()) < least) return field;
+  if (static_cast<double>(PoseField(lattice, start, start, options).reached_nodes()) < least) return field;
+  PoseFieldOptions graded = options;
+  graded.depth_levels = PoseFieldOptions::kGradedLevels;
+  return PoseField(build_pose_lattice(scene, cover, min_pixel, graded), start, goal, graded);
 }
+
+long PoseField::node_of(const Pose& q) const { return lattice_node(box_, s_, dtheta_, nx_, ny_, nk_, q); }
 
 double PoseField::node_distance(int i, int j, int k) const {
   // (i, j) may be one step outside the lattice: a padding node, never reached.

@@ -23,6 +23,14 @@
 // orientation is periodic (K steps over a turn), so the field does not see which way round the robot
 // turns; the Euclidean part of the heuristic does.
 //
+// Levels.  The two approximations cancel about where the clearance is zero, so a passage of 0.5 %
+// may or may not let the lattice through, by how it falls on the pixels (the generated keyholes'
+// cavity, where the key turns).  A lattice of several levels enters each node at the shallowest
+// inset at which its footprint misses the obstacle pixels, and charges level_penalty pixels per
+// level; pose_field_for_query builds one for a query whose start and goal the scene's lattice (one
+// level) resolves but does not connect.  Keyholes at 0.5 %: 5,568 / 6,997 -> 541 / 799 closed cells
+// (docs/planner.md, "The pose field").
+//
 // Cost: O(P log D / 64 + K (P r / 64 + (D + F) m) + N) to build, for P pixels, a footprint of F
 // pixels, D across, with r runs along x, a robot of m vertices and N = K P lattice nodes (bit-parallel
 // dilation of the obstacle bitmap by each footprint, two shifted ORs per run, then Dial's algorithm
@@ -46,6 +54,15 @@ struct PoseFieldOptions {
   int orientations = 24;
   /// The robot footprint's inset, in pixels (see above).
   double footprint_depth = 0.35;
+  /// Footprint levels: level l has the inset footprint_depth + l * depth_step (see above); a node free
+  /// only at level l costs l * level_penalty pixels more to enter.
+  int depth_levels = 1;
+  static constexpr int kGradedLevels = 7;
+  /// pose_field_for_query builds the graded lattice only when start's and goal's components of the
+  /// base level each hold this share of the lattice's nodes or more.
+  static constexpr double kGradedMinShare = 0.005;
+  double depth_step = 0.35 / 3;
+  double level_penalty = 4.0 / 3;
   /// Rotation weight: a turn by a costs rotation_weight * |a| (the planner's R).
   double rotation_weight = 1.0;
   /// Polled every few thousand nodes; once expired, the construction stops (the field is then
@@ -62,8 +79,10 @@ struct PoseLattice {
   double s = 1.0;
   double dtheta = 0.0;
   int nx = 0, ny = 0, nk = 0;
-  /// Per node, 1 where free: entry index(i, j, k), each orientation's plane padded by one blocked
-  /// node on every side (i in [-1, nx], j in [-1, ny]).
+  int levels = 1;  ///< PoseFieldOptions::depth_levels
+  /// Per node, 0 where blocked at every level, else 1 + the shallowest level at which it is free:
+  /// entry index(i, j, k), each orientation's plane padded by one blocked node on every side (i in
+  /// [-1, nx], j in [-1, ny]).
   std::vector<unsigned char> free;
   bool complete = false;             ///< false when options.termination stopped the construction
   std::size_t index(int i, int j, int k) const;
@@ -96,6 +115,9 @@ class PoseField {
   double open_distance(const Pose& q) const;
   /// The largest finite distance in the field (0 when not available).
   double max_distance() const { return max_distance_; }
+  /// The nodes the field reached from the goal (its component of the lattice), also when it is not
+  /// available; 0 when stopped.
+  long reached_nodes() const { return reached_; }
 
  private:
   Box box_;  ///< the lattice's pixels tile this box (the boundary's, padded by the robot's radius)
@@ -106,9 +128,19 @@ class PoseField {
   Pose goal_;
   std::vector<std::uint32_t> dist_;  ///< per node (PoseLattice::index), in units of s / kUnit; kUnreached where unreached
   double max_distance_ = 0.0;
+  long reached_ = 0;
   bool available_ = false;
   long node_of(const Pose& q) const;  ///< the node's PoseLattice::index; -1 outside the lattice
   double node_distance(int i, int j, int k) const;
 };
+
+/// The query's field on the scene's `lattice` (of one level, built with `min_pixel` and `options`).
+/// When that does not connect start and goal although each lies in a component of it that holds
+/// kGradedMinShare of its nodes or more (a passage narrower than a pixel's optimism between two
+/// regions the lattice resolves), the field on this query's own lattice of kGradedLevels levels
+/// instead (which may again be unavailable).
+PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
+                               const PoseLattice& lattice, const Pose& start, const Pose& goal,
+                               const PoseFieldOptions& options = {});
 
 }  // namespace tightfit::detail
