@@ -74,6 +74,27 @@ struct SweepCrossing {
   int first = 0, second = 0;
 };
 
+/// orient2d(a, b, c), with the exactly collinear cases our scenes are full of (a shared end point,
+/// axis-parallel edges on one line) decided without orient2d's exact stage, which cost 1,900
+/// instructions a call on RandomPolygons' touching obstacles.  A difference of two doubles is zero
+/// exactly when they are equal (gradual underflow), so a product with a zero difference is exactly
+/// zero, and two such products make the determinant exactly zero.
+inline int sweep_orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double dx1 = b.x - a.x, dy1 = b.y - a.y, dx2 = c.x - a.x, dy2 = c.y - a.y;
+  if ((dx1 == 0 || dy2 == 0) && (dy1 == 0 || dx2 == 0)) return 0;
+  return orient2d(a, b, c);
+}
+
+/// segments_cross_properly(a, b, c, d), deciding each orientation only while the answer is open.
+inline bool sweep_cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const int o1 = sweep_orient(a, b, c);
+  if (o1 == 0) return false;
+  if (o1 * sweep_orient(a, b, d) >= 0) return false;
+  const int o3 = sweep_orient(c, d, a);
+  if (o3 == 0) return false;
+  return o3 * sweep_orient(c, d, b) < 0;
+}
+
 /// Proper crossings between edges of different polygons.  Candidate pairs are the edges whose bounding
 /// boxes meet (closed), found by a sweep over x with the active edges' y-ranges in a max segment tree:
 /// O((m + P) log m) for P pairs of meeting boxes -- P is O(m) for scattered obstacles and for long
@@ -146,7 +167,9 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
       stack.pop_back();
       if (first >= limit || tree[t] < flo) continue;
       if (count == 1) {
-        found.push_back(by_lo[first]);
+        if (poll != nullptr) poll->tick();
+        // Polygons are simple: no crossings within one ring.
+        if (edges[static_cast<std::size_t>(by_lo[first])].poly != f.poly) found.push_back(by_lo[first]);
         continue;
       }
       stack.push_back({2 * t + 1, first + count / 2, count / 2});
@@ -158,10 +181,8 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
       return ea.l.x < eb.l.x || (ea.l.x == eb.l.x && a < b);
     });
     for (int ei : found) {
-      if (poll != nullptr) poll->tick();
       const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
-      if (e.poly == f.poly) continue;  // polygons are simple: no crossings within one ring
-      if (!segments_cross_properly(e.l, e.r, f.l, f.r)) continue;
+      if (!sweep_cross_properly(e.l, e.r, f.l, f.r)) continue;
       Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
       // Keep the construction inside both segments' boxes: near-parallel edges can put the computed
       // point a long way off, and an event outside the edges' spans would break the slab invariants.
