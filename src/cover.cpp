@@ -438,7 +438,7 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
   std::vector<Polygon> rotated = polys;
   for (Polygon& p : rotated)
     for (Vec2& v : p) v = to_horizontal_frame(v);
-  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_, &poll);
+  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_, &poll, &vertical);
   add_family(horizontal, Region::Family::horizontal, options, eps_, regions_, poll);
   poll.now();
 

@@ -55,6 +55,7 @@ struct SweepTrapezoid {
 struct SweepResult {
   std::vector<SweepTrapezoid> trapezoids;
   std::vector<Vec2> crossings;  ///< proper crossings between edges of different polygons
+  std::vector<std::pair<int, int>> crossing_edges;  ///< the two edges (sweep_edges indices) of each crossing
   std::size_t slabs = 0;        ///< number of slabs swept (diagnostics / bench)
 };
 
@@ -93,6 +94,19 @@ inline bool sweep_cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   const int o3 = sweep_orient(c, d, a);
   if (o3 == 0) return false;
   return o3 * sweep_orient(c, d, b) < 0;
+}
+
+/// The point where edges ei and fi cross properly, ei preceding fi in (l.x, index) order.  Kept inside
+/// both segments' boxes: near-parallel edges can put the computed point a long way off, and an event
+/// outside the edges' spans would break the slab invariants.
+inline SweepCrossing crossing_of(const std::vector<SweepEdge>& edges, int ei, int fi) {
+  const SweepEdge &e = edges[static_cast<std::size_t>(ei)], &f = edges[static_cast<std::size_t>(fi)];
+  Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
+  const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
+  const double flo = std::fmin(f.l.y, f.r.y), fhi = std::fmax(f.l.y, f.r.y);
+  c.x = std::clamp(c.x, std::fmax(e.l.x, f.l.x), std::fmin(e.r.x, f.r.x));
+  c.y = std::clamp(c.y, std::fmax(elo, flo), std::fmin(ehi, fhi));
+  return {c, ei, fi};
 }
 
 /// Proper crossings between edges of different polygons.  Candidate pairs are the edges whose bounding
@@ -183,15 +197,38 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
     for (int ei : found) {
       const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
       if (!sweep_cross_properly(e.l, e.r, f.l, f.r)) continue;
-      Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
-      // Keep the construction inside both segments' boxes: near-parallel edges can put the computed
-      // point a long way off, and an event outside the edges' spans would break the slab invariants.
-      const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
-      c.x = std::clamp(c.x, std::fmax(e.l.x, f.l.x), std::fmin(e.r.x, f.r.x));
-      c.y = std::clamp(c.y, std::fmax(elo, flo), std::fmin(ehi, fhi));
-      out.push_back({c, ei, ev.edge});
+      out.push_back(crossing_of(edges, ei, ev.edge));
     }
     set_leaf(ev.edge, fhi);
+  }
+  return out;
+}
+
+/// proper_crossings(edges) when `pairs` are the (first, second) edge pairs it returned for the same
+/// polygons in another frame related by an exact rotation: which edges cross properly is decided by
+/// exact orientations, which such a rotation keeps, and sweep_edges numbers the edges alike in both
+/// frames.  Only the points are constructed again, in this frame and in this frame's order, so the
+/// result is proper_crossings', bit for bit and in the same order, without its search: the horizontal
+/// family reuses the vertical family's pairs.  O(I log I); `poll` (may be null) is ticked per crossing.
+inline std::vector<SweepCrossing> crossings_of_pairs(const std::vector<SweepEdge>& edges,
+                                                     const std::vector<std::pair<int, int>>& pairs, StopPoll* poll) {
+  const auto before = [&](int a, int b) {  // (l.x, index) order
+    const double ax = edges[static_cast<std::size_t>(a)].l.x, bx = edges[static_cast<std::size_t>(b)].l.x;
+    return ax < bx || (ax == bx && a < b);
+  };
+  std::vector<std::pair<int, int>> ordered;
+  ordered.reserve(pairs.size());
+  for (auto [a, b] : pairs) ordered.push_back(before(a, b) ? std::pair{a, b} : std::pair{b, a});
+  // proper_crossings' order: by the later edge's start event, then by the earlier edge.
+  std::sort(ordered.begin(), ordered.end(), [&](const std::pair<int, int>& p, const std::pair<int, int>& q) {
+    if (p.second != q.second) return before(p.second, q.second);
+    return before(p.first, q.first);
+  });
+  std::vector<SweepCrossing> out;
+  out.reserve(ordered.size());
+  for (auto [a, b] : ordered) {
+    if (poll != nullptr) poll->tick();
+    out.push_back(crossing_of(edges, a, b));
   }
   return out;
 }
@@ -493,13 +530,23 @@ inline bool wall_across(const std::vector<std::pair<double, double>>& walls, dou
 /// comment): each vertex, crossing and vertical edge touches O(1) gaps plus the edges within 1e3 eps of
 /// it, so O((m + I) log m) in all for I crossings.
 /// `poll` (may be null) is ticked per crossing candidate and per event line: it throws Stopped.
-inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr) {
+/// `rotated_from` (may be null): the result of this sweep on the same polygons in a frame related to
+/// this one by an exact rotation (the cover's other family), whose crossing pairs are reused (see
+/// crossings_of_pairs); the result is the same as without it.
+inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr,
+                                    const SweepResult* rotated_from = nullptr) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);
   if (edges.empty()) return result;
-  const std::vector<SweepCrossing> crossings = proper_crossings(edges, poll);
+  const std::vector<SweepCrossing> crossings = rotated_from != nullptr
+                                                   ? crossings_of_pairs(edges, rotated_from->crossing_edges, poll)
+                                                   : proper_crossings(edges, poll);
   result.crossings.reserve(crossings.size());
-  for (const SweepCrossing& c : crossings) result.crossings.push_back(c.p);
+  result.crossing_edges.reserve(crossings.size());
+  for (const SweepCrossing& c : crossings) {
+    result.crossings.push_back(c.p);
+    result.crossing_edges.emplace_back(c.first, c.second);
+  }
 
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
   const EventLines lines = make_event_lines(edges, result.crossings, eps, poll);

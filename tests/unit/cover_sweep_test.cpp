@@ -2,7 +2,8 @@
 // part of each event line redone) against the first version that rebuilt every slab from scratch
 // (cover_sweep_reference.hpp): the same crossings and the same trapezoids, field for field and in the
 // same order, on random clutter, equal-coordinate grids, staggered bars and every example scene, in
-// both sweep directions.
+// both sweep directions; and the horizontal sweep given the vertical sweep's crossing pairs against the
+// same sweep searching them itself, bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -70,13 +71,33 @@ void expect_same_sweep(const std::vector<Polygon>& polys, const std::string& wha
   }
 }
 
-/// Both sweep directions: the cover runs the horizontal family on (x, y) -> (y, -x).
+/// Bit-identical sweeps: the same crossings and crossing edges in the same order, the same trapezoids.
+void expect_identical(const detail::SweepResult& got, const detail::SweepResult& want) {
+  EXPECT_EQ(got.crossings, want.crossings);
+  EXPECT_EQ(got.crossing_edges, want.crossing_edges);
+  EXPECT_EQ(got.slabs, want.slabs);
+  ASSERT_EQ(got.trapezoids.size(), want.trapezoids.size());
+  for (std::size_t i = 0; i < got.trapezoids.size(); ++i) {
+    const detail::SweepTrapezoid &g = got.trapezoids[i], &w = want.trapezoids[i];
+    ASSERT_TRUE(g.x0 == w.x0 && g.x1 == w.x1 && g.yb0 == w.yb0 && g.yt0 == w.yt0 && g.yb1 == w.yb1 && g.yt1 == w.yt1 &&
+                g.k0 == w.k0 && g.k1 == w.k1 && g.left_artificial == w.left_artificial &&
+                g.right_artificial == w.right_artificial)
+        << "trapezoid " << i;
+  }
+}
+
+/// Both sweep directions: the cover runs the horizontal family on (x, y) -> (y, -x), reusing the
+/// vertical family's crossing pairs, which must change nothing.
 void expect_same_both_ways(const Scene& s) {
   std::vector<Polygon> polys = polygons_of(s);
   expect_same_sweep(polys, s.name + " vertical");
+  const detail::SweepResult vertical = detail::sweep_trapezoids(polys, eps_of(polys));
   for (Polygon& p : polys)
     for (Vec2& v : p) v = {v.y, -v.x};
   expect_same_sweep(polys, s.name + " horizontal");
+  SCOPED_TRACE(s.name + " horizontal from the vertical crossing pairs");
+  expect_identical(detail::sweep_trapezoids(polys, eps_of(polys), nullptr, &vertical),
+                   detail::sweep_trapezoids(polys, eps_of(polys)));
 }
 
 Polygon random_star(std::mt19937& rng, Vec2 c, double radius, int n) {
