@@ -521,6 +521,27 @@ inline bool wall_across(const std::vector<std::pair<double, double>>& walls, dou
   return it != walls.end() && it->first < hi - eps;
 }
 
+/// Integers filed per event line, in filing order: line k's are items[start[k] .. start[k + 1]).
+struct PerLine {
+  std::vector<int> start, items;
+  const int* begin(int k) const { return items.data() + start[static_cast<std::size_t>(k)]; }
+  const int* end(int k) const { return items.data() + start[static_cast<std::size_t>(k) + 1]; }
+};
+
+/// Builds a PerLine over `lines` lines from fill(file), which calls file(line, value) for each item;
+/// fill runs twice (count, then place), so it must file the same items both times.
+template <class Fill>
+PerLine per_line(int lines, Fill&& fill) {
+  PerLine p;
+  p.start.assign(static_cast<std::size_t>(lines) + 1, 0);
+  fill([&](int k, int) { ++p.start[static_cast<std::size_t>(k) + 1]; });
+  for (std::size_t k = 1; k < p.start.size(); ++k) p.start[k] += p.start[k - 1];
+  p.items.resize(static_cast<std::size_t>(p.start.back()));
+  std::vector<int> at(p.start.begin(), p.start.end() - 1);
+  fill([&](int k, int v) { p.items[static_cast<std::size_t>(at[static_cast<std::size_t>(k)]++)] = v; });
+  return p;
+}
+
 /// The vertical trapezoidal decomposition of (interior of polys[0]) minus (union of polys[1..]).
 /// eps: absolute tolerance (about 1e-12 of the scene diameter) for merging event x's, for deciding that
 /// a wall collapsed to a point and for matching walls of adjacent slabs.
@@ -556,23 +577,25 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   const std::vector<std::vector<std::pair<double, double>>> walls = line_walls(edges, X.size());
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
-  // re-sorted), and vertical edges on it.
-  std::vector<std::vector<int>> starts(static_cast<std::size_t>(K)), keys(static_cast<std::size_t>(K)),
-      verticals(static_cast<std::size_t>(K));
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const int ii = static_cast<int>(i);
-    if (edges[i].s0 < edges[i].s1) {
-      starts[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
-      keys[static_cast<std::size_t>(edges[i].s1)].push_back(ii);
-    } else {
-      verticals[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
+  // re-sorted), and vertical edges on it.  Flat lists (one array, offsets per line): a vector per line
+  // and list cost more in allocations than the sweep's own work on scenes of a few thousand edges.
+  const PerLine starts = per_line(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 < edges[i].s1) file(edges[i].s0, static_cast<int>(i));
+  });
+  const PerLine keys = per_line(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 < edges[i].s1) file(edges[i].s1, static_cast<int>(i));
+    for (const SweepCrossing& c : crossings) {
+      const int k = lines.of(c.p.x);
+      file(k, c.first);
+      file(k, c.second);
     }
-  }
-  for (const SweepCrossing& c : crossings) {
-    const auto k = static_cast<std::size_t>(lines.of(c.p.x));
-    keys[k].push_back(c.first);
-    keys[k].push_back(c.second);
-  }
+  });
+  const PerLine verticals = per_line(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 == edges[i].s1) file(edges[i].s0, static_cast<int>(i));
+  });
 
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const SweepEdge& e, int k) {
@@ -605,8 +628,33 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     double ylo, yhi;   ///< y-extent of what touched it
     std::vector<int> next;  ///< the edges strictly between a and b after the line, bottom to top
   };
+  // The touched ranges of the current line are ranges[0 .. nr): the elements are reused from line to
+  // line, so that their `next` lists keep their storage.
   std::vector<Range> ranges;
+  std::size_t nr = 0;
+  const auto push_range = [&](int a, int b, double ylo, double yhi) {
+    if (nr == ranges.size()) ranges.emplace_back();
+    Range& r = ranges[nr++];
+    r.a = a, r.b = b, r.ylo = ylo, r.yhi = yhi;
+    r.next.clear();
+  };
+  // Joins ranges[0 .. nr) (sorted by a) that share a gap or a bracket, in place; `join` folds a
+  // range into the one kept before it.
+  const auto compact = [&](auto&& join) {
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < nr; ++i) {
+      if (w > 0 && ranges[i].a <= ranges[w - 1].b) {
+        join(ranges[w - 1], ranges[i]);
+      } else {
+        if (i != w) std::swap(ranges[w], ranges[i]);
+        ++w;
+      }
+    }
+    nr = w;
+  };
   std::vector<Gap> old_gaps, new_gaps;
+  std::vector<int> seq;
+  std::vector<char> continued;
 
   // The artificial pieces of [lo, hi] on line k: where `other` (the gaps on the line's far side) is free,
   // off the polygon edges lying on the line.
@@ -638,38 +686,34 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     const auto y_here = [&](int e) { return y_at_event(edges[static_cast<std::size_t>(e)], k); };
 
     // ---- the touched ranges of the status -------------------------------------------------------
-    ranges.clear();
+    nr = 0;
     const auto add_y_range = [&](double lo, double hi) {
       const int a = status.count_below([&](int e) { return y_here(e) < lo - near; }) - 1;
       const int b = status.count_below([&](int e) { return y_here(e) <= hi + near; });
-      ranges.push_back({a, b, lo, hi, {}});
+      push_range(a, b, lo, hi);
     };
     for (double y : event_ys[ks]) add_y_range(y, y);
-    for (int v : verticals[ks]) {
+    for (const int* vp = verticals.begin(k); vp != verticals.end(k); ++vp) {
+      const int v = *vp;
       const SweepEdge& e = edges[static_cast<std::size_t>(v)];
       add_y_range(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
     }
-    for (int e : keys[ks])
-      if (status.contains(e)) {
+    for (const int* ep = keys.begin(k); ep != keys.end(k); ++ep)
+      if (const int e = *ep; status.contains(e)) {
         const int p = status.position(e);
-        ranges.push_back({p - 1, p + 1, y_here(e), y_here(e), {}});
+        push_range(p - 1, p + 1, y_here(e), y_here(e));
       }
     // Merge ranges sharing a gap or a bracket, widen each until its brackets are clear of what touched
     // it, and repeat until stable.
     for (bool changed = true; changed;) {
       changed = false;
-      std::sort(ranges.begin(), ranges.end(), [](const Range& p, const Range& q) { return p.a < q.a; });
-      std::vector<Range> merged;
-      for (Range& r : ranges) {
-        if (!merged.empty() && r.a <= merged.back().b) {
-          Range& m = merged.back();
-          m.b = std::max(m.b, r.b), m.ylo = std::fmin(m.ylo, r.ylo), m.yhi = std::fmax(m.yhi, r.yhi);
-        } else {
-          merged.push_back(std::move(r));
-        }
-      }
-      ranges = std::move(merged);
-      for (Range& r : ranges) {
+      std::sort(ranges.begin(), ranges.begin() + static_cast<std::ptrdiff_t>(nr),
+                [](const Range& p, const Range& q) { return p.a < q.a; });
+      compact([](Range& m, const Range& r) {
+        m.b = std::max(m.b, r.b), m.ylo = std::fmin(m.ylo, r.ylo), m.yhi = std::fmax(m.yhi, r.yhi);
+      });
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
         for (int p = r.a + 1; p < r.b; ++p) {
           const double y = y_here(status.at(p));
           r.ylo = std::fmin(r.ylo, y), r.yhi = std::fmax(r.yhi, y);
@@ -684,42 +728,37 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     const auto mid_key = [&](int e) { return std::pair<double, int>{y_at_x(edges[static_cast<std::size_t>(e)], xm), e}; };
     for (bool changed = true; changed;) {
       changed = false;
-      for (Range& r : ranges) {
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
         r.next.clear();
         for (int p = r.a + 1; p < r.b; ++p) {
           const int e = status.at(p);
           if (edges[static_cast<std::size_t>(e)].s1 > k) r.next.push_back(e);
         }
       }
-      for (int e : starts[ks]) {
+      for (const int* ep = starts.begin(k); ep != starts.end(k); ++ep) {
+        const int e = *ep;
         const double y = edges[static_cast<std::size_t>(e)].l.y;
         const int a = status.count_below([&](int f) { return y_here(f) < y - near; }) - 1;
         // The range containing the event y's own range (a, ...): the last one starting at or below a.
-        auto it = std::upper_bound(ranges.begin(), ranges.end(), a, [](int v, const Range& r) { return v < r.a; });
+        auto it = std::upper_bound(ranges.begin(), ranges.begin() + static_cast<std::ptrdiff_t>(nr), a,
+                                   [](int v, const Range& r) { return v < r.a; });
         (--it)->next.push_back(e);
       }
       if (!has_next) break;
-      for (Range& r : ranges) {
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
         std::sort(r.next.begin(), r.next.end(), [&](int p, int q) { return mid_key(p) < mid_key(q); });
         if (r.next.empty()) continue;
         if (r.a >= 0 && !(mid_key(status.at(r.a)) < mid_key(r.next.front()))) --r.a, changed = true;
         if (r.b < n && !(mid_key(r.next.back()) < mid_key(status.at(r.b)))) ++r.b, changed = true;
       }
-      if (changed) {  // re-merge the widened ranges
-        std::vector<Range> merged;
-        for (Range& r : ranges) {
-          if (!merged.empty() && r.a <= merged.back().b) {
-            merged.back().b = std::max(merged.back().b, r.b);
-          } else {
-            merged.push_back(std::move(r));
-          }
-        }
-        ranges = std::move(merged);
-      }
+      if (changed) compact([](Range& m, const Range& r) { m.b = std::max(m.b, r.b); });  // re-merge the widened ranges
     }
 
     // ---- each range: close, continue and open trapezoids (bottom to top, as a full slab walk would) --
-    for (const Range& r : ranges) {
+    for (std::size_t ri = 0; ri < nr; ++ri) {
+      const Range& r = ranges[ri];
       const auto [wb_below, wo_below] = status.winding_below(r.a + 1);
       // Old gaps: the slab left of the line (k - 1), positions a .. b.
       old_gaps.clear();
@@ -752,13 +791,13 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       }
       // New gaps: the slab right of the line (k), the same brackets around r.next.
       new_gaps.clear();
-      std::vector<int> seq;
+      seq.clear();
       if (has_next) {
         if (r.a >= 0) seq.push_back(status.at(r.a));
         seq.insert(seq.end(), r.next.begin(), r.next.end());
         if (r.b < n) seq.push_back(status.at(r.b));
       }
-      std::vector<char> continued(old_gaps.size(), 0);
+      continued.assign(old_gaps.size(), 0);
       {
         int wb = wb_below, wo = wo_below;
         std::size_t pp = 0;  // two-pointer into old_gaps (both lists are sorted by y and disjoint)
@@ -830,7 +869,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       }
     }
     // ---- the status after the line: splice the ranges, top first so positions below stay valid ----
-    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) status.replace(it->a, it->b, has_next ? it->next : std::vector<int>{});
+    for (std::size_t ri = nr; ri-- > 0;) status.replace(ranges[ri].a, ranges[ri].b, has_next ? ranges[ri].next : std::vector<int>{});
   }
   return result;
 }
