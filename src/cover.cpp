@@ -86,28 +86,26 @@ HalfPlane supporting_half_plane(Vec2 a, Vec2 b) {
 /// One sweep trapezoid in world coordinates, with the artificial pieces of its walls.
 detail::MergePolygon trapezoid_polygon(const detail::SweepTrapezoid& t, Region::Family family) {
   const auto to_world = [&](Vec2 q) { return family == Region::Family::vertical ? q : from_horizontal_frame(q); };
-  // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3).
-  struct Corner {
-    Vec2 p;
-    std::vector<std::pair<Vec2, Vec2>> artificial;  ///< of the edge leaving this corner
-  };
-  std::vector<Corner> corners;
-  corners.push_back({{t.x0, t.yb0}, {}});
-  {
-    Corner c{{t.x1, t.yb1}, {}};
-    for (auto [lo, hi] : t.right_artificial) c.artificial.emplace_back(to_world({t.x1, lo}), to_world({t.x1, hi}));
-    corners.push_back(std::move(c));
-  }
-  if (t.yt1 != t.yb1) corners.push_back({{t.x1, t.yt1}, {}});  // else the right wall is a point
-  if (t.yt0 != t.yb0) {
-    Corner c{{t.x0, t.yt0}, {}};
-    for (auto [lo, hi] : t.left_artificial) c.artificial.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
-    corners.push_back(std::move(c));
-  }
+  // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3); each
+  // corner with the artificial pieces of the edge leaving it.
   detail::MergePolygon r;
-  for (Corner& c : corners) {
-    r.vertices.push_back(to_world(c.p));
-    r.artificial.push_back(std::move(c.artificial));
+  r.vertices.reserve(4);
+  r.artificial.reserve(4);
+  r.vertices.push_back(to_world({t.x0, t.yb0}));
+  r.artificial.emplace_back();
+  r.vertices.push_back(to_world({t.x1, t.yb1}));
+  auto& right = r.artificial.emplace_back();
+  right.reserve(t.right_artificial.size());
+  for (auto [lo, hi] : t.right_artificial) right.emplace_back(to_world({t.x1, lo}), to_world({t.x1, hi}));
+  if (t.yt1 != t.yb1) {  // else the right wall is a point
+    r.vertices.push_back(to_world({t.x1, t.yt1}));
+    r.artificial.emplace_back();
+  }
+  if (t.yt0 != t.yb0) {
+    r.vertices.push_back(to_world({t.x0, t.yt0}));
+    auto& left = r.artificial.emplace_back();
+    left.reserve(t.left_artificial.size());
+    for (auto [lo, hi] : t.left_artificial) left.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
   }
   return r;
 }

@@ -35,6 +35,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -415,12 +416,39 @@ class SweepStatus {
   int root_ = -1;
 };
 
+/// Values filed per event line, in filing order: line k's are items[start[k] .. start[k + 1]).  One
+/// array for all lines: a vector per line costs more in allocations than the sweep's own work on
+/// scenes of a few thousand edges.
+template <class T>
+struct PerLine {
+  std::vector<int> start{0};
+  std::vector<T> items;
+  std::span<const T> operator[](int k) const {
+    const auto ks = static_cast<std::size_t>(k);
+    return {items.data() + start[ks], static_cast<std::size_t>(start[ks + 1] - start[ks])};
+  }
+};
+
+/// Builds a PerLine over `lines` lines from fill(file), which calls file(line, value) for each item;
+/// fill runs twice (count, then place), so it must file the same items both times.
+template <class T, class Fill>
+PerLine<T> per_line(int lines, Fill&& fill) {
+  PerLine<T> p;
+  p.start.assign(static_cast<std::size_t>(lines) + 1, 0);
+  fill([&](int k, T) { ++p.start[static_cast<std::size_t>(k) + 1]; });
+  for (std::size_t k = 1; k < p.start.size(); ++k) p.start[k] += p.start[k - 1];
+  p.items.resize(static_cast<std::size_t>(p.start.back()));
+  std::vector<int> at(p.start.begin(), p.start.end() - 1);
+  fill([&](int k, T v) { p.items[static_cast<std::size_t>(at[static_cast<std::size_t>(k)]++)] = v; });
+  return p;
+}
+
 /// The event lines of a sweep: the x's of the edges' end points and of the crossings, clustered within
 /// eps.  A vertex's own x represents its cluster, so that trapezoid corners on vertices are exact.
 struct EventLines {
   std::vector<double> lo;               ///< the first x of each cluster, ascending
   std::vector<double> x;                ///< each cluster's representative x
-  std::vector<std::vector<double>> ys;  ///< the arrangement's points on each line, ascending y
+  PerLine<double> ys;                   ///< the arrangement's points on each line, ascending y
   /// The cluster holding v (precondition: lo.front() <= v).  O(log K).
   int of(double v) const { return static_cast<int>(std::upper_bound(lo.begin(), lo.end(), v) - lo.begin()) - 1; }
 };
@@ -464,15 +492,18 @@ inline EventLines make_event_lines(std::vector<SweepEdge>& edges, const std::vec
     e.s1 = lines.of(e.r.x);
   }
   // Points of the arrangement on each event line, for the "no vertex between them" merge rule.
-  lines.ys.resize(lines.x.size());
-  for (const SweepEdge& e : edges) {
-    lines.ys[static_cast<std::size_t>(e.s0)].push_back(e.l.y);
-    lines.ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
-  }
-  for (const Vec2& c : crossings) lines.ys[static_cast<std::size_t>(lines.of(c.x))].push_back(c.y);
-  for (auto& v : lines.ys) {
+  std::vector<int> crossing_line(crossings.size());
+  for (std::size_t i = 0; i < crossings.size(); ++i) crossing_line[i] = lines.of(crossings[i].x);
+  lines.ys = per_line<double>(static_cast<int>(lines.x.size()), [&](auto&& file) {
+    for (const SweepEdge& e : edges) {
+      file(e.s0, e.l.y);
+      file(e.s1, e.r.y);
+    }
+    for (std::size_t i = 0; i < crossings.size(); ++i) file(crossing_line[i], crossings[i].y);
+  });
+  for (std::size_t k = 0; k + 1 < lines.ys.start.size(); ++k) {
     if (poll != nullptr) poll->tick();
-    std::sort(v.begin(), v.end());
+    std::sort(lines.ys.items.begin() + lines.ys.start[k], lines.ys.items.begin() + lines.ys.start[k + 1]);
   }
   return lines;
 }
@@ -521,27 +552,6 @@ inline bool wall_across(const std::vector<std::pair<double, double>>& walls, dou
   return it != walls.end() && it->first < hi - eps;
 }
 
-/// Integers filed per event line, in filing order: line k's are items[start[k] .. start[k + 1]).
-struct PerLine {
-  std::vector<int> start, items;
-  const int* begin(int k) const { return items.data() + start[static_cast<std::size_t>(k)]; }
-  const int* end(int k) const { return items.data() + start[static_cast<std::size_t>(k) + 1]; }
-};
-
-/// Builds a PerLine over `lines` lines from fill(file), which calls file(line, value) for each item;
-/// fill runs twice (count, then place), so it must file the same items both times.
-template <class Fill>
-PerLine per_line(int lines, Fill&& fill) {
-  PerLine p;
-  p.start.assign(static_cast<std::size_t>(lines) + 1, 0);
-  fill([&](int k, int) { ++p.start[static_cast<std::size_t>(k) + 1]; });
-  for (std::size_t k = 1; k < p.start.size(); ++k) p.start[k] += p.start[k - 1];
-  p.items.resize(static_cast<std::size_t>(p.start.back()));
-  std::vector<int> at(p.start.begin(), p.start.end() - 1);
-  fill([&](int k, int v) { p.items[static_cast<std::size_t>(at[static_cast<std::size_t>(k)]++)] = v; });
-  return p;
-}
-
 /// The vertical trapezoidal decomposition of (interior of polys[0]) minus (union of polys[1..]).
 /// eps: absolute tolerance (about 1e-12 of the scene diameter) for merging event x's, for deciding that
 /// a wall collapsed to a point and for matching walls of adjacent slabs.
@@ -572,18 +582,17 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
   const EventLines lines = make_event_lines(edges, result.crossings, eps, poll);
   const std::vector<double>& X = lines.x;
-  const std::vector<std::vector<double>>& event_ys = lines.ys;
+  const PerLine<double>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
   const std::vector<std::vector<std::pair<double, double>>> walls = line_walls(edges, X.size());
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
-  // re-sorted), and vertical edges on it.  Flat lists (one array, offsets per line): a vector per line
-  // and list cost more in allocations than the sweep's own work on scenes of a few thousand edges.
-  const PerLine starts = per_line(K, [&](auto&& file) {
+  // re-sorted), and vertical edges on it.
+  const PerLine<int> starts = per_line<int>(K, [&](auto&& file) {
     for (std::size_t i = 0; i < edges.size(); ++i)
       if (edges[i].s0 < edges[i].s1) file(edges[i].s0, static_cast<int>(i));
   });
-  const PerLine keys = per_line(K, [&](auto&& file) {
+  const PerLine<int> keys = per_line<int>(K, [&](auto&& file) {
     for (std::size_t i = 0; i < edges.size(); ++i)
       if (edges[i].s0 < edges[i].s1) file(edges[i].s1, static_cast<int>(i));
     for (const SweepCrossing& c : crossings) {
@@ -592,7 +601,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       file(k, c.second);
     }
   });
-  const PerLine verticals = per_line(K, [&](auto&& file) {
+  const PerLine<int> verticals = per_line<int>(K, [&](auto&& file) {
     for (std::size_t i = 0; i < edges.size(); ++i)
       if (edges[i].s0 == edges[i].s1) file(edges[i].s0, static_cast<int>(i));
   });
@@ -692,14 +701,13 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       const int b = status.count_below([&](int e) { return y_here(e) <= hi + near; });
       push_range(a, b, lo, hi);
     };
-    for (double y : event_ys[ks]) add_y_range(y, y);
-    for (const int* vp = verticals.begin(k); vp != verticals.end(k); ++vp) {
-      const int v = *vp;
+    for (double y : event_ys[k]) add_y_range(y, y);
+    for (const int v : verticals[k]) {
       const SweepEdge& e = edges[static_cast<std::size_t>(v)];
       add_y_range(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
     }
-    for (const int* ep = keys.begin(k); ep != keys.end(k); ++ep)
-      if (const int e = *ep; status.contains(e)) {
+    for (const int e : keys[k])
+      if (status.contains(e)) {
         const int p = status.position(e);
         push_range(p - 1, p + 1, y_here(e), y_here(e));
       }
@@ -736,8 +744,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
           if (edges[static_cast<std::size_t>(e)].s1 > k) r.next.push_back(e);
         }
       }
-      for (const int* ep = starts.begin(k); ep != starts.end(k); ++ep) {
-        const int e = *ep;
+      for (const int e : starts[k]) {
         const double y = edges[static_cast<std::size_t>(e)].l.y;
         const int a = status.count_below([&](int f) { return y_here(f) < y - near; }) - 1;
         // The range containing the event y's own range (a, ...): the last one starting at or below a.
@@ -831,7 +838,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
                 const double s = (xl - t.x0) / (xr - t.x0);
                 return std::fabs(y0 + s * (y2 - y0) - ymid) <= eps;
               };
-              const std::vector<double>& ev = event_ys[ks];
+              const std::span<const double> ev = event_ys[k];
               const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
               const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
               if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&

@@ -66,7 +66,7 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
   // ---- events: the sweep's own clustering (both must cut the plane at the same lines) -------------
   const detail::EventLines lines = detail::make_event_lines(edges, result.crossings, eps, nullptr);
   const std::vector<double>& X = lines.x;
-  const std::vector<std::vector<double>>& event_ys = lines.ys;
+  const detail::PerLine<double>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
   const std::vector<std::vector<std::pair<double, double>>> walls = detail::line_walls(edges, X.size());
 
@@ -133,7 +133,7 @@ inline detail::SweepResult reference_sweep_trapezoids(const std::vector<Polygon>
             const double s = (xl - t.x0) / (xr - t.x0);
             return std::fabs(y0 + s * (y2 - y0) - ymid) <= eps;
           };
-          const std::vector<double>& ev = event_ys[static_cast<std::size_t>(k)];
+          const std::span<const double> ev = event_ys[k];
           const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
           const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
           if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
