@@ -291,6 +291,12 @@ class SweepStatus {
     }
   }
 
+  /// Appends the edges at positions from .. to (inclusive, clipped to the status), bottom to top, to
+  /// out: O(log n + count), where at() per position costs O(log n) each.
+  void collect(int from, int to, std::vector<int>& out) const {
+    collect(root_, 0, std::max(from, 0), std::min(to, size() - 1), out);
+  }
+
   /// Position of edge e, which must be in the status.
   int position(int e) const {
     int pos = size_of(node(e).left);
@@ -357,6 +363,17 @@ class SweepStatus {
     bool in = false;
   };
   const Node& node(int t) const { return nodes_[static_cast<std::size_t>(t)]; }
+  /// collect() within subtree t, whose first node is at position offset.
+  void collect(int t, int offset, int from, int to, std::vector<int>& out) const {
+    while (t >= 0 && offset <= to) {
+      const int pos = offset + size_of(node(t).left);
+      if (from < pos) collect(node(t).left, offset, from, to, out);
+      if (pos > to) return;
+      if (pos >= from) out.push_back(t);
+      offset = pos + 1;
+      t = node(t).right;
+    }
+  }
   int size_of(int t) const { return t < 0 ? 0 : node(t).size; }
   void pull(int t) {
     Node& n = nodes_[static_cast<std::size_t>(t)];
@@ -662,7 +679,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     nr = w;
   };
   std::vector<Gap> old_gaps, new_gaps;
-  std::vector<int> seq;
+  std::vector<int> seq, span;
   std::vector<char> continued;
 
   // The artificial pieces of [lo, hi] on line k: where `other` (the gaps on the line's far side) is free,
@@ -701,7 +718,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       const int b = status.count_below([&](int e) { return y_here(e) <= hi + near; });
       push_range(a, b, lo, hi);
     };
-    for (double y : event_ys[k]) add_y_range(y, y);
+    // A vertex is filed once per edge at it: an exact repeat would add the same range again.
+    const std::span<const double> here = event_ys[k];
+    for (std::size_t j = 0; j < here.size(); ++j)
+      if (j == 0 || here[j] != here[j - 1]) add_y_range(here[j], here[j]);
     for (const int v : verticals[k]) {
       const SweepEdge& e = edges[static_cast<std::size_t>(v)];
       add_y_range(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
@@ -722,8 +742,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       });
       for (std::size_t ri = 0; ri < nr; ++ri) {
         Range& r = ranges[ri];
-        for (int p = r.a + 1; p < r.b; ++p) {
-          const double y = y_here(status.at(p));
+        span.clear();
+        status.collect(r.a + 1, r.b - 1, span);
+        for (const int e : span) {
+          const double y = y_here(e);
           r.ylo = std::fmin(r.ylo, y), r.yhi = std::fmax(r.yhi, y);
         }
         while (r.a >= 0 && y_here(status.at(r.a)) >= r.ylo - near) --r.a, changed = true;
@@ -739,10 +761,10 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       for (std::size_t ri = 0; ri < nr; ++ri) {
         Range& r = ranges[ri];
         r.next.clear();
-        for (int p = r.a + 1; p < r.b; ++p) {
-          const int e = status.at(p);
+        span.clear();
+        status.collect(r.a + 1, r.b - 1, span);
+        for (const int e : span)
           if (edges[static_cast<std::size_t>(e)].s1 > k) r.next.push_back(e);
-        }
       }
       for (const int e : starts[k]) {
         const double y = edges[static_cast<std::size_t>(e)].l.y;
@@ -772,15 +794,16 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       if (k > 0 && n > 0) {
         // Walk up from the lowest edge of the range (the bracket, or the bottom edge of the status),
         // with the winding just above it.
-        const int p0 = std::max(r.a, 0);
-        int lower = status.at(p0);
+        span.clear();
+        status.collect(r.a, r.b, span);  // from position max(a, 0)
+        int lower = span.front();
         int wb = wb_below, wo = wo_below;
         if (r.a < 0) {
           const SweepEdge& e0 = edges[static_cast<std::size_t>(lower)];
           (e0.poly == 0 ? wb : wo) += e0.dir;
         }
-        for (int p = p0 + 1; p <= r.b && p < n; ++p) {
-          const int upper = status.at(p);
+        for (std::size_t j = 1; j < span.size(); ++j) {
+          const int upper = span[j];
           const SweepEdge &eb = edges[static_cast<std::size_t>(lower)], &et = edges[static_cast<std::size_t>(upper)];
           if (wb > 0 && wo == 0) {
             Interval iv{y_at_event(eb, k - 1), y_at_event(et, k - 1), y_at_event(eb, k), y_at_event(et, k), -1};
