@@ -525,7 +525,8 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   if (grid_box_.empty()) {
     grid_box_.add({0, 0});
     grid_nx_ = grid_ny_ = 1;
-    grid_.assign(1, {});
+    grid_start_.assign(2, 0);
+    grid_items_.clear();
     return;
   }
   // A margin well beyond locate_tol_ keeps ordinary regions' offset boxes inside the grid; only
@@ -538,7 +539,7 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   grid_nx_ = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(cells) * w / h))), 1,
                         static_cast<int>(cells));
   grid_ny_ = std::max(1, static_cast<int>(cells) / grid_nx_);
-  grid_.assign(static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_), {});
+  const std::size_t grid_cells = static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_);
   always_check_.clear();
   const auto index = [&](double v, double lo, double extent, int n) {
     const double f = std::floor((v - lo) / extent * n);
@@ -551,6 +552,7 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   const double cw = w / grid_nx_, ch = h / grid_ny_;
   const double hair = 1e-7 * std::fmin(cw, ch) + eps_;
   Polygon q;
+  std::vector<std::pair<int, int>> filed;  // (cell, region), regions ascending
   for (std::size_t ri = 0; ri < regions_.size(); ++ri) {
     poll.tick();
     const bool bounded = offset_vertices(regions_[ri], locate_tol_, q);
@@ -566,11 +568,23 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
       const double band_lo = grid_box_.lo.y + iy * ch - hair, band_hi = grid_box_.lo.y + (iy + 1) * ch + hair;
       if (!band_extent(q, band_lo, band_hi, xmin, xmax)) continue;
       const int x0 = index(xmin - hair, grid_box_.lo.x, w, grid_nx_), x1 = index(xmax + hair, grid_box_.lo.x, w, grid_nx_);
-      for (int ix = x0; ix <= x1; ++ix)
-        grid_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(grid_nx_) + static_cast<std::size_t>(ix)]
-            .push_back(static_cast<int>(ri));
+      for (int ix = x0; ix <= x1; ++ix) filed.emplace_back(iy * grid_nx_ + ix, static_cast<int>(ri));
     }
   }
+  // Cell lists in one array (a vector per cell cost a third of the grid in allocations), each list
+  // ascending by region, as filed.
+  poll.now();
+  grid_start_.assign(grid_cells + 1, 0);
+  for (const auto& [c, r] : filed) ++grid_start_[static_cast<std::size_t>(c) + 1];
+  for (std::size_t c = 1; c < grid_start_.size(); ++c) grid_start_[c] += grid_start_[c - 1];
+  grid_items_.resize(filed.size());
+  std::vector<int> at(grid_start_.begin(), grid_start_.end() - 1);
+  for (const auto& [c, r] : filed) grid_items_[static_cast<std::size_t>(at[static_cast<std::size_t>(c)]++)] = r;
+}
+
+std::span<const int> FreeSpaceCover::grid_regions(int cell) const {
+  const auto c = static_cast<std::size_t>(cell);
+  return {grid_items_.data() + grid_start_[c], static_cast<std::size_t>(grid_start_[c + 1] - grid_start_[c])};
 }
 
 int FreeSpaceCover::grid_cell(Vec2 p) const {
@@ -592,8 +606,8 @@ std::vector<std::vector<int>> FreeSpaceCover::build_neighbors() const {
   // hold the touching point, so they share that point's cell); a stamp array removes repeats.  Cost:
   // sum over cells of occupancy^2, about O(k) for k regions since filing follows the polygons.
   std::vector<std::vector<int>> cells_of(regions_.size());
-  for (std::size_t c = 0; c < grid_.size(); ++c)
-    for (int r : grid_[c]) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
+  for (std::size_t c = 0; c + 1 < grid_start_.size(); ++c)
+    for (int r : grid_regions(static_cast<int>(c))) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
   std::vector<std::vector<int>> neighbors(regions_.size());
   std::vector<int> stamp(regions_.size(), -1);
   const auto try_pair = [&](int a, int b) {
@@ -613,7 +627,7 @@ std::vector<std::vector<int>> FreeSpaceCover::build_neighbors() const {
       continue;
     }
     for (int c : cells_of[a])
-      for (int b : grid_[static_cast<std::size_t>(c)]) try_pair(ai, b);
+      for (int b : grid_regions(c)) try_pair(ai, b);
     for (int b : always_check_) try_pair(ai, b);
   }
   for (std::vector<int>& n : neighbors) std::sort(n.begin(), n.end());
@@ -635,7 +649,7 @@ void FreeSpaceCover::regions_containing(Vec2 p, double tol, std::vector<int>& ou
   }
   const int cell = grid_cell(p);
   if (cell >= 0)
-    for (int r : grid_[static_cast<std::size_t>(cell)])
+    for (int r : grid_regions(cell))
       if (contains(r, p, tol)) out.push_back(r);
   for (int r : always_check_)
     if (contains(r, p, tol)) out.push_back(r);
@@ -675,7 +689,7 @@ int FreeSpaceCover::deepest_region(Vec2 p, double tol, int hint) const {
   }
   const int cell = grid_cell(p);
   if (cell >= 0)
-    for (int r : grid_[static_cast<std::size_t>(cell)]) consider(r);
+    for (int r : grid_regions(cell)) consider(r);
   for (int r : always_check_) consider(r);
   return best;
 }

@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -125,7 +126,8 @@ class FreeSpaceCover {
   // point location: a uniform grid of region indices
   Box grid_box_;
   int grid_nx_ = 1, grid_ny_ = 1;
-  std::vector<std::vector<int>> grid_;
+  std::vector<int> grid_start_, grid_items_;  ///< cell c's regions: grid_items_[grid_start_[c] .. grid_start_[c + 1])
+  std::span<const int> grid_regions(int cell) const;
   /// Regions are filed in the grid by the box of their outward offset by locate_tol_, so one cell
   /// answers every query with tol <= locate_tol_ exactly; larger tol falls back to a scan of all regions.
   double locate_tol_ = 0.0;
