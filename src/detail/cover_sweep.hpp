@@ -119,8 +119,13 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   const std::size_t m = edges.size();
   std::vector<SweepCrossing> out;
   if (m < 2) return out;
-  const auto ylo = [&](int i) { return std::fmin(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
-  const auto yhi = [&](int i) { return std::fmax(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
+  std::vector<double> lo_of(m), hi_of(m);  // each edge's y-range
+  for (std::size_t i = 0; i < m; ++i) {
+    lo_of[i] = std::fmin(edges[i].l.y, edges[i].r.y);
+    hi_of[i] = std::fmax(edges[i].l.y, edges[i].r.y);
+  }
+  const auto ylo = [&](int i) { return lo_of[static_cast<std::size_t>(i)]; };
+  const auto yhi = [&](int i) { return hi_of[static_cast<std::size_t>(i)]; };
   // Leaves: the edges sorted by the bottom of their y-range.
   std::vector<int> by_lo(m);
   for (std::size_t i = 0; i < m; ++i) by_lo[i] = static_cast<int>(i);
@@ -133,11 +138,17 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   }
   std::size_t size = 1;
   while (size < m) size *= 2;
-  std::vector<double> tree(2 * size, -INFINITY);  // max of the active leaves' y-range tops
+  // Max of the active leaves' y-range tops (never NaN, and only compared, so std::max serves); an
+  // update stops where a node's value does not change, since its ancestors' cannot either.
+  std::vector<double> tree(2 * size, -INFINITY);
   const auto set_leaf = [&](int edge, double v) {
     std::size_t t = size + static_cast<std::size_t>(leaf_of[static_cast<std::size_t>(edge)]);
     tree[t] = v;
-    for (t /= 2; t >= 1; t /= 2) tree[t] = std::fmax(tree[2 * t], tree[2 * t + 1]);
+    for (t /= 2; t >= 1; t /= 2) {
+      const double up = std::max(tree[2 * t], tree[2 * t + 1]);
+      if (up == tree[t]) break;
+      tree[t] = up;
+    }
   };
   // Events: starts before ends at equal x (closed x-ranges meet), starts in (l.x, index) order.
   struct Event {
@@ -161,12 +172,15 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   };
   std::vector<int> found;
   std::vector<Visit> stack;
+  std::vector<int> rank(m, 0);  // position in the start order, which is (l.x, index) order
+  int started = 0;
   for (const Event& ev : events) {
     if (poll != nullptr) poll->tick();
     if (ev.kind == 1) {
       set_leaf(ev.edge, -INFINITY);
       continue;
     }
+    rank[static_cast<std::size_t>(ev.edge)] = started++;
     const SweepEdge& f = edges[static_cast<std::size_t>(ev.edge)];
     const double flo = ylo(ev.edge), fhi = yhi(ev.edge);
     // Active leaves among the first `limit` (bottom <= fhi) whose top >= flo.
@@ -191,10 +205,8 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
       stack.push_back({2 * t, first, count / 2});
     }
     // The earlier edge first, as a pairwise scan in (l.x, index) order would take them.
-    std::sort(found.begin(), found.end(), [&](int a, int b) {
-      const SweepEdge &ea = edges[static_cast<std::size_t>(a)], &eb = edges[static_cast<std::size_t>(b)];
-      return ea.l.x < eb.l.x || (ea.l.x == eb.l.x && a < b);
-    });
+    std::sort(found.begin(), found.end(),
+              [&](int a, int b) { return rank[static_cast<std::size_t>(a)] < rank[static_cast<std::size_t>(b)]; });
     for (int ei : found) {
       const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
       if (!sweep_cross_properly(e.l, e.r, f.l, f.r)) continue;
