@@ -116,6 +116,7 @@ Region make_region(detail::MergePolygon&& p, Region::Family family) {
   r.family = family;
   r.vertices = std::move(p.vertices);
   r.artificial = std::move(p.artificial);
+  r.edges.reserve(r.vertices.size());
   for (std::size_t i = 0; i < r.vertices.size(); ++i)
     r.edges.push_back(supporting_half_plane(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]));
   r.box = bounding_box(r.vertices);

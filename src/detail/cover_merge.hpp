@@ -51,9 +51,11 @@ inline bool edge_wholly_artificial(const MergePolygon& r, std::size_t i) {
 }
 
 /// The union of a and b across a's edge ea == b's edge eb reversed, if it is convex; else false.
-/// max_vertices bounds the result (0: no bound).
+/// max_vertices bounds the result (0: no bound).  Without `with_artificial` only out.vertices is built
+/// (out.artificial is left empty): the answer and the vertices do not depend on the artificial pieces,
+/// and a candidate pair needs only the union's width, so copying every edge's pieces is saved.
 inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolygon& b, std::size_t eb, double eps,
-                         std::size_t max_vertices, MergePolygon& out) {
+                         std::size_t max_vertices, MergePolygon& out, bool with_artificial = true) {
   const std::size_t n = a.vertices.size(), m = b.vertices.size();
   if (!(a.vertices[ea] == b.vertices[(eb + 1) % m] && a.vertices[(ea + 1) % n] == b.vertices[eb])) return false;
   // The union has n + m - 2 vertices, less at most one per junction: reject early when too many.
@@ -62,14 +64,16 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
   out.artificial.clear();
   // a's vertices from the end of the shared edge round to its start, then b's likewise: vertex k starts
   // the edge whose artificial pieces are artificial[k].
+  out.vertices.reserve(n + m - 2);
+  if (with_artificial) out.artificial.reserve(n + m - 2);
   for (std::size_t k = 1; k < n; ++k) {
     out.vertices.push_back(a.vertices[(ea + k) % n]);
-    out.artificial.push_back(a.artificial[(ea + k) % n]);
+    if (with_artificial) out.artificial.push_back(a.artificial[(ea + k) % n]);
   }
   const std::size_t junction_low = n - 1;  // index of a's edge start == b's edge end
   for (std::size_t k = 1; k < m; ++k) {
     out.vertices.push_back(b.vertices[(eb + k) % m]);
-    out.artificial.push_back(b.artificial[(eb + k) % m]);
+    if (with_artificial) out.artificial.push_back(b.artificial[(eb + k) % m]);
   }
   // Junction vertices: 0 (the shared edge's end in a) and junction_low.  Drop either when collinear
   // within eps with its neighbours; the later index first so that the earlier stays valid.
@@ -82,10 +86,12 @@ inline bool convex_union(const MergePolygon& a, std::size_t ea, const MergePolyg
     if (!(len > 0) || std::fabs(cross(d, v - prev)) > eps * len) continue;
     // The edge prev -> v absorbs v -> next: pieces in order along the merged edge.
     if (dot(next - v, d) <= 0 || dot(v - prev, d) <= 0) return false;  // a spike, not a straight run
-    auto& into = out.artificial[(j + s - 1) % s];
-    into.insert(into.end(), out.artificial[j].begin(), out.artificial[j].end());
+    if (with_artificial) {
+      auto& into = out.artificial[(j + s - 1) % s];
+      into.insert(into.end(), out.artificial[j].begin(), out.artificial[j].end());
+      out.artificial.erase(out.artificial.begin() + static_cast<std::ptrdiff_t>(j));
+    }
     out.vertices.erase(out.vertices.begin() + static_cast<std::ptrdiff_t>(j));
-    out.artificial.erase(out.artificial.begin() + static_cast<std::ptrdiff_t>(j));
   }
   // The same test as check_invariants, plus strictness where two regions met.
   const std::size_t s = out.vertices.size();
@@ -145,7 +151,7 @@ inline std::vector<MergePolygon> merge_convex(std::vector<MergePolygon> regions,
       auto& list = by_edge[key_of(p.vertices[i], p.vertices[(i + 1) % p.vertices.size()])];
       for (const auto& [o, oe] : list) {
         if (!nodes[o].alive || o == r) continue;
-        if (!convex_union(nodes[o].poly, oe, p, i, eps, max_vertices, scratch)) continue;
+        if (!convex_union(nodes[o].poly, oe, p, i, eps, max_vertices, scratch, /*with_artificial=*/false)) continue;
         const std::size_t lo = std::min(o, r), hi = std::max(o, r);
         queue.push({std::fmin(nodes[o].width, nodes[r].width), convex_min_width(scratch.vertices), lo,
                     lo == o ? oe : i, hi, hi == o ? oe : i});
