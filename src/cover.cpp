@@ -239,13 +239,16 @@ class PointClassifier {
         }
       }
     poll.now();
-    std::stable_sort(filed.begin(), filed.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
-    poll.now();
+    // Grouped by cell in filing order (a counting sort: stable, linear).
     cell_start_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
     for (const auto& [c, e] : filed) ++cell_start_[static_cast<std::size_t>(c) + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    cell_edges_.reserve(filed.size());
-    for (const auto& [c, e] : filed) cell_edges_.push_back(e);
+    cell_edges_.resize(filed.size());
+    {
+      std::vector<std::size_t> at(cell_start_.begin(), cell_start_.end() - 1);
+      for (const auto& [c, e] : filed) cell_edges_[at[static_cast<std::size_t>(c)]++] = e;
+    }
+    poll.now();
     // Polygons containing each cell's lower-left corner: per row line, the edges crossing it from
     // right to left, toggling each polygon's parity.
     corner_start_.assign(cell_start_.size(), 0);
