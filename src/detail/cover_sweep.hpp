@@ -279,13 +279,15 @@ inline std::vector<SweepEdge> sweep_edges(const std::vector<Polygon>& polys) {
 /// its boundary and obstacle edges, so the winding below a position is O(log n) too.
 class SweepStatus {
  public:
-  explicit SweepStatus(const std::vector<SweepEdge>& edges) : edges_(edges), nodes_(edges.size()) {
+  explicit SweepStatus(const std::vector<SweepEdge>& edges) : nodes_(edges.size()) {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       // A fixed hash of the index: deterministic, and balanced for any insertion order.
       std::uint64_t z = (static_cast<std::uint64_t>(i) + 1) * 0x9e3779b97f4a7c15ull;
       z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
       z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
       nodes_[i].prio = z ^ (z >> 31);
+      nodes_[i].own_b = edges[i].poly == 0 ? edges[i].dir : 0;
+      nodes_[i].own_o = edges[i].poly == 0 ? 0 : edges[i].dir;
     }
   }
 
@@ -330,8 +332,7 @@ class SweepStatus {
         continue;
       }
       if (l >= 0) wb += node(l).sum_b, wo += node(l).sum_o;
-      const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
-      (e.poly == 0 ? wb : wo) += e.dir;
+      wb += node(t).own_b, wo += node(t).own_o;
       pos -= ls + 1;
       t = node(t).right;
     }
@@ -371,6 +372,7 @@ class SweepStatus {
   struct Node {
     int left = -1, right = -1, parent = -1;
     int size = 1, sum_b = 0, sum_o = 0;
+    int own_b = 0, own_o = 0;  ///< the edge's own winding change (boundary, obstacles)
     std::uint64_t prio = 0;
     bool in = false;
   };
@@ -389,10 +391,9 @@ class SweepStatus {
   int size_of(int t) const { return t < 0 ? 0 : node(t).size; }
   void pull(int t) {
     Node& n = nodes_[static_cast<std::size_t>(t)];
-    const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
     n.size = 1;
-    n.sum_b = e.poly == 0 ? e.dir : 0;
-    n.sum_o = e.poly == 0 ? 0 : e.dir;
+    n.sum_b = n.own_b;
+    n.sum_o = n.own_o;
     for (int c : {n.left, n.right}) {
       if (c < 0) continue;
       Node& cn = nodes_[static_cast<std::size_t>(c)];
@@ -440,7 +441,6 @@ class SweepStatus {
     release(l);
     release(r);
   }
-  const std::vector<SweepEdge>& edges_;
   std::vector<Node> nodes_;
   int root_ = -1;
 };
