@@ -86,28 +86,26 @@ HalfPlane supporting_half_plane(Vec2 a, Vec2 b) {
 /// One sweep trapezoid in world coordinates, with the artificial pieces of its walls.
 detail::MergePolygon trapezoid_polygon(const detail::SweepTrapezoid& t, Region::Family family) {
   const auto to_world = [&](Vec2 q) { return family == Region::Family::vertical ? q : from_horizontal_frame(q); };
-  // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3).
-  struct Corner {
-    Vec2 p;
-    std::vector<std::pair<Vec2, Vec2>> artificial;  ///< of the edge leaving this corner
-  };
-  std::vector<Corner> corners;
-  corners.push_back({{t.x0, t.yb0}, {}});
-  {
-    Corner c{{t.x1, t.yb1}, {}};
-    for (auto [lo, hi] : t.right_artificial) c.artificial.emplace_back(to_world({t.x1, lo}), to_world({t.x1, hi}));
-    corners.push_back(std::move(c));
-  }
-  if (t.yt1 != t.yb1) corners.push_back({{t.x1, t.yt1}, {}});  // else the right wall is a point
-  if (t.yt0 != t.yb0) {
-    Corner c{{t.x0, t.yt0}, {}};
-    for (auto [lo, hi] : t.left_artificial) c.artificial.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
-    corners.push_back(std::move(c));
-  }
+  // Counter-clockwise in the sweep frame: bottom (0), right wall (1), top (2), left wall (3); each
+  // corner with the artificial pieces of the edge leaving it.
   detail::MergePolygon r;
-  for (Corner& c : corners) {
-    r.vertices.push_back(to_world(c.p));
-    r.artificial.push_back(std::move(c.artificial));
+  r.vertices.reserve(4);
+  r.artificial.reserve(4);
+  r.vertices.push_back(to_world({t.x0, t.yb0}));
+  r.artificial.emplace_back();
+  r.vertices.push_back(to_world({t.x1, t.yb1}));
+  auto& right = r.artificial.emplace_back();
+  right.reserve(t.right_artificial.size());
+  for (auto [lo, hi] : t.right_artificial) right.emplace_back(to_world({t.x1, lo}), to_world({t.x1, hi}));
+  if (t.yt1 != t.yb1) {  // else the right wall is a point
+    r.vertices.push_back(to_world({t.x1, t.yt1}));
+    r.artificial.emplace_back();
+  }
+  if (t.yt0 != t.yb0) {
+    r.vertices.push_back(to_world({t.x0, t.yt0}));
+    auto& left = r.artificial.emplace_back();
+    left.reserve(t.left_artificial.size());
+    for (auto [lo, hi] : t.left_artificial) left.emplace_back(to_world({t.x0, hi}), to_world({t.x0, lo}));
   }
   return r;
 }
@@ -118,6 +116,7 @@ Region make_region(detail::MergePolygon&& p, Region::Family family) {
   r.family = family;
   r.vertices = std::move(p.vertices);
   r.artificial = std::move(p.artificial);
+  r.edges.reserve(r.vertices.size());
   for (std::size_t i = 0; i < r.vertices.size(); ++i)
     r.edges.push_back(supporting_half_plane(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]));
   r.box = bounding_box(r.vertices);
@@ -240,13 +239,16 @@ class PointClassifier {
         }
       }
     poll.now();
-    std::stable_sort(filed.begin(), filed.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
-    poll.now();
+    // Grouped by cell in filing order (a counting sort: stable, linear).
     cell_start_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
     for (const auto& [c, e] : filed) ++cell_start_[static_cast<std::size_t>(c) + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    cell_edges_.reserve(filed.size());
-    for (const auto& [c, e] : filed) cell_edges_.push_back(e);
+    cell_edges_.resize(filed.size());
+    {
+      std::vector<std::size_t> at(cell_start_.begin(), cell_start_.end() - 1);
+      for (const auto& [c, e] : filed) cell_edges_[at[static_cast<std::size_t>(c)]++] = e;
+    }
+    poll.now();
     // Polygons containing each cell's lower-left corner: per row line, the edges crossing it from
     // right to left, toggling each polygon's parity.
     corner_start_.assign(cell_start_.size(), 0);
@@ -438,7 +440,7 @@ FreeSpaceCover::FreeSpaceCover(const Scene& scene, const CoverOptions& options) 
   std::vector<Polygon> rotated = polys;
   for (Polygon& p : rotated)
     for (Vec2& v : p) v = to_horizontal_frame(v);
-  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_, &poll);
+  const detail::SweepResult horizontal = detail::sweep_trapezoids(rotated, eps_, &poll, &vertical);
   add_family(horizontal, Region::Family::horizontal, options, eps_, regions_, poll);
   poll.now();
 
@@ -527,7 +529,8 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   if (grid_box_.empty()) {
     grid_box_.add({0, 0});
     grid_nx_ = grid_ny_ = 1;
-    grid_.assign(1, {});
+    grid_start_.assign(2, 0);
+    grid_items_.clear();
     return;
   }
   // A margin well beyond locate_tol_ keeps ordinary regions' offset boxes inside the grid; only
@@ -540,7 +543,7 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   grid_nx_ = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(cells) * w / h))), 1,
                         static_cast<int>(cells));
   grid_ny_ = std::max(1, static_cast<int>(cells) / grid_nx_);
-  grid_.assign(static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_), {});
+  const std::size_t grid_cells = static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_);
   always_check_.clear();
   const auto index = [&](double v, double lo, double extent, int n) {
     const double f = std::floor((v - lo) / extent * n);
@@ -553,6 +556,7 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
   const double cw = w / grid_nx_, ch = h / grid_ny_;
   const double hair = 1e-7 * std::fmin(cw, ch) + eps_;
   Polygon q;
+  std::vector<std::pair<int, int>> filed;  // (cell, region), regions ascending
   for (std::size_t ri = 0; ri < regions_.size(); ++ri) {
     poll.tick();
     const bool bounded = offset_vertices(regions_[ri], locate_tol_, q);
@@ -568,11 +572,23 @@ void FreeSpaceCover::build_grid(detail::StopPoll& poll) {
       const double band_lo = grid_box_.lo.y + iy * ch - hair, band_hi = grid_box_.lo.y + (iy + 1) * ch + hair;
       if (!band_extent(q, band_lo, band_hi, xmin, xmax)) continue;
       const int x0 = index(xmin - hair, grid_box_.lo.x, w, grid_nx_), x1 = index(xmax + hair, grid_box_.lo.x, w, grid_nx_);
-      for (int ix = x0; ix <= x1; ++ix)
-        grid_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(grid_nx_) + static_cast<std::size_t>(ix)]
-            .push_back(static_cast<int>(ri));
+      for (int ix = x0; ix <= x1; ++ix) filed.emplace_back(iy * grid_nx_ + ix, static_cast<int>(ri));
     }
   }
+  // Cell lists in one array (a vector per cell cost a third of the grid in allocations), each list
+  // ascending by region, as filed.
+  poll.now();
+  grid_start_.assign(grid_cells + 1, 0);
+  for (const auto& [c, r] : filed) ++grid_start_[static_cast<std::size_t>(c) + 1];
+  for (std::size_t c = 1; c < grid_start_.size(); ++c) grid_start_[c] += grid_start_[c - 1];
+  grid_items_.resize(filed.size());
+  std::vector<int> at(grid_start_.begin(), grid_start_.end() - 1);
+  for (const auto& [c, r] : filed) grid_items_[static_cast<std::size_t>(at[static_cast<std::size_t>(c)]++)] = r;
+}
+
+std::span<const int> FreeSpaceCover::grid_regions(int cell) const {
+  const auto c = static_cast<std::size_t>(cell);
+  return {grid_items_.data() + grid_start_[c], static_cast<std::size_t>(grid_start_[c + 1] - grid_start_[c])};
 }
 
 int FreeSpaceCover::grid_cell(Vec2 p) const {
@@ -594,8 +610,8 @@ std::vector<std::vector<int>> FreeSpaceCover::build_neighbors() const {
   // hold the touching point, so they share that point's cell); a stamp array removes repeats.  Cost:
   // sum over cells of occupancy^2, about O(k) for k regions since filing follows the polygons.
   std::vector<std::vector<int>> cells_of(regions_.size());
-  for (std::size_t c = 0; c < grid_.size(); ++c)
-    for (int r : grid_[c]) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
+  for (std::size_t c = 0; c + 1 < grid_start_.size(); ++c)
+    for (int r : grid_regions(static_cast<int>(c))) cells_of[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
   std::vector<std::vector<int>> neighbors(regions_.size());
   std::vector<int> stamp(regions_.size(), -1);
   const auto try_pair = [&](int a, int b) {
@@ -615,7 +631,7 @@ std::vector<std::vector<int>> FreeSpaceCover::build_neighbors() const {
       continue;
     }
     for (int c : cells_of[a])
-      for (int b : grid_[static_cast<std::size_t>(c)]) try_pair(ai, b);
+      for (int b : grid_regions(c)) try_pair(ai, b);
     for (int b : always_check_) try_pair(ai, b);
   }
   for (std::vector<int>& n : neighbors) std::sort(n.begin(), n.end());
@@ -637,7 +653,7 @@ void FreeSpaceCover::regions_containing(Vec2 p, double tol, std::vector<int>& ou
   }
   const int cell = grid_cell(p);
   if (cell >= 0)
-    for (int r : grid_[static_cast<std::size_t>(cell)])
+    for (int r : grid_regions(cell))
       if (contains(r, p, tol)) out.push_back(r);
   for (int r : always_check_)
     if (contains(r, p, tol)) out.push_back(r);
@@ -677,7 +693,7 @@ int FreeSpaceCover::deepest_region(Vec2 p, double tol, int hint) const {
   }
   const int cell = grid_cell(p);
   if (cell >= 0)
-    for (int r : grid_[static_cast<std::size_t>(cell)]) consider(r);
+    for (int r : grid_regions(cell)) consider(r);
   for (int r : always_check_) consider(r);
   return best;
 }

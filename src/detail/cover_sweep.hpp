@@ -35,6 +35,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -55,6 +56,7 @@ struct SweepTrapezoid {
 struct SweepResult {
   std::vector<SweepTrapezoid> trapezoids;
   std::vector<Vec2> crossings;  ///< proper crossings between edges of different polygons
+  std::vector<std::pair<int, int>> crossing_edges;  ///< the two edges (sweep_edges indices) of each crossing
   std::size_t slabs = 0;        ///< number of slabs swept (diagnostics / bench)
 };
 
@@ -74,6 +76,40 @@ struct SweepCrossing {
   int first = 0, second = 0;
 };
 
+/// orient2d(a, b, c), with the exactly collinear cases our scenes are full of (a shared end point,
+/// axis-parallel edges on one line) decided without orient2d's exact stage, which cost 1,900
+/// instructions a call on RandomPolygons' touching obstacles.  A difference of two doubles is zero
+/// exactly when they are equal (gradual underflow), so a product with a zero difference is exactly
+/// zero, and two such products make the determinant exactly zero.
+inline int sweep_orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double dx1 = b.x - a.x, dy1 = b.y - a.y, dx2 = c.x - a.x, dy2 = c.y - a.y;
+  if ((dx1 == 0 || dy2 == 0) && (dy1 == 0 || dx2 == 0)) return 0;
+  return orient2d(a, b, c);
+}
+
+/// segments_cross_properly(a, b, c, d), deciding each orientation only while the answer is open.
+inline bool sweep_cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const int o1 = sweep_orient(a, b, c);
+  if (o1 == 0) return false;
+  if (o1 * sweep_orient(a, b, d) >= 0) return false;
+  const int o3 = sweep_orient(c, d, a);
+  if (o3 == 0) return false;
+  return o3 * sweep_orient(c, d, b) < 0;
+}
+
+/// The point where edges ei and fi cross properly, ei preceding fi in (l.x, index) order.  Kept inside
+/// both segments' boxes: near-parallel edges can put the computed point a long way off, and an event
+/// outside the edges' spans would break the slab invariants.
+inline SweepCrossing crossing_of(const std::vector<SweepEdge>& edges, int ei, int fi) {
+  const SweepEdge &e = edges[static_cast<std::size_t>(ei)], &f = edges[static_cast<std::size_t>(fi)];
+  Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
+  const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
+  const double flo = std::fmin(f.l.y, f.r.y), fhi = std::fmax(f.l.y, f.r.y);
+  c.x = std::clamp(c.x, std::fmax(e.l.x, f.l.x), std::fmin(e.r.x, f.r.x));
+  c.y = std::clamp(c.y, std::fmax(elo, flo), std::fmin(ehi, fhi));
+  return {c, ei, fi};
+}
+
 /// Proper crossings between edges of different polygons.  Candidate pairs are the edges whose bounding
 /// boxes meet (closed), found by a sweep over x with the active edges' y-ranges in a max segment tree:
 /// O((m + P) log m) for P pairs of meeting boxes -- P is O(m) for scattered obstacles and for long
@@ -83,8 +119,13 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   const std::size_t m = edges.size();
   std::vector<SweepCrossing> out;
   if (m < 2) return out;
-  const auto ylo = [&](int i) { return std::fmin(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
-  const auto yhi = [&](int i) { return std::fmax(edges[static_cast<std::size_t>(i)].l.y, edges[static_cast<std::size_t>(i)].r.y); };
+  std::vector<double> lo_of(m), hi_of(m);  // each edge's y-range
+  for (std::size_t i = 0; i < m; ++i) {
+    lo_of[i] = std::fmin(edges[i].l.y, edges[i].r.y);
+    hi_of[i] = std::fmax(edges[i].l.y, edges[i].r.y);
+  }
+  const auto ylo = [&](int i) { return lo_of[static_cast<std::size_t>(i)]; };
+  const auto yhi = [&](int i) { return hi_of[static_cast<std::size_t>(i)]; };
   // Leaves: the edges sorted by the bottom of their y-range.
   std::vector<int> by_lo(m);
   for (std::size_t i = 0; i < m; ++i) by_lo[i] = static_cast<int>(i);
@@ -97,11 +138,17 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   }
   std::size_t size = 1;
   while (size < m) size *= 2;
-  std::vector<double> tree(2 * size, -INFINITY);  // max of the active leaves' y-range tops
+  // Max of the active leaves' y-range tops (never NaN, and only compared, so std::max serves); an
+  // update stops where a node's value does not change, since its ancestors' cannot either.
+  std::vector<double> tree(2 * size, -INFINITY);
   const auto set_leaf = [&](int edge, double v) {
     std::size_t t = size + static_cast<std::size_t>(leaf_of[static_cast<std::size_t>(edge)]);
     tree[t] = v;
-    for (t /= 2; t >= 1; t /= 2) tree[t] = std::fmax(tree[2 * t], tree[2 * t + 1]);
+    for (t /= 2; t >= 1; t /= 2) {
+      const double up = std::max(tree[2 * t], tree[2 * t + 1]);
+      if (up == tree[t]) break;
+      tree[t] = up;
+    }
   };
   // Events: starts before ends at equal x (closed x-ranges meet), starts in (l.x, index) order.
   struct Event {
@@ -125,12 +172,15 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
   };
   std::vector<int> found;
   std::vector<Visit> stack;
+  std::vector<int> rank(m, 0);  // position in the start order, which is (l.x, index) order
+  int started = 0;
   for (const Event& ev : events) {
     if (poll != nullptr) poll->tick();
     if (ev.kind == 1) {
       set_leaf(ev.edge, -INFINITY);
       continue;
     }
+    rank[static_cast<std::size_t>(ev.edge)] = started++;
     const SweepEdge& f = edges[static_cast<std::size_t>(ev.edge)];
     const double flo = ylo(ev.edge), fhi = yhi(ev.edge);
     // Active leaves among the first `limit` (bottom <= fhi) whose top >= flo.
@@ -146,31 +196,52 @@ inline std::vector<SweepCrossing> proper_crossings(const std::vector<SweepEdge>&
       stack.pop_back();
       if (first >= limit || tree[t] < flo) continue;
       if (count == 1) {
-        found.push_back(by_lo[first]);
+        if (poll != nullptr) poll->tick();
+        // Polygons are simple: no crossings within one ring.
+        if (edges[static_cast<std::size_t>(by_lo[first])].poly != f.poly) found.push_back(by_lo[first]);
         continue;
       }
       stack.push_back({2 * t + 1, first + count / 2, count / 2});
       stack.push_back({2 * t, first, count / 2});
     }
     // The earlier edge first, as a pairwise scan in (l.x, index) order would take them.
-    std::sort(found.begin(), found.end(), [&](int a, int b) {
-      const SweepEdge &ea = edges[static_cast<std::size_t>(a)], &eb = edges[static_cast<std::size_t>(b)];
-      return ea.l.x < eb.l.x || (ea.l.x == eb.l.x && a < b);
-    });
+    std::sort(found.begin(), found.end(),
+              [&](int a, int b) { return rank[static_cast<std::size_t>(a)] < rank[static_cast<std::size_t>(b)]; });
     for (int ei : found) {
-      if (poll != nullptr) poll->tick();
       const SweepEdge& e = edges[static_cast<std::size_t>(ei)];
-      if (e.poly == f.poly) continue;  // polygons are simple: no crossings within one ring
-      if (!segments_cross_properly(e.l, e.r, f.l, f.r)) continue;
-      Vec2 c = line_intersection(e.l, e.r, f.l, f.r);
-      // Keep the construction inside both segments' boxes: near-parallel edges can put the computed
-      // point a long way off, and an event outside the edges' spans would break the slab invariants.
-      const double elo = std::fmin(e.l.y, e.r.y), ehi = std::fmax(e.l.y, e.r.y);
-      c.x = std::clamp(c.x, std::fmax(e.l.x, f.l.x), std::fmin(e.r.x, f.r.x));
-      c.y = std::clamp(c.y, std::fmax(elo, flo), std::fmin(ehi, fhi));
-      out.push_back({c, ei, ev.edge});
+      if (!sweep_cross_properly(e.l, e.r, f.l, f.r)) continue;
+      out.push_back(crossing_of(edges, ei, ev.edge));
     }
     set_leaf(ev.edge, fhi);
+  }
+  return out;
+}
+
+/// proper_crossings(edges) when `pairs` are the (first, second) edge pairs it returned for the same
+/// polygons in another frame related by an exact rotation: which edges cross properly is decided by
+/// exact orientations, which such a rotation keeps, and sweep_edges numbers the edges alike in both
+/// frames.  Only the points are constructed again, in this frame and in this frame's order, so the
+/// result is proper_crossings', bit for bit and in the same order, without its search: the horizontal
+/// family reuses the vertical family's pairs.  O(I log I); `poll` (may be null) is ticked per crossing.
+inline std::vector<SweepCrossing> crossings_of_pairs(const std::vector<SweepEdge>& edges,
+                                                     const std::vector<std::pair<int, int>>& pairs, StopPoll* poll) {
+  const auto before = [&](int a, int b) {  // (l.x, index) order
+    const double ax = edges[static_cast<std::size_t>(a)].l.x, bx = edges[static_cast<std::size_t>(b)].l.x;
+    return ax < bx || (ax == bx && a < b);
+  };
+  std::vector<std::pair<int, int>> ordered;
+  ordered.reserve(pairs.size());
+  for (auto [a, b] : pairs) ordered.push_back(before(a, b) ? std::pair{a, b} : std::pair{b, a});
+  // proper_crossings' order: by the later edge's start event, then by the earlier edge.
+  std::sort(ordered.begin(), ordered.end(), [&](const std::pair<int, int>& p, const std::pair<int, int>& q) {
+    if (p.second != q.second) return before(p.second, q.second);
+    return before(p.first, q.first);
+  });
+  std::vector<SweepCrossing> out;
+  out.reserve(ordered.size());
+  for (auto [a, b] : ordered) {
+    if (poll != nullptr) poll->tick();
+    out.push_back(crossing_of(edges, a, b));
   }
   return out;
 }
@@ -208,13 +279,15 @@ inline std::vector<SweepEdge> sweep_edges(const std::vector<Polygon>& polys) {
 /// its boundary and obstacle edges, so the winding below a position is O(log n) too.
 class SweepStatus {
  public:
-  explicit SweepStatus(const std::vector<SweepEdge>& edges) : edges_(edges), nodes_(edges.size()) {
+  explicit SweepStatus(const std::vector<SweepEdge>& edges) : nodes_(edges.size()) {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       // A fixed hash of the index: deterministic, and balanced for any insertion order.
       std::uint64_t z = (static_cast<std::uint64_t>(i) + 1) * 0x9e3779b97f4a7c15ull;
       z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
       z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
       nodes_[i].prio = z ^ (z >> 31);
+      nodes_[i].own_b = edges[i].poly == 0 ? edges[i].dir : 0;
+      nodes_[i].own_o = edges[i].poly == 0 ? 0 : edges[i].dir;
     }
   }
 
@@ -230,6 +303,12 @@ class SweepStatus {
       else if (pos == ls) return t;
       else pos -= ls + 1, t = node(t).right;
     }
+  }
+
+  /// Appends the edges at positions from .. to (inclusive, clipped to the status), bottom to top, to
+  /// out: O(log n + count), where at() per position costs O(log n) each.
+  void collect(int from, int to, std::vector<int>& out) const {
+    collect(root_, 0, std::max(from, 0), std::min(to, size() - 1), out);
   }
 
   /// Position of edge e, which must be in the status.
@@ -253,8 +332,7 @@ class SweepStatus {
         continue;
       }
       if (l >= 0) wb += node(l).sum_b, wo += node(l).sum_o;
-      const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
-      (e.poly == 0 ? wb : wo) += e.dir;
+      wb += node(t).own_b, wo += node(t).own_o;
       pos -= ls + 1;
       t = node(t).right;
     }
@@ -294,17 +372,28 @@ class SweepStatus {
   struct Node {
     int left = -1, right = -1, parent = -1;
     int size = 1, sum_b = 0, sum_o = 0;
+    int own_b = 0, own_o = 0;  ///< the edge's own winding change (boundary, obstacles)
     std::uint64_t prio = 0;
     bool in = false;
   };
   const Node& node(int t) const { return nodes_[static_cast<std::size_t>(t)]; }
+  /// collect() within subtree t, whose first node is at position offset.
+  void collect(int t, int offset, int from, int to, std::vector<int>& out) const {
+    while (t >= 0 && offset <= to) {
+      const int pos = offset + size_of(node(t).left);
+      if (from < pos) collect(node(t).left, offset, from, to, out);
+      if (pos > to) return;
+      if (pos >= from) out.push_back(t);
+      offset = pos + 1;
+      t = node(t).right;
+    }
+  }
   int size_of(int t) const { return t < 0 ? 0 : node(t).size; }
   void pull(int t) {
     Node& n = nodes_[static_cast<std::size_t>(t)];
-    const SweepEdge& e = edges_[static_cast<std::size_t>(t)];
     n.size = 1;
-    n.sum_b = e.poly == 0 ? e.dir : 0;
-    n.sum_o = e.poly == 0 ? 0 : e.dir;
+    n.sum_b = n.own_b;
+    n.sum_o = n.own_o;
     for (int c : {n.left, n.right}) {
       if (c < 0) continue;
       Node& cn = nodes_[static_cast<std::size_t>(c)];
@@ -352,17 +441,43 @@ class SweepStatus {
     release(l);
     release(r);
   }
-  const std::vector<SweepEdge>& edges_;
   std::vector<Node> nodes_;
   int root_ = -1;
 };
+
+/// Values filed per event line, in filing order: line k's are items[start[k] .. start[k + 1]).  One
+/// array for all lines: a vector per line costs more in allocations than the sweep's own work on
+/// scenes of a few thousand edges.
+template <class T>
+struct PerLine {
+  std::vector<int> start{0};
+  std::vector<T> items;
+  std::span<const T> operator[](int k) const {
+    const auto ks = static_cast<std::size_t>(k);
+    return {items.data() + start[ks], static_cast<std::size_t>(start[ks + 1] - start[ks])};
+  }
+};
+
+/// Builds a PerLine over `lines` lines from fill(file), which calls file(line, value) for each item;
+/// fill runs twice (count, then place), so it must file the same items both times.
+template <class T, class Fill>
+PerLine<T> per_line(int lines, Fill&& fill) {
+  PerLine<T> p;
+  p.start.assign(static_cast<std::size_t>(lines) + 1, 0);
+  fill([&](int k, T) { ++p.start[static_cast<std::size_t>(k) + 1]; });
+  for (std::size_t k = 1; k < p.start.size(); ++k) p.start[k] += p.start[k - 1];
+  p.items.resize(static_cast<std::size_t>(p.start.back()));
+  std::vector<int> at(p.start.begin(), p.start.end() - 1);
+  fill([&](int k, T v) { p.items[static_cast<std::size_t>(at[static_cast<std::size_t>(k)]++)] = v; });
+  return p;
+}
 
 /// The event lines of a sweep: the x's of the edges' end points and of the crossings, clustered within
 /// eps.  A vertex's own x represents its cluster, so that trapezoid corners on vertices are exact.
 struct EventLines {
   std::vector<double> lo;               ///< the first x of each cluster, ascending
   std::vector<double> x;                ///< each cluster's representative x
-  std::vector<std::vector<double>> ys;  ///< the arrangement's points on each line, ascending y
+  PerLine<double> ys;                   ///< the arrangement's points on each line, ascending y
   /// The cluster holding v (precondition: lo.front() <= v).  O(log K).
   int of(double v) const { return static_cast<int>(std::upper_bound(lo.begin(), lo.end(), v) - lo.begin()) - 1; }
 };
@@ -406,15 +521,18 @@ inline EventLines make_event_lines(std::vector<SweepEdge>& edges, const std::vec
     e.s1 = lines.of(e.r.x);
   }
   // Points of the arrangement on each event line, for the "no vertex between them" merge rule.
-  lines.ys.resize(lines.x.size());
-  for (const SweepEdge& e : edges) {
-    lines.ys[static_cast<std::size_t>(e.s0)].push_back(e.l.y);
-    lines.ys[static_cast<std::size_t>(e.s1)].push_back(e.r.y);
-  }
-  for (const Vec2& c : crossings) lines.ys[static_cast<std::size_t>(lines.of(c.x))].push_back(c.y);
-  for (auto& v : lines.ys) {
+  std::vector<int> crossing_line(crossings.size());
+  for (std::size_t i = 0; i < crossings.size(); ++i) crossing_line[i] = lines.of(crossings[i].x);
+  lines.ys = per_line<double>(static_cast<int>(lines.x.size()), [&](auto&& file) {
+    for (const SweepEdge& e : edges) {
+      file(e.s0, e.l.y);
+      file(e.s1, e.r.y);
+    }
+    for (std::size_t i = 0; i < crossings.size(); ++i) file(crossing_line[i], crossings[i].y);
+  });
+  for (std::size_t k = 0; k + 1 < lines.ys.start.size(); ++k) {
     if (poll != nullptr) poll->tick();
-    std::sort(v.begin(), v.end());
+    std::sort(lines.ys.items.begin() + lines.ys.start[k], lines.ys.items.begin() + lines.ys.start[k + 1]);
   }
   return lines;
 }
@@ -472,39 +590,50 @@ inline bool wall_across(const std::vector<std::pair<double, double>>& walls, dou
 /// comment): each vertex, crossing and vertical edge touches O(1) gaps plus the edges within 1e3 eps of
 /// it, so O((m + I) log m) in all for I crossings.
 /// `poll` (may be null) is ticked per crossing candidate and per event line: it throws Stopped.
-inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr) {
+/// `rotated_from` (may be null): the result of this sweep on the same polygons in a frame related to
+/// this one by an exact rotation (the cover's other family), whose crossing pairs are reused (see
+/// crossings_of_pairs); the result is the same as without it.
+inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double eps, StopPoll* poll = nullptr,
+                                    const SweepResult* rotated_from = nullptr) {
   SweepResult result;
   std::vector<SweepEdge> edges = sweep_edges(polys);
   if (edges.empty()) return result;
-  const std::vector<SweepCrossing> crossings = proper_crossings(edges, poll);
+  const std::vector<SweepCrossing> crossings = rotated_from != nullptr
+                                                   ? crossings_of_pairs(edges, rotated_from->crossing_edges, poll)
+                                                   : proper_crossings(edges, poll);
   result.crossings.reserve(crossings.size());
-  for (const SweepCrossing& c : crossings) result.crossings.push_back(c.p);
+  result.crossing_edges.reserve(crossings.size());
+  for (const SweepCrossing& c : crossings) {
+    result.crossings.push_back(c.p);
+    result.crossing_edges.emplace_back(c.first, c.second);
+  }
 
   // ---- events: cluster the x's of vertices and crossings ------------------------------------------
   const EventLines lines = make_event_lines(edges, result.crossings, eps, poll);
   const std::vector<double>& X = lines.x;
-  const std::vector<std::vector<double>>& event_ys = lines.ys;
+  const PerLine<double>& event_ys = lines.ys;
   const int K = static_cast<int>(X.size());
   const std::vector<std::vector<std::pair<double, double>>> walls = line_walls(edges, X.size());
 
   // Per event line: edges starting, edges ending or crossing there (they must leave the status or be
   // re-sorted), and vertical edges on it.
-  std::vector<std::vector<int>> starts(static_cast<std::size_t>(K)), keys(static_cast<std::size_t>(K)),
-      verticals(static_cast<std::size_t>(K));
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const int ii = static_cast<int>(i);
-    if (edges[i].s0 < edges[i].s1) {
-      starts[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
-      keys[static_cast<std::size_t>(edges[i].s1)].push_back(ii);
-    } else {
-      verticals[static_cast<std::size_t>(edges[i].s0)].push_back(ii);
+  const PerLine<int> starts = per_line<int>(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 < edges[i].s1) file(edges[i].s0, static_cast<int>(i));
+  });
+  const PerLine<int> keys = per_line<int>(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 < edges[i].s1) file(edges[i].s1, static_cast<int>(i));
+    for (const SweepCrossing& c : crossings) {
+      const int k = lines.of(c.p.x);
+      file(k, c.first);
+      file(k, c.second);
     }
-  }
-  for (const SweepCrossing& c : crossings) {
-    const auto k = static_cast<std::size_t>(lines.of(c.p.x));
-    keys[k].push_back(c.first);
-    keys[k].push_back(c.second);
-  }
+  });
+  const PerLine<int> verticals = per_line<int>(K, [&](auto&& file) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].s0 == edges[i].s1) file(edges[i].s0, static_cast<int>(i));
+  });
 
   // y of edge e on event line k; an end point's own y when k is its event, so that vertices are exact.
   const auto y_at_event = [&](const SweepEdge& e, int k) {
@@ -537,8 +666,33 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     double ylo, yhi;   ///< y-extent of what touched it
     std::vector<int> next;  ///< the edges strictly between a and b after the line, bottom to top
   };
+  // The touched ranges of the current line are ranges[0 .. nr): the elements are reused from line to
+  // line, so that their `next` lists keep their storage.
   std::vector<Range> ranges;
+  std::size_t nr = 0;
+  const auto push_range = [&](int a, int b, double ylo, double yhi) {
+    if (nr == ranges.size()) ranges.emplace_back();
+    Range& r = ranges[nr++];
+    r.a = a, r.b = b, r.ylo = ylo, r.yhi = yhi;
+    r.next.clear();
+  };
+  // Joins ranges[0 .. nr) (sorted by a) that share a gap or a bracket, in place; `join` folds a
+  // range into the one kept before it.
+  const auto compact = [&](auto&& join) {
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < nr; ++i) {
+      if (w > 0 && ranges[i].a <= ranges[w - 1].b) {
+        join(ranges[w - 1], ranges[i]);
+      } else {
+        if (i != w) std::swap(ranges[w], ranges[i]);
+        ++w;
+      }
+    }
+    nr = w;
+  };
   std::vector<Gap> old_gaps, new_gaps;
+  std::vector<int> seq, span;
+  std::vector<char> continued;
 
   // The artificial pieces of [lo, hi] on line k: where `other` (the gaps on the line's far side) is free,
   // off the polygon edges lying on the line.
@@ -570,40 +724,40 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     const auto y_here = [&](int e) { return y_at_event(edges[static_cast<std::size_t>(e)], k); };
 
     // ---- the touched ranges of the status -------------------------------------------------------
-    ranges.clear();
+    nr = 0;
     const auto add_y_range = [&](double lo, double hi) {
       const int a = status.count_below([&](int e) { return y_here(e) < lo - near; }) - 1;
       const int b = status.count_below([&](int e) { return y_here(e) <= hi + near; });
-      ranges.push_back({a, b, lo, hi, {}});
+      push_range(a, b, lo, hi);
     };
-    for (double y : event_ys[ks]) add_y_range(y, y);
-    for (int v : verticals[ks]) {
+    // A vertex is filed once per edge at it: an exact repeat would add the same range again.
+    const std::span<const double> here = event_ys[k];
+    for (std::size_t j = 0; j < here.size(); ++j)
+      if (j == 0 || here[j] != here[j - 1]) add_y_range(here[j], here[j]);
+    for (const int v : verticals[k]) {
       const SweepEdge& e = edges[static_cast<std::size_t>(v)];
       add_y_range(std::fmin(e.l.y, e.r.y), std::fmax(e.l.y, e.r.y));
     }
-    for (int e : keys[ks])
+    for (const int e : keys[k])
       if (status.contains(e)) {
         const int p = status.position(e);
-        ranges.push_back({p - 1, p + 1, y_here(e), y_here(e), {}});
+        push_range(p - 1, p + 1, y_here(e), y_here(e));
       }
     // Merge ranges sharing a gap or a bracket, widen each until its brackets are clear of what touched
     // it, and repeat until stable.
     for (bool changed = true; changed;) {
       changed = false;
-      std::sort(ranges.begin(), ranges.end(), [](const Range& p, const Range& q) { return p.a < q.a; });
-      std::vector<Range> merged;
-      for (Range& r : ranges) {
-        if (!merged.empty() && r.a <= merged.back().b) {
-          Range& m = merged.back();
-          m.b = std::max(m.b, r.b), m.ylo = std::fmin(m.ylo, r.ylo), m.yhi = std::fmax(m.yhi, r.yhi);
-        } else {
-          merged.push_back(std::move(r));
-        }
-      }
-      ranges = std::move(merged);
-      for (Range& r : ranges) {
-        for (int p = r.a + 1; p < r.b; ++p) {
-          const double y = y_here(status.at(p));
+      std::sort(ranges.begin(), ranges.begin() + static_cast<std::ptrdiff_t>(nr),
+                [](const Range& p, const Range& q) { return p.a < q.a; });
+      compact([](Range& m, const Range& r) {
+        m.b = std::max(m.b, r.b), m.ylo = std::fmin(m.ylo, r.ylo), m.yhi = std::fmax(m.yhi, r.yhi);
+      });
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
+        span.clear();
+        status.collect(r.a + 1, r.b - 1, span);
+        for (const int e : span) {
+          const double y = y_here(e);
           r.ylo = std::fmin(r.ylo, y), r.yhi = std::fmax(r.yhi, y);
         }
         while (r.a >= 0 && y_here(status.at(r.a)) >= r.ylo - near) --r.a, changed = true;
@@ -616,57 +770,52 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
     const auto mid_key = [&](int e) { return std::pair<double, int>{y_at_x(edges[static_cast<std::size_t>(e)], xm), e}; };
     for (bool changed = true; changed;) {
       changed = false;
-      for (Range& r : ranges) {
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
         r.next.clear();
-        for (int p = r.a + 1; p < r.b; ++p) {
-          const int e = status.at(p);
+        span.clear();
+        status.collect(r.a + 1, r.b - 1, span);
+        for (const int e : span)
           if (edges[static_cast<std::size_t>(e)].s1 > k) r.next.push_back(e);
-        }
       }
-      for (int e : starts[ks]) {
+      for (const int e : starts[k]) {
         const double y = edges[static_cast<std::size_t>(e)].l.y;
         const int a = status.count_below([&](int f) { return y_here(f) < y - near; }) - 1;
         // The range containing the event y's own range (a, ...): the last one starting at or below a.
-        auto it = std::upper_bound(ranges.begin(), ranges.end(), a, [](int v, const Range& r) { return v < r.a; });
+        auto it = std::upper_bound(ranges.begin(), ranges.begin() + static_cast<std::ptrdiff_t>(nr), a,
+                                   [](int v, const Range& r) { return v < r.a; });
         (--it)->next.push_back(e);
       }
       if (!has_next) break;
-      for (Range& r : ranges) {
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Range& r = ranges[ri];
         std::sort(r.next.begin(), r.next.end(), [&](int p, int q) { return mid_key(p) < mid_key(q); });
         if (r.next.empty()) continue;
         if (r.a >= 0 && !(mid_key(status.at(r.a)) < mid_key(r.next.front()))) --r.a, changed = true;
         if (r.b < n && !(mid_key(r.next.back()) < mid_key(status.at(r.b)))) ++r.b, changed = true;
       }
-      if (changed) {  // re-merge the widened ranges
-        std::vector<Range> merged;
-        for (Range& r : ranges) {
-          if (!merged.empty() && r.a <= merged.back().b) {
-            merged.back().b = std::max(merged.back().b, r.b);
-          } else {
-            merged.push_back(std::move(r));
-          }
-        }
-        ranges = std::move(merged);
-      }
+      if (changed) compact([](Range& m, const Range& r) { m.b = std::max(m.b, r.b); });  // re-merge the widened ranges
     }
 
     // ---- each range: close, continue and open trapezoids (bottom to top, as a full slab walk would) --
-    for (const Range& r : ranges) {
+    for (std::size_t ri = 0; ri < nr; ++ri) {
+      const Range& r = ranges[ri];
       const auto [wb_below, wo_below] = status.winding_below(r.a + 1);
       // Old gaps: the slab left of the line (k - 1), positions a .. b.
       old_gaps.clear();
       if (k > 0 && n > 0) {
         // Walk up from the lowest edge of the range (the bracket, or the bottom edge of the status),
         // with the winding just above it.
-        const int p0 = std::max(r.a, 0);
-        int lower = status.at(p0);
+        span.clear();
+        status.collect(r.a, r.b, span);  // from position max(a, 0)
+        int lower = span.front();
         int wb = wb_below, wo = wo_below;
         if (r.a < 0) {
           const SweepEdge& e0 = edges[static_cast<std::size_t>(lower)];
           (e0.poly == 0 ? wb : wo) += e0.dir;
         }
-        for (int p = p0 + 1; p <= r.b && p < n; ++p) {
-          const int upper = status.at(p);
+        for (std::size_t j = 1; j < span.size(); ++j) {
+          const int upper = span[j];
           const SweepEdge &eb = edges[static_cast<std::size_t>(lower)], &et = edges[static_cast<std::size_t>(upper)];
           if (wb > 0 && wo == 0) {
             Interval iv{y_at_event(eb, k - 1), y_at_event(et, k - 1), y_at_event(eb, k), y_at_event(et, k), -1};
@@ -684,13 +833,13 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       }
       // New gaps: the slab right of the line (k), the same brackets around r.next.
       new_gaps.clear();
-      std::vector<int> seq;
+      seq.clear();
       if (has_next) {
         if (r.a >= 0) seq.push_back(status.at(r.a));
         seq.insert(seq.end(), r.next.begin(), r.next.end());
         if (r.b < n) seq.push_back(status.at(r.b));
       }
-      std::vector<char> continued(old_gaps.size(), 0);
+      continued.assign(old_gaps.size(), 0);
       {
         int wb = wb_below, wo = wo_below;
         std::size_t pp = 0;  // two-pointer into old_gaps (both lists are sorted by y and disjoint)
@@ -724,7 +873,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
                 const double s = (xl - t.x0) / (xr - t.x0);
                 return std::fabs(y0 + s * (y2 - y0) - ymid) <= eps;
               };
-              const std::vector<double>& ev = event_ys[ks];
+              const std::span<const double> ev = event_ys[k];
               const auto first_above = std::upper_bound(ev.begin(), ev.end(), iv.yb0 + eps);
               const bool vertex_between = first_above != ev.end() && *first_above < iv.yt0 - eps;
               if (std::fabs(pv.yb1 - iv.yb0) <= eps && std::fabs(pv.yt1 - iv.yt0) <= eps &&
@@ -762,7 +911,7 @@ inline SweepResult sweep_trapezoids(const std::vector<Polygon>& polys, double ep
       }
     }
     // ---- the status after the line: splice the ranges, top first so positions below stay valid ----
-    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) status.replace(it->a, it->b, has_next ? it->next : std::vector<int>{});
+    for (std::size_t ri = nr; ri-- > 0;) status.replace(ranges[ri].a, ranges[ri].b, has_next ? ranges[ri].next : std::vector<int>{});
   }
   return result;
 }
