@@ -775,6 +775,19 @@ bool decided(const Probe& pr, const Jet& a, const Jet& b, double h) {
   return misses(a.f, a.df, b.f, b.df, pr.f_lo, pr.f_hi) || misses(a.g, a.dg, b.g, b.dg, pr.g_lo, pr.g_hi);
 }
 
+/// Whether the event certainly happens on an interval of width h: f runs from one side of [f_lo, f_hi]
+/// to the other while g stays inside [g_lo, g_hi] throughout (the same hull and error bounds as
+/// decided(); f is continuous, so it meets the band while g is in range).  Then no refinement can
+/// rule the pair out, and the test gives up at once: a sampling planner's motions mostly collide, and
+/// refining such a pair to the depth limit or the budget cost most of check_motion's time on them.
+bool certain(const Probe& pr, const Jet& a, const Jet& b, double h) {
+  const double h2 = h * h;
+  const double err = pr.m4 * h2 * h2 / 384.0 + pr.round;
+  const double g1 = a.g + h * a.dg / 3.0, g2 = b.g - h * b.dg / 3.0;
+  if (std::min({a.g, g1, g2, b.g}) - err < pr.g_lo || std::max({a.g, g1, g2, b.g}) + err > pr.g_hi) return false;
+  return (a.f + err < pr.f_lo && b.f - err > pr.f_hi) || (a.f - err > pr.f_hi && b.f + err < pr.f_lo);
+}
+
 constexpr int kMotionMaxDepth = 12;
 
 }  // namespace
@@ -898,7 +911,10 @@ bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1
     for (const int idx : live[depth]) {
       const Probe& pr = probes[static_cast<std::size_t>(idx)];
       if (++evaluations > budget) return false;
-      if (!decided(pr, evaluate(pr, fa, dp, omega), evaluate(pr, fb, dp, omega), w)) out.push_back(idx);
+      const Jet ja = evaluate(pr, fa, dp, omega), jb = evaluate(pr, fb, dp, omega);
+      if (decided(pr, ja, jb, w)) continue;
+      if (certain(pr, ja, jb, w)) return false;
+      out.push_back(idx);
     }
     if (out.empty()) return true;
     if (depth >= kMotionMaxDepth) return false;
