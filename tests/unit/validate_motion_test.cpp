@@ -112,6 +112,16 @@ Pose contact_between(const PoseChecker& checker, const Pose& f, const Pose& h) {
   return interpolate(f, h, lo);
 }
 
+/// At least `n` free and `n` colliding poses uniform over the scene's boundary box (any orientation).
+void sample_poses(const Scene& scene, const PoseChecker& checker, Rng& rng, std::size_t n, std::vector<Pose>& free_poses,
+                  std::vector<Pose>& colliding) {
+  const Box box = bounding_box(scene.boundary);
+  while (free_poses.size() < n || colliding.size() < n) {
+    const Pose q{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), rng.uniform(-kPi, kPi)};
+    (checker.collides(q) ? colliding : free_poses).push_back(q);
+  }
+}
+
 struct Tally {
   int segments = 0, certified = 0, reference_free = 0, reference_collides = 0, within_band = 0;
 };
@@ -156,13 +166,9 @@ TEST(MotionTest, AgreesWithConservativeAdvancementOnRandomAndContactSegments) {
     const PoseChecker checker(scene);
     const PoseChecker tolerant(scene, checker.tolerance());
     const double d = scene.robot_diameter();
-    const Box box = bounding_box(scene.boundary);
     Rng rng(11);
     std::vector<Pose> free_poses, colliding;
-    while (free_poses.size() < 200 || colliding.size() < 200) {
-      const Pose q{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), rng.uniform(-kPi, kPi)};
-      (checker.collides(q) ? colliding : free_poses).push_back(q);
-    }
+    sample_poses(scene, checker, rng, 200, free_poses, colliding);
     // Random short segments between free poses (most free, some through obstacles).
     for (int k = 0, compared = 0; k < 3000 && compared < 40; ++k) {
       const Pose a = free_poses[rng.below(free_poses.size())];
@@ -212,13 +218,9 @@ TEST(MotionTest, SegmentsItCertifiesPassTheIndependentChecker) {
     Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
     const PoseChecker checker(scene);
     const double d = scene.robot_diameter();
-    const Box box = bounding_box(scene.boundary);
     Rng rng(5);
     std::vector<Pose> free_poses, colliding;
-    while (free_poses.size() < 100 || colliding.size() < 100) {
-      const Pose q{rng.uniform(box.lo.x, box.hi.x), rng.uniform(box.lo.y, box.hi.y), rng.uniform(-kPi, kPi)};
-      (checker.collides(q) ? colliding : free_poses).push_back(q);
-    }
+    sample_poses(scene, checker, rng, 100, free_poses, colliding);
     int here = 0;
     for (int attempt = 0; attempt < 400 && here < 6; ++attempt) {
       const Pose f = free_poses[rng.below(free_poses.size())], h = colliding[rng.below(colliding.size())];
