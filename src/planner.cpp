@@ -456,6 +456,7 @@ class Search {
     if (cell.empty()) return false;
     if (cell.contains(to_)) return true;
     if (target_cell_ && target_cell_->contains(base)) return true;  // base -> target inside its cell
+    if (closed_ == 1 && try_guide_route(base)) return true;
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     auto add = [&](const Pose& q) {
@@ -482,6 +483,27 @@ class Search {
     return false;
   }
 
+  /// The guide route (detail/guide_route.hpp) from the first expanded cell's pose: true, with route_
+  /// set, when it reaches the target certified.  Only where both ends have a clearance of half the
+  /// route lattice's pixel: nearer a wall the grown footprint blocks every node about the end, so
+  /// the tight scenes (an end in a slot) do not pay for the lattice.
+  bool try_guide_route(const Pose& base) {
+    const double room = 0.5 * detail::route_pixel(scene_);
+    if (checker_.check(base, room).clearance < room || checker_.check(to_, room).clearance < room) return false;
+    const detail::PoseLattice* lattice = env_.route_lattice.get(term_, [&](const Termination& t) {
+      auto l = std::make_unique<detail::PoseLattice>(detail::build_route_lattice(scene_, *ctx_.cover, t));
+      if (!l->complete) l.reset();
+      return std::unique_ptr<const detail::PoseLattice>(std::move(l));
+    });
+    if (lattice == nullptr) return false;
+    const std::vector<Pose> w = detail::lattice_route(*lattice, field_ && field_->available() ? &*field_ : nullptr,
+                                                      ctx_.radius, base, to_, 50000, term_);
+    auto r = detail::certified_route(checker_, base, w, 256, term_);
+    if (!r) return false;
+    route_ = std::move(*r);
+    return true;
+  }
+
   /// Generates the node's best pending move that is not explored yet, then puts the node back on the
   /// open list, keyed by its next move.
   void generate_next(int id) {
@@ -497,11 +519,15 @@ class Search {
     if (!n.pending.empty()) open_.push({n.pending.back().first, n.g, id});
   }
 
+  /// The path to node `id`, then to the target: by the guide route when the node found one, else by
+  /// one step (the target lies in the node's cell or the node in the target's).
   std::vector<Pose> trace(int id) const {
-    std::vector<Pose> path{to_};
+    std::vector<Pose> path;
     for (int i = id; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
       path.push_back(nodes_[static_cast<std::size_t>(i)].pose);
     std::reverse(path.begin(), path.end());
+    if (route_.empty()) path.push_back(to_);
+    path.insert(path.end(), route_.begin(), route_.end());
     return path;
   }
 
@@ -529,6 +555,7 @@ class Search {
   std::optional<detail::HeuristicField> field_;
   std::optional<LinearizedCell> target_cell_;  ///< the cell about to_, if not empty
   std::optional<detail::PoseField> pose_field_;
+  std::vector<Pose> route_;  ///< the guide route to the target (detail::guide_route), when one was found
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /
   /// 458 / 474 / 510.  After 64 the searches that need no help (bend, peg_slot, OMPL.app's Maze and

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 
+#include "detail/guide_route.hpp"
 #include "detail/heuristic_field.hpp"
 #include "detail/pose_field.hpp"
 #include "detail/shared_once.hpp"
@@ -29,6 +30,9 @@ struct Environment::Built {
   /// each (the pose lattice only once a search has closed 64 cells), under its termination.
   mutable detail::SharedOnce<detail::HeuristicGrid> heuristic_grid;
   mutable detail::SharedOnce<detail::PoseLattice> pose_lattice;
+  /// The guide route's conservative lattice (guide_route.hpp), built by the first query whose ends
+  /// have room for it.
+  mutable detail::SharedOnce<detail::PoseLattice> route_lattice;
 };
 
 struct Environment::State {

@@ -1,9 +1,11 @@
 // Candidate motions out of an expanded cell; see move_generation.hpp.
 #include "detail/move_generation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "detail/pose_metric.hpp"
+#include "tightfit/validate.hpp"
 
 namespace tightfit::detail {
 
@@ -76,6 +78,41 @@ std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& c
     if (checker.translation_free(base, q, base.theta, 0.0, 0.0, clearance)) return q;
   }
   return std::nullopt;
+}
+
+std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
+                                                 const std::vector<Pose>& waypoints, int max_checks,
+                                                 const Termination& termination) {
+  if (waypoints.empty()) return std::nullopt;
+  std::vector<Pose> route;
+  Pose at = base;
+  std::size_t i = 0;  // waypoints[0, i) are behind
+  int checks = 0;
+  std::vector<signed char> free(waypoints.size(), -1);  // pose checks, made once each
+  const auto is_free = [&](std::size_t j) {
+    if (free[j] < 0) free[j] = checker.collides(waypoints[j]) ? 0 : 1;
+    return free[j] == 1;
+  };
+  // How far ahead to try: doubled after a certified motion, halved after a failed one (a failed
+  // motion check costs more than a certified one).
+  std::size_t ahead = 8;
+  while (i < waypoints.size()) {
+    // The free waypoint nearest before the one `ahead` on: a guide that hugs a wall may have poses
+    // in contact, which a straight motion past them may miss.
+    std::size_t j = std::min(waypoints.size(), i + ahead) - 1;
+    while (j > i && !is_free(j)) --j;
+    if (!is_free(j) || ++checks > max_checks || termination.expired()) return std::nullopt;
+    if (!check_motion(checker, at, waypoints[j]).free) {
+      if (j == i) return std::nullopt;
+      ahead = std::max<std::size_t>(1, (j - i + 1) / 2);
+      continue;
+    }
+    route.push_back(waypoints[j]);
+    at = waypoints[j];
+    ahead = std::min<std::size_t>(2 * (j - i + 1), 64);
+    i = j + 1;
+  }
+  return route;
 }
 
 }  // namespace tightfit::detail

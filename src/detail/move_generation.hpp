@@ -13,6 +13,9 @@
 // * The guide move: a long translation along the heuristic field's 2-D guide, certified for the
 //   whole polygon by its swept area.  A cell spans at most +-R of translation; in an open room this
 //   move replaces tens of cells.
+// * The guide route (guide_route.hpp): the whole way to the goal along a route of the conservative
+//   lattice, pulled straight into certified motions (certified_route below).  Tried at the first
+//   expansion: where it passes, A* needs no more cells.
 // Steps are in the cell's coordinates (eps_x, eps_y, R alpha) from its base pose; the search shortens
 // each with LinearizedCell::step_fraction, which certifies it.
 #pragma once
@@ -43,5 +46,16 @@ std::optional<Vec3> goal_ray(const LinearizedCell& cell, const CellContext& ctx,
 /// swept-area checks.
 std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& checker, const Pose& base,
                                double min_length);
+
+/// A chain of poses from `base` (not included) to the last waypoint (included), each joined to the
+/// one before by a straight motion (linear in x, y, theta) that check_motion certifies free: from
+/// each pose it tries the free waypoint `ahead` on (8 at first, doubled up to 64 after a certified
+/// motion, halved after a failed one), skipping waypoints in collision.  nullopt when the next
+/// waypoint's motion fails, after `max_checks` motion checks, or once `termination` expired (asked
+/// before each motion check).  Every pose returned is free and
+/// every motion certified, whatever the waypoints.
+std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
+                                                 const std::vector<Pose>& waypoints, int max_checks = 256,
+                                                 const Termination& termination = Termination());
 
 }  // namespace tightfit::detail

@@ -93,7 +93,8 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   const GridFrame grid{L.box.lo, s, nx, ny};
   const std::vector<CellClass> cls = classify_cells(scene, cover, grid, poll);
   if (cls.empty()) return L;
-  const int P = static_cast<int>(std::ceil(radius / s)) + 1;
+  // A grown footprint (a negative inset) reaches that much farther.
+  const int P = static_cast<int>(std::ceil(radius / s + std::max(0.0, -options.footprint_depth))) + 1;
   const long row_bits = nx + 2L * P;
   const long words = (row_bits + 63) / 64 + 1;  // + the spare word bits_at reads
   const int rows = ny + 2 * P;
@@ -143,8 +144,11 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   L.levels = std::max(1, options.depth_levels);
   std::vector<std::uint64_t> blocked(static_cast<std::size_t>(ny) * node_words, 0);  // one orientation's
   auto blocked_row = [&](int j) { return &blocked[static_cast<std::size_t>(j) * node_words]; };
-  std::vector<double> pixel_depth(static_cast<std::size_t>(span) * span);  // -1 outside the robot
+  std::vector<double> pixel_depth(static_cast<std::size_t>(span) * span);  // signed: < 0 outside the robot
   std::vector<double> crossings;
+  // A negative inset grows the footprint (a conservative lattice): the depth outside the robot is
+  // then needed too, as minus the distance to it.
+  const bool grown = options.footprint_depth < 0.0;
   for (int k = 0; k < nk; ++k) {
     const Pose q{0.0, 0.0, k * L.dtheta};
     const Polygon placed = place(q, scene.robot);
@@ -165,7 +169,7 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
         const Vec2 c{di * s, dj * s};
         bool odd = false;
         for (const double x : crossings) odd ^= x > c.x;
-        row[di + P] = odd ? boundary_distance(placed, c) : -1.0;
+        row[di + P] = odd ? boundary_distance(placed, c) : grown ? -boundary_distance(placed, c) : -1.0;
       }
     }
     for (int level = 0; level < L.levels; ++level) {
@@ -173,7 +177,7 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
       const double depth = (options.footprint_depth + level * options.depth_step) * s;
       for (int dj = -P; dj <= P; ++dj) {
         const double* row = &pixel_depth[static_cast<std::size_t>(dj + P) * span];
-        const auto inside = [&](int a) { return row[a] >= 0.0 && row[a] >= depth; };
+        const auto inside = [&](int a) { return row[a] >= depth; };
         for (int a = 0; a < span;) {
           if (!inside(a)) {
             ++a;
@@ -206,6 +210,16 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
             std::memcpy(dst + i, kFreeBytes[bits].data(), 8);
           } else if (level == 0) {
             for (int b = 0; b < count; ++b) dst[i + b] = static_cast<unsigned char>(((bits >> b) & 1u) ^ 1u);
+          } else if (count == 8) {
+            // A node free at a shallower level is free at this one, so the newly free nodes are the
+            // free ones still 0: eight bytes at a time (each byte holds at most kGradedLevels < 8,
+            // so its three low bits say whether it is 0).
+            std::uint64_t d, f;
+            std::memcpy(&d, dst + i, 8);
+            std::memcpy(&f, kFreeBytes[bits].data(), 8);
+            const std::uint64_t taken = (d | (d >> 1) | (d >> 2)) & 0x0101010101010101ull;
+            d |= (f & ~taken) * mark;
+            std::memcpy(dst + i, &d, 8);
           } else {
             for (int b = 0; b < count; ++b)
               if (dst[i + b] == 0 && ((bits >> b) & 1u) == 0) dst[i + b] = mark;

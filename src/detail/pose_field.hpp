@@ -52,7 +52,8 @@ struct PoseFieldOptions {
   /// and `min_pixel`.
   long max_pixels = 1L << 14;
   int orientations = 24;
-  /// The robot footprint's inset, in pixels (see above).
+  /// The robot footprint's inset, in pixels (see above).  Negative grows it: at -sqrt(1/2) or less
+  /// every point of the robot lies in a footprint pixel, so a free node's pose is free (guide_route.hpp).
   double footprint_depth = 0.35;
   /// Footprint levels: level l has the inset footprint_depth + l * depth_step (see above); a node free
   /// only at level l costs l * level_penalty pixels more to enter.

@@ -269,8 +269,11 @@ TEST_F(CliLimits, StarRobotsOfThousandsOfVerticesStopWithinTheLimit) {
   const double overhead = overhead_of_one_node(*this);
   for (int n : {4000, 20000}) {
     SCOPED_TRACE(n);
+    // The walls at x in [1, 3] leave a gap of 2.2 for the robot's 2: 10 % clearance, too narrow for
+    // the guide route's grown footprint (detail/guide_route.hpp), so the cells must search.
     const std::string file = dir_.write("star.json", R"({"robot": )" + star_json(n, 1.0, 0.6) +
-                                                         R"(, "obstacles": [[[4,-1],[5,-1],[5,1],[4,1]]],
+                                                         R"(, "obstacles": [[[4,-1],[5,-1],[5,1],[4,1]],
+          [[1,-10],[3,-10],[3,-1.1],[1,-1.1]], [[1,1.1],[3,1.1],[3,10],[1,10]]],
         "boundary": [[-10,-10],[10,-10],[10,10],[-10,10]], "start": [-5,0,0], "goal": [7,0,0]})");
     CliRun r;
     const double wall = timed_run(*this, {"plan", file, "-o", path("out.json"), "--time-limit", "1"}, r);
@@ -320,7 +323,7 @@ TEST_F(CliLimits, TheLimitAndSignalsHoldWhileLoadingAndTimeCountsLoading) {
     // Without a limit the whole load is counted in stats.time_s: it is most of what the user waited.
     CliRun r;
     const double wall = timed_run(*this, {"plan", file, "-o", path("all.json"), "--max-nodes", "1"}, r);
-    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.exit_code, 0) << r.err;  // the empty box: the guide route solves it from the first node
     const double time_s = read_json(path("all.json")).at("stats").at("time_s").get<double>();
     EXPECT_LE(time_s, wall);
     EXPECT_GE(time_s, 0.75 * (wall - overhead)) << "wall " << wall;

@@ -133,7 +133,8 @@ TEST(ProgressCli, JsonIsOneObjectWithTheSummaryAndChangesNothingElse) {
   EXPECT_EQ(with.err_lines().size(), 1u);  // the summary line stays on standard error
 
   // The other outcomes keep their exit codes: limit 1, bad input 2 (no object then).
-  const CliRun limit = dir.run({"plan", scene, "-o", dir.path("l.json"), "--json", "--max-nodes", "1"});
+  const CliRun limit = dir.run({"plan", std::string(TIGHTFIT_SCENES_DIR) + "/infeasible.json", "-o", dir.path("l.json"),
+                                "--json", "--max-nodes", "1"});
   EXPECT_EQ(limit.exit_code, 1);
   EXPECT_EQ(json::parse(limit.out)["status"], "limit");
   const CliRun bad = dir.run({"plan", dir.path("missing.json"), "-o", dir.path("m.json"), "--json"});

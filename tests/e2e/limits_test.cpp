@@ -426,7 +426,11 @@ TEST(TimeLimit, AStarRobotOfTwentyThousandVerticesStopsWithinTheLimit) {
   // in (decomposition, cover, the first cells), solve() ends with limit near the limit.
   Scene scene;
   scene.robot = star(20000);
-  scene.obstacles = {{{4, -1}, {5, -1}, {5, 1}, {4, 1}}};
+  // The walls at x in [1, 3] leave a gap of 2.2 for the robot's 2: too narrow for the guide route's
+  // grown footprint (detail/guide_route.hpp), which solves the open box within the limit.
+  scene.obstacles = {{{4, -1}, {5, -1}, {5, 1}, {4, 1}},
+                     {{1, -10}, {3, -10}, {3, -1.1}, {1, -1.1}},
+                     {{1, 1.1}, {3, 1.1}, {3, 10}, {1, 10}}};
   scene.boundary = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
   scene.boundary_given = true;
   scene.start = {-5, 0, 0};
