@@ -20,7 +20,9 @@
 //  * once a search has closed 64 cells, h takes the detour from an (x, y, theta) lattice field of the
 //    robot's own footprint instead (detail/pose_field.hpp), which knows the gaps the disc passes and
 //    the robot does not;
-//  * the search runs from the goal when the goal is the tight end (search_from_goal below).
+//  * the search runs from the goal when the goal is the tight end (search_from_goal below);
+//  * the first expansion tries one certified route the whole way, found on a conservative (x, y,
+//    theta) lattice (detail/guide_route.hpp): in open space it replaces every cell.
 // The search's parts -- the fields, the cell index, move generation and the budget -- are units of
 // their own in src/detail/, each with its unit test.
 #include "tightfit/planner.hpp"
