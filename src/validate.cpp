@@ -67,6 +67,7 @@
 // budget leave the interval undecided, and it is bisected as before.
 #include "tightfit/validate.hpp"
 
+#include "detail/motion_test.hpp"
 #include "detail/scene_input.hpp"
 
 #include <algorithm>
@@ -792,8 +793,9 @@ constexpr int kMotionMaxDepth = 12;
 
 }  // namespace
 
-bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1, double s, double u, long budget) {
-  const detail::MotionFeatures& mf = checker.motion_features();
+bool detail::motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1, double s, double u,
+                              long budget) {
+  const detail::MotionFeatures& mf = detail::MotionAccess::features(checker);
   if (!mf.robot.regular || !(u > s)) return !(u > s);
   const detail::FeatureRing& robot = mf.robot;
   const double tau = mf.tau;
@@ -890,7 +892,7 @@ bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1
   };
   if (mf.has_boundary && !add_ring(mf.boundary)) return false;
   thread_local std::vector<int> near;
-  const detail::ObstacleGrid& grid = checker.grid();
+  const detail::ObstacleGrid& grid = detail::MotionAccess::grid(checker);
   const bool some = grid.query(swept, reach, near);
   const std::size_t count = some ? near.size() : mf.obstacles.size();
   for (std::size_t c = 0; c < count; ++c) {
@@ -1016,14 +1018,14 @@ Filter filter_pair(const Polygon& A, const Box& box_a, const Polygon& B, const B
 
 }  // namespace
 
-bool PoseChecker::collides(const Pose& q) const {
+bool PoseChecker::filter(const Pose& q, bool& undecided) const {
   thread_local Polygon a;
   thread_local std::vector<int> near, near_b;
   const Placement at(q);
   a.resize(scene_.robot.size());
   for (std::size_t i = 0; i < a.size(); ++i) a[i] = at(scene_.robot[i]);
   const Box box = bounding_box(a);
-  bool undecided = false;
+  undecided = false;
   if (!scene_.boundary.empty()) {
     const Filter f = filter_pair(a, box, scene_.boundary, boundary_box_, true, tol_, near_b);
     if (f == Filter::collision) return true;
@@ -1038,6 +1040,12 @@ bool PoseChecker::collides(const Pose& q) const {
     if (f == Filter::collision) return true;
     undecided = undecided || f == Filter::near;
   }
+  return false;
+}
+
+bool PoseChecker::collides(const Pose& q) const {
+  bool undecided = false;
+  if (filter(q, undecided)) return true;
   return undecided && check(q, 0.0).collision;
 }
 
@@ -1211,7 +1219,7 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
     if (it.ds + it.dt + 2.0 * tol >= bound) continue;
     if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
     // Its start pose is free (checked): the premise of the motion test.
-    if (closed_form && motion_certified(checker, q0, q1, it.s, it.t)) continue;
+    if (closed_form && detail::motion_certified(checker, q0, q1, it.s, it.t)) continue;
     // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
     // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
     const double rho = 0.5 * radius * std::fabs(dth) * w;
@@ -1263,10 +1271,18 @@ double free_prefix(const PoseChecker& checker, const Pose& q0, const Pose& q1, d
   double unused = kInf;
   const auto never = [] { return false; };
   double lo = 0.0, d_lo = d0;
+  const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(q1.theta - q0.theta);
   while (hi - lo > eps) {
     const double mid = 0.5 * (lo + hi);
     const Pose a = interpolate(q0, q1, lo), b = interpolate(q0, q1, mid);
-    const PoseCheck pb = checker.check(b);
+    // Every later sub-motion lies in [lo, hi], so no robot point moves farther than motion (hi - lo)
+    // over it: a clearance of that much certifies it at once, and the check stops looking there.
+    ++checks;
+    if (detail::MotionAccess::deep_collision(checker, b)) {  // check's verdict too, found sooner
+      hi = mid;
+      continue;
+    }
+    const PoseCheck pb = checker.check(b, motion * (hi - lo));
     ++checks;
     if (pb.collision) {
       hi = mid;
@@ -1353,29 +1369,52 @@ MotionCheck check_motion_by_advancement(const PoseChecker& checker, const Pose& 
 MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free, long max_checks) {
   MotionCheck m;
   const double radius = checker.robot_radius();
-  const PoseCheck ca = checker.check(a);
+  // No robot point moves farther than `motion`: an end clearance of that much certifies the motion at
+  // once, so the end poses are checked with that cap (the same decisions, fewer obstacles looked at).
+  const double motion = std::hypot(b.x - a.x, b.y - a.y) + radius * std::fabs(b.theta - a.theta);
+  double hit = -1.0;  // a parameter where a pose collides, once one is found
+  if (motion > 0.0) {
+    // The discrete pre-pass: the end pose, the middle and the quarters, by the collision filter alone
+    // (MotionAccess::deep_collision: a pose deeper than the tolerance, which no motion certified by an
+    // exact checker holds, so the pre-pass refuses only what the certification below refuses too).  A sampling
+    // planner's motions mostly collide, and nearly all that collide between free ends do so deeply at
+    // one of these poses (docs/ompl.md, "Inside OMPL's planners"): they are refused after a few filter
+    // calls, where the closed-form test would first collect the feature pairs near the whole swept
+    // robot and refine them before giving up.  A pose the filter passes decides nothing.
+    for (const double t : {1.0, 0.5, 0.25, 0.75}) {
+      ++m.checks;
+      if (detail::MotionAccess::deep_collision(checker, t == 1.0 ? b : interpolate(a, b, t))) {
+        hit = t;
+        break;
+      }
+    }
+    // Refused: t_free = 0 is the lower bound promised when need_t_free is false, so a is not looked at.
+    if (hit >= 0.0 && !need_t_free) {
+      m.t_free = 0.0;
+      return m;
+    }
+  }
+  const PoseCheck ca = checker.check(a, motion);
   ++m.checks;
   if (ca.collision) {
     m.t_free = 0.0;
     return m;
   }
-  const PoseCheck cb = checker.check(b);
-  ++m.checks;
-  double unused = kInf;
-  SegmentOutcome o;
-  if (cb.collision) {
-    o.collided = true;
-    o.t = 1.0;
-  } else {
-    o = certify_segment(checker, a, b, ca.clearance, cb.clearance, radius, max_checks, unused, [] { return false; });
+  if (hit < 0.0) {
+    const PoseCheck cb = checker.check(b, motion);
+    ++m.checks;
+    double unused = kInf;
+    const SegmentOutcome o = cb.collision ? SegmentOutcome{true, false, 1.0, b, cb.what, 0}
+                                          : certify_segment(checker, a, b, ca.clearance, cb.clearance, radius,
+                                                            max_checks, unused, [] { return false; });
     m.checks += o.checks;
+    if (!o.collided && !o.unresolved) {
+      m.free = true;
+      return m;
+    }
+    hit = o.unresolved ? 1.0 : o.t;
   }
-  if (!o.collided && !o.unresolved) {
-    m.free = true;
-    return m;
-  }
-  m.t_free = need_t_free ? free_prefix(checker, a, b, ca.clearance, o.unresolved ? 1.0 : o.t, radius, max_checks, m.checks)
-                         : 0.0;
+  m.t_free = need_t_free ? free_prefix(checker, a, b, ca.clearance, hit, radius, max_checks, m.checks) : 0.0;
   return m;
 }
 

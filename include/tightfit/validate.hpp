@@ -43,6 +43,8 @@ struct ObstacleGrid {
 };
 /// The robot's and every forbidden polygon's features for the closed-form motion test (validate.cpp).
 struct MotionFeatures;
+/// What the motion test reads of a PoseChecker (src/detail/motion_test.hpp).
+struct MotionAccess;
 }  // namespace detail
 
 /// What the robot at one pose touches or enters.
@@ -88,12 +90,16 @@ class PoseChecker {
   double robot_radius() const { return scene_.robot_radius(); }  ///< Scene::robot_radius of its scene
   const Scene& scene() const { return scene_; }
   bool exact() const { return exact_; }
-  const detail::MotionFeatures& motion_features() const { return *motion_; }
-  const detail::ObstacleGrid& grid() const { return grid_; }
 
  private:
+  friend struct detail::MotionAccess;
   /// The exact test of a placed robot already found within tol_ of something; sets r to the collision.
   void exact_contact(const Polygon& a, PoseCheck& r) const;
+  /// collides' floating-point filter alone: true when it finds the robot at q deeper than the tolerance
+  /// in an obstacle or outside the boundary (a deep edge crossing, or a containment with every edge pair
+  /// farther apart than the tolerance); `undecided` when it found an edge pair within the tolerance
+  /// (then only check(q, 0) decides q).
+  bool filter(const Pose& q, bool& undecided) const;
   const Scene& scene_;
   double tol_ = 0.0;
   bool exact_ = true;
@@ -164,7 +170,7 @@ struct MotionCheck {
   /// motion) after t_free collides (or could not be certified within the check budget).  1 when free;
   /// 0 when the first pose itself collides.
   double t_free = 1.0;
-  long checks = 0;     ///< pose evaluations
+  long checks = 0;     ///< pose evaluations (the pre-pass's filter calls included)
 };
 
 /// Certified check of the single motion a -> b (linear interpolation of x, y, theta), as
@@ -172,22 +178,19 @@ struct MotionCheck {
 /// `need_t_free`: also find where the free part ends when it collides (about 20 more certified
 /// sub-motions; otherwise t_free is only a lower bound: 0).  `max_checks` as
 /// ValidationOptions::max_checks_per_segment.  Thread-safe for one checker from several threads.
-/// Cost: two exact pose checks, then the closed-form motion test (O(feature pairs within the tolerance
-/// of the swept robot)) on every interval whose end clearances do not cover its motion, bisecting
-/// (O(motion / clearance) bounded pose checks) only where that test cannot decide.
+/// Cost: a discrete pre-pass first -- the collision filter of `collides` at b, the middle and the
+/// quarters, refusing the motion at a pose deeper than the tolerance (a sampling planner's colliding
+/// motions mostly end there) -- then two exact pose checks, then the closed-form motion test
+/// (O(feature pairs within the tolerance of the swept robot)) on every interval whose end clearances
+/// do not cover its motion, bisecting (O(motion / clearance) bounded pose checks) only where that test
+/// cannot decide.  The pre-pass refuses only motions that the rest refuses too (for an exact checker):
+/// the verdict is that of the certification alone.  Refused with need_t_free false, a is not checked.
 MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free = false,
                          long max_checks = 1'000'000);
 
-/// The closed-form motion test alone, on the part [s, t] of the motion a -> b (linear interpolation of
-/// x, y, theta): true when it certifies that no pose of it penetrates deeper than the checker's
-/// tolerance (2 tolerances for a checker made with tol > 0), given that the pose at s is free by
-/// checker.check; false when it cannot decide (then check_motion bisects).  It looks at the feature
-/// pairs within reach of the swept robot, refining each pair's interval at most to 2^-12 of [s, t] and
-/// giving up after `budget` pair evaluations.  validate.cpp, "What the motion test guarantees".
-bool motion_certified(const PoseChecker& checker, const Pose& a, const Pose& b, double s = 0.0, double t = 1.0,
-                      long budget = 4096);
-/// check_motion by conservative advancement alone, without the closed-form test: the slow reference
-/// the differential tests compare motion_certified and check_motion with.
+/// check_motion by conservative advancement alone, without the pre-pass and the closed-form test: the
+/// slow reference the differential tests compare the motion test and check_motion with (and the
+/// baseline of bench/validate_cost).
 MotionCheck check_motion_by_advancement(const PoseChecker& checker, const Pose& a, const Pose& b,
                                         long max_checks = 1'000'000);
 

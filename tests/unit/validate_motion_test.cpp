@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "detail/motion_test.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -41,15 +43,15 @@ TEST(MotionTest, SlidingAlongAFloorIsCertifiedWithoutPoseChecks) {
   const Scene s = floor_scene();
   const PoseChecker checker(s);
   const Pose a{-6, 0, 0}, b{6, 0, 0};
-  EXPECT_TRUE(motion_certified(checker, a, b));
+  EXPECT_TRUE(detail::motion_certified(checker, a, b));
   const MotionCheck m = check_motion(checker, a, b);
   EXPECT_TRUE(m.free);
-  EXPECT_EQ(m.checks, 2);  // the two end poses
-  // Conservative advancement needs one pose check per 2 tol of sliding at the mid-orientation sweep's
-  // resolution; it agrees, with more checks.
+  EXPECT_EQ(m.checks, 6);  // the pre-pass's four filter calls (end, middle, quarters), the two end poses
+  // Conservative advancement agrees, with a pose check more than the two end poses (the translation
+  // sweep at the mid orientation decides the sliding).
   const MotionCheck r = check_motion_by_advancement(checker, a, b);
   EXPECT_TRUE(r.free);
-  EXPECT_GT(r.checks, m.checks);
+  EXPECT_GT(r.checks, m.checks - 4);
 }
 
 TEST(MotionTest, TurningOnTheFloorIsNotCertified) {
@@ -60,7 +62,7 @@ TEST(MotionTest, TurningOnTheFloorIsNotCertified) {
   const Pose a{0, 0, 0}, b{0, 0, kPi / 2};
   EXPECT_FALSE(checker.check(a).collision);
   EXPECT_FALSE(checker.check(b).collision);
-  EXPECT_FALSE(motion_certified(checker, a, b));
+  EXPECT_FALSE(detail::motion_certified(checker, a, b));
   EXPECT_FALSE(check_motion(checker, a, b).free);
   EXPECT_FALSE(check_motion_by_advancement(checker, a, b).free);
 }
@@ -84,14 +86,69 @@ TEST(MotionTest, ABumpDeeperThanTheToleranceIsRefusedAndAShallowerOneIsInTheBand
     if (factor > 1.0) {
       EXPECT_FALSE(check_motion_by_advancement(checker, a, b).free);
       EXPECT_TRUE(tolerant.check({0, 0, 0}).collision);
-      EXPECT_FALSE(motion_certified(checker, a, b));
+      EXPECT_FALSE(detail::motion_certified(checker, a, b));
       EXPECT_FALSE(check_motion(checker, a, b).free);
     } else {
       EXPECT_FALSE(tolerant.check({0, 0, 0}).collision);
-      EXPECT_TRUE(motion_certified(checker, a, b));
+      EXPECT_TRUE(detail::motion_certified(checker, a, b));
       for (int k = 0; k <= 256; ++k) EXPECT_FALSE(tolerant.check(interpolate(a, b, k / 256.0)).collision) << k;
     }
   }
+}
+
+/// The free-time contract of check_motion(..., need_t_free = true) for a motion it refuses: the motion
+/// over [0, t_free] is certified free (check_motion; the reference may refuse a prefix the motion test
+/// accepts within the tolerance band) and a pose within 1e-6 after t_free collides, so the reference
+/// (conservative advancement alone) refuses [0, t_free + 1e-6].
+void expect_free_time(const PoseChecker& checker, const Pose& a, const Pose& b, const MotionCheck& m) {
+  ASSERT_FALSE(m.free);
+  ASSERT_GE(m.t_free, 0.0);
+  ASSERT_LT(m.t_free, 1.0);
+  if (m.t_free > 0.0) {
+    EXPECT_TRUE(check_motion(checker, a, interpolate(a, b, m.t_free)).free) << m.t_free;
+  }
+  EXPECT_FALSE(check_motion_by_advancement(checker, a, interpolate(a, b, std::min(1.0, m.t_free + 1e-6))).free)
+      << m.t_free;
+}
+
+TEST(MotionTest, APassThroughAThinWallIsRefusedWhereverItLies) {
+  // The 1 x 1 robot slides from x = -6 to x = 6 through a wall 0.02 thick.  With the wall at x = 0 the
+  // pre-pass finds the middle pose colliding; at x = 1.2 every pose it looks at (t = 1/4, 1/2, 3/4:
+  // x = -3, 0, 3) is free and the collision is found between them.  Either way the motion is refused
+  // and the free part ends where the robot's leading edge reaches the wall.
+  for (const double wall : {0.0, 1.2}) {
+    SCOPED_TRACE(wall);
+    Scene s = floor_scene();
+    s.obstacles.push_back(rect(wall - 0.01, -0.5, wall + 0.01, 3.0));
+    const PoseChecker checker(s);
+    const Pose a{-6, 0, 0}, b{6, 0, 0};
+    for (const double t : {0.25, 0.5, 0.75}) EXPECT_EQ(checker.collides(interpolate(a, b, t)), wall == 0.0 && t == 0.5);
+    EXPECT_FALSE(check_motion(checker, a, b).free);
+    EXPECT_FALSE(check_motion_by_advancement(checker, a, b).free);
+    const MotionCheck m = check_motion(checker, a, b, true);
+    expect_free_time(checker, a, b, m);
+    const double contact = (wall - 0.01 - 0.5 + 6.0) / 12.0;  // the leading edge x + 0.5 at the wall
+    EXPECT_NEAR(m.t_free, contact, 2e-6);
+  }
+}
+
+TEST(MotionTest, AnEndPoseInCollisionGivesTheFreeTimeOfItsContract) {
+  Scene s = floor_scene();
+  s.obstacles.push_back(rect(2.0, -0.5, 4.0, 3.0));
+  const PoseChecker checker(s);
+  // The start collides: t_free = 0 with or without need_t_free.
+  for (const bool need : {false, true}) {
+    const MotionCheck m = check_motion(checker, {3, 0, 0}, {-3, 0, 0}, need);
+    EXPECT_FALSE(m.free);
+    EXPECT_EQ(m.t_free, 0.0);
+  }
+  // The end collides: the free part ends where the robot, sliding on the floor, meets the block
+  // (x + 0.5 = 2).
+  const Pose a{-3, 0, 0}, b{3, 0, 0};
+  const MotionCheck m = check_motion(checker, a, b, true);
+  expect_free_time(checker, a, b, m);
+  EXPECT_NEAR(m.t_free, 0.75, 2e-6);
+  EXPECT_FALSE(check_motion(checker, a, b).free);
 }
 
 /// Deterministic across standard libraries.
@@ -133,18 +190,23 @@ struct Tally {
 void compare(const Scene& scene, const PoseChecker& checker, const PoseChecker& tolerant, const Pose& a, const Pose& b,
              Tally& tally) {
   ++tally.segments;
-  const bool fast = motion_certified(checker, a, b);
+  const bool fast = detail::motion_certified(checker, a, b);
   const MotionCheck hybrid = check_motion(checker, a, b);
   const MotionCheck reference = check_motion_by_advancement(checker, a, b);
   tally.certified += fast ? 1 : 0;
   (reference.free ? tally.reference_free : tally.reference_collides)++;
+  if (!hybrid.free) {
+    SCOPED_TRACE(scene.name);
+    expect_free_time(checker, a, b, check_motion(checker, a, b, true));
+  }
   if (fast) {
     EXPECT_TRUE(hybrid.free);
   }
   if (reference.free) {
-    // check_motion's bisection tree is the reference's, pruned where the closed-form test decides.
+    // check_motion's bisection tree is the reference's, pruned where the closed-form test decides; its
+    // pre-pass adds four filter calls (the end pose, the middle and the quarters).
     EXPECT_TRUE(hybrid.free) << scene.name;
-    EXPECT_LE(hybrid.checks, reference.checks) << scene.name;
+    EXPECT_LE(hybrid.checks, reference.checks + 4) << scene.name;
   } else if (hybrid.free || fast) {
     ++tally.within_band;
     for (int k = 0; k <= 4096; ++k) {
@@ -228,7 +290,7 @@ TEST(MotionTest, SegmentsItCertifiesPassTheIndependentChecker) {
       const Pose f2{f.x + delta.x, f.y + delta.y, f.theta + delta.theta}, h2{h.x + delta.x, h.y + delta.y, h.theta + delta.theta};
       if (checker.collides(f2) || !checker.collides(h2)) continue;
       const Pose a = contact_between(checker, f, h), b = contact_between(checker, f2, h2);
-      if (!motion_certified(checker, a, b)) continue;
+      if (!detail::motion_certified(checker, a, b)) continue;
       scene.start = a;
       scene.goal = b;
       const fs::path scene_file = dir / ("scene" + std::to_string(checked) + ".json");

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "detail/motion_test.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit {
@@ -351,15 +352,23 @@ TEST(PoseCheckerCollides, AgreesWithTheExactPredicatesOnRandomAndContactPoses) {
   for (const char* name : {"wrench", "feeder", "peg_slot_0.5", "keyhole_2", "maze", "curved_rail_2", "fish", "bend_0.5"}) {
     SCOPED_TRACE(name);
     const Scene scene = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/" + name + ".json");
-    const PoseChecker checker(scene);
+    const PoseChecker checker(scene), tolerant(scene, checker.tolerance());
     const Box b = bounding_box(scene.boundary);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> ux(b.lo.x, b.hi.x), uy(b.lo.y, b.hi.y), ut(-kPi, kPi);
+    int deep = 0, contact_collisions = 0, contact_deep = 0;
     const auto agree = [&](const Pose& q) {
       const bool exact = exact_collision(scene, q);
       EXPECT_EQ(checker.collides(q), exact) << q.x << " " << q.y << " " << q.theta;
       EXPECT_EQ(checker.check(q, 0.0).collision, exact) << q.x << " " << q.y << " " << q.theta;
       EXPECT_EQ(checker.check(q).collision, exact) << q.x << " " << q.y << " " << q.theta;
+      // The filter alone (check_motion's pre-pass) refuses only poses deeper than the tolerance: the
+      // tolerant check refuses them too.
+      if (detail::MotionAccess::deep_collision(checker, q)) {
+        ++deep;
+        EXPECT_TRUE(exact) << q.x << " " << q.y << " " << q.theta;
+        EXPECT_TRUE(tolerant.check(q).collision) << q.x << " " << q.y << " " << q.theta;
+      }
       return exact;
     };
     int contact_pairs = 0;
@@ -381,10 +390,16 @@ TEST(PoseCheckerCollides, AgreesWithTheExactPredicatesOnRandomAndContactPoses) {
         (exact_collision(scene, interpolate(qf, qc, mid)) ? hi : lo) = mid;
       }
       EXPECT_FALSE(agree(interpolate(qf, qc, lo)));
+      const int deep_before = deep;
       EXPECT_TRUE(agree(interpolate(qf, qc, hi)));
+      ++contact_collisions;
+      contact_deep += deep - deep_before;
       ++contact_pairs;
     }
     EXPECT_EQ(contact_pairs, 150);
+    // The random poses that collide are mostly deep; a pose within rounding of contact never is.
+    EXPECT_GT(deep, static_cast<int>(colliding_poses.size()) / 2);
+    EXPECT_EQ(contact_deep, 0) << contact_collisions;
   }
 }
 
