@@ -63,7 +63,7 @@
 // line, position g along it) of the form K + B t + Re[(Z0 + Z1 t) e^{i theta(t)}]; their ranges come from
 // the Bernstein hull of the cubic Hermite interpolant plus its remainder and a rounding margin (see
 // motion_certified), refined by halving where undecided.  A pair is decided when either range misses its
-// window.  An irregular polygon within reach, an irregular robot, more than 2^12 halvings or the pair
+// window.  An irregular polygon within reach, an irregular robot, more than 2^24 halvings or the pair
 // budget leave the interval undecided, and it is bisected as before.
 #include "tightfit/validate.hpp"
 
@@ -248,6 +248,10 @@ void check_pair(const PairQuery& q, PairResult& out) {
     if (box_gap(segment_box(B[j], B[(j + 1) % m]), q.box_a) <= q.thresh) s.near_b.push_back(static_cast<int>(j));
   }
   int cross_i = -1, cross_j = -1;
+  // Edge pairs farther apart than the nearest pair found so far cannot lower out.dist, and every pair
+  // within tol (the coverage, the crossings, `seen`) is still looked at: the same result, fewer
+  // distances.
+  double thresh = std::max(q.thresh, tol);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a0 = A[i], a1 = A[(i + 1) % n], da = a1 - a0;
     const Box ea = segment_box(a0, a1);
@@ -255,7 +259,7 @@ void check_pair(const PairQuery& q, PairResult& out) {
     for (const int jj : s.near_b) {
       const std::size_t j = static_cast<std::size_t>(jj);
       const Vec2 b0 = B[j], b1 = B[(j + 1) % m], db = b1 - b0;
-      if (box_gap(ea, segment_box(b0, b1)) > q.thresh) continue;
+      if (box_gap(ea, segment_box(b0, b1)) > thresh) continue;
       const double o1 = cross(db, a0 - b0), o2 = cross(db, a1 - b0);
       const double o3 = cross(da, b0 - a0), o4 = cross(da, b1 - a0);
       double d;
@@ -271,6 +275,7 @@ void check_pair(const PairQuery& q, PairResult& out) {
                       point_segment_distance(b0, a0, a1), point_segment_distance(b1, a0, a1)});
       }
       out.dist = std::min(out.dist, d);
+      thresh = std::max(std::min(thresh, out.dist), tol);
       if (d <= tol) {
         double lo, hi;
         if (capsule_interval(a0, da, b0, b1, tol, lo, hi)) s.cover_a.push_back({static_cast<int>(i), lo, hi});
@@ -789,7 +794,12 @@ bool certain(const Probe& pr, const Jet& a, const Jet& b, double h) {
   return (a.f + err < pr.f_lo && b.f - err > pr.f_hi) || (a.f - err > pr.f_hi && b.f + err < pr.f_lo);
 }
 
-constexpr int kMotionMaxDepth = 12;
+/// How far a pair's interval is halved.  An obstacle vertex passing round a robot corner as the robot
+/// comes to rest in contact (wrench's path) meets the band of f and the end of g's window within
+/// 1e-6 of the segment's end, and only intervals that narrow tell the two apart: at 2^-12 the test gave
+/// up there, and bisecting towards the end cost 7 more failed tests and pose checks.  Each further
+/// level evaluates only the pairs still undecided (the pair budget bounds the total).
+constexpr int kMotionMaxDepth = 24;
 
 }  // namespace
 

@@ -25,7 +25,7 @@ struct MotionAccess {
 /// x, y, theta): true when it certifies that no pose of it penetrates deeper than the checker's
 /// tolerance (2 tolerances for a checker made with tol > 0), given that the pose at s is free by
 /// checker.check; false when it cannot decide (then check_motion bisects).  It looks at the feature
-/// pairs within reach of the swept robot, refining each pair's interval at most to 2^-12 of [s, t] and
+/// pairs within reach of the swept robot, refining each pair's interval at most to 2^-24 of [s, t] and
 /// giving up after `budget` pair evaluations.  validate.cpp, "What the motion test guarantees".
 bool motion_certified(const PoseChecker& checker, const Pose& a, const Pose& b, double s = 0.0, double t = 1.0,
                       long budget = 4096);

@@ -96,6 +96,30 @@ TEST(MotionTest, ABumpDeeperThanTheToleranceIsRefusedAndAShallowerOneIsInTheBand
   }
 }
 
+TEST(MotionTest, AnObstacleCornerPassingRoundARobotCornerAtTheEndIsCertified) {
+  // The unit square translates 6.9 long and comes to rest with an obstacle's apex 2.7e-6 right of its
+  // right edge, 1e-6 below its top right corner.  In the robot's frame the apex passes round that
+  // corner within 3e-6 of the motion's end: it is behind the right edge's line while beyond its end,
+  // and enters its extent after it has left the line.  Only intervals of about 1e-6 of the motion
+  // tell the two events apart (wrench's planned path has such a segment).
+  Scene s;
+  s.name = "corner";
+  s.robot = rect(-0.5, -0.5, 0.5, 0.5);
+  s.obstacles = {{{0, 0}, {3, 0.5}, {3, 3}}};
+  s.boundary = rect(-20, -20, 20, 20);
+  s.boundary_given = true;
+  const PoseChecker checker(s);
+  const double c = 2.7e-6, d = 1e-6;
+  const Pose a{0.5, -7.3, 0}, b{-0.5 - c, -0.5 + d, 0};
+  ASSERT_FALSE(checker.check(a).collision);
+  const PoseCheck end = checker.check(b);
+  ASSERT_FALSE(end.collision);
+  EXPECT_NEAR(end.clearance, c, 1e-9);
+  EXPECT_TRUE(detail::motion_certified(checker, a, b));
+  EXPECT_TRUE(check_motion(checker, a, b).free);
+  EXPECT_TRUE(check_motion_by_advancement(checker, a, b).free);
+}
+
 /// The free-time contract of check_motion(..., need_t_free = true) for a motion it refuses: the motion
 /// over [0, t_free] is certified free (check_motion; the reference may refuse a prefix the motion test
 /// accepts within the tolerance band) and a pose within 1e-6 after t_free collides, so the reference
