@@ -2,11 +2,12 @@
 // on the Table I scenes' planned paths written and read back in OMPL's path format, and on OMPL.app's
 // shipped solution paths, beside the same segments certified by conservative advancement alone
 // (check_motion_by_advancement: bisection without the closed-form motion test; one run, its pose
-// checks including each segment's two end poses); and the cost of one state validity check (what an
-// OMPL planner asks of every state) on OMPL.app's problems.  Prints markdown tables; every figure is
-// measured on this machine.
+// checks including each segment's two end poses); the cost of one state validity check (what an
+// OMPL planner asks of every state) on OMPL.app's problems; and the cost of check_motion (what
+// tightfit_ompl::CertifiedMotionValidator asks) on a sampling planner's motions there.  Prints
+// markdown tables; every figure is measured on this machine.
 //
-//   validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S]
+//   validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S] [--motions-only]
 //
 // --scenes: the corpus folder (default examples/scenes); --omplapp: a folder of OMPL.app problems with
 // their NAME.path solutions (e.g. /work/shared/omplapp/2D; none by default, their licence keeps them out
@@ -19,6 +20,15 @@
 // reported, in ns per state: the exact predicates alone (interiors_overlap and leaves_closed_polygon on
 // every obstacle whose box meets the robot's), PoseChecker::check(q, 0) (the full check with the
 // clearance machinery), and PoseChecker::collides (tightfit_ompl::StateValidityChecker::isValid).
+//
+// Motion checks (--omplapp; --motions-only prints this table alone, e.g. to count its instructions with
+// valgrind --tool=callgrind): 1,000 motions per problem and kind from a free state uniform in the
+// volume box, 0.2 x the box's diagonal in a uniform direction, to a uniform orientation the short way
+// round; "any": the end anywhere (RRT-Connect's start tree does not check it first), "free": the end
+// free too (the costly kind: both ends free, the middle colliding).  Each way is timed over all of them
+// 3 times, the fastest pass reported: check_motion (checkMotion(s1, s2)), check_motion with need_t_free
+// (checkMotion(s1, s2, lastValid)) and check_motion_by_advancement (the certification without the
+// pre-pass and the closed-form test), with their pose evaluations per motion.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -151,22 +161,105 @@ void state_rows(const std::string& name, const OmplappProblem& p) {
   }
 }
 
+/// check_motion on a sampling planner's motions: from a free state uniform in the problem's volume
+/// box, 0.2 x the box's diagonal in a uniform direction, to a uniform orientation the short way round
+/// (what RRT-Connect's start tree asks: the end is not checked first).  `free_ends` keeps the motions
+/// whose end is free too (the goal tree's, and the costly kind: both ends free, the middle colliding).
+std::vector<std::pair<Pose, Pose>> planner_motions(const OmplappProblem& p, const PoseChecker& checker, bool free_ends,
+                                                   std::size_t count) {
+  std::mt19937_64 rng(free_ends ? 3 : 2);
+  std::uniform_real_distribution<double> ux(p.volume.lo.x, p.volume.hi.x), uy(p.volume.lo.y, p.volume.hi.y),
+      ut(-std::numbers::pi, std::numbers::pi);
+  const double reach = 0.2 * std::hypot(p.volume.hi.x - p.volume.lo.x, p.volume.hi.y - p.volume.lo.y);
+  std::vector<std::pair<Pose, Pose>> motions;
+  while (motions.size() < count) {
+    const Pose a{ux(rng), uy(rng), ut(rng)};
+    if (checker.collides(a)) continue;
+    const double direction = ut(rng);
+    double turn = ut(rng) - a.theta;
+    turn -= 2.0 * std::numbers::pi * std::round(turn / (2.0 * std::numbers::pi));
+    const Pose b{a.x + reach * std::cos(direction), a.y + reach * std::sin(direction), a.theta + turn};
+    if (free_ends && checker.collides(b)) continue;
+    motions.push_back({a, b});
+  }
+  return motions;
+}
+
+/// Fastest of 3 passes, in us per motion; `free` gets the count of free verdicts.
+template <class Ask>
+double us_per_motion(const std::vector<std::pair<Pose, Pose>>& motions, Ask&& ask, long& free, long& checks) {
+  double best = INFINITY;
+  for (int pass = 0; pass < 3; ++pass) {
+    free = checks = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& [a, b] : motions) {
+      const MotionCheck m = ask(a, b);
+      free += m.free ? 1 : 0;
+      checks += m.checks;
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return 1e6 * best / static_cast<double>(motions.size());
+}
+
+void motion_rows(const std::string& name, const OmplappProblem& p) {
+  const PoseChecker checker(p.scene);
+  for (const bool free_ends : {false, true}) {
+    const auto motions = planner_motions(p, checker, free_ends, 1000);
+    long f1 = 0, f2 = 0, f3 = 0, c1 = 0, c2 = 0, c3 = 0;
+    const double t1 = us_per_motion(motions, [&](const Pose& a, const Pose& b) { return check_motion(checker, a, b); }, f1, c1);
+    const double t2 = us_per_motion(motions, [&](const Pose& a, const Pose& b) { return check_motion(checker, a, b, true); }, f2, c2);
+    const double t3 = us_per_motion(motions, [&](const Pose& a, const Pose& b) { return check_motion_by_advancement(checker, a, b); }, f3, c3);
+    const double n = static_cast<double>(motions.size());
+    std::printf("| %s | %s | %zu | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %s |\n", name.c_str(),
+                free_ends ? "free" : "any", motions.size(), static_cast<double>(f1) / n, t1, c1 / n, t2, c2 / n, t3,
+                c3 / n, f1 == f2 && f2 == f3 ? "yes" : "NO");
+  }
+}
+
+void print_motion_table(const std::string& omplapp) {
+  std::vector<fs::path> cfgs;
+  for (const auto& e : fs::directory_iterator(omplapp))
+    if (e.path().extension() == ".cfg") cfgs.push_back(e.path());
+  std::sort(cfgs.begin(), cfgs.end());
+  std::printf("\n## Motion check cost on a sampling planner's motions (us per motion, fastest of 3 passes)\n\n");
+  std::printf("| problem | end | motions | free | check_motion | its pose checks | with t_free | its pose checks | "
+              "advancement alone | its pose checks | same verdicts |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const fs::path& cfg : cfgs) motion_rows(cfg.stem().string(), import_omplapp_problem(cfg));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenes = TIGHTFIT_SCENES_DIR, omplapp;
   double limit = 120.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool motions_only = false;
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--scenes") scenes = argv[i + 1];
-    else if (a == "--omplapp") omplapp = argv[i + 1];
-    else if (a == "--time-limit") limit = std::stod(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S]\n");
+    if (a == "--motions-only") {
+      motions_only = true;
+    } else if (i + 1 < argc && a == "--scenes") {
+      scenes = argv[++i];
+    } else if (i + 1 < argc && a == "--omplapp") {
+      omplapp = argv[++i];
+    } else if (i + 1 < argc && a == "--time-limit") {
+      limit = std::stod(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: validate_cost [--scenes DIR] [--omplapp DIR] [--time-limit S] [--motions-only]\n");
       return 2;
     }
   }
+  if (motions_only) {
+    if (omplapp.empty()) {
+      std::fprintf(stderr, "validate_cost: --motions-only needs --omplapp DIR\n");
+      return 2;
+    }
+    print_motion_table(omplapp);
+    return 0;
+  }
   std::printf("## Path certification cost (validate_path, median of >= 5 runs)\n\n");
+
   std::printf("| path | source | segments | pose checks | verdict | ms per path | us per segment | ms per 100-state path "
               "| pose checks, advancement alone | us per segment, advancement alone |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
@@ -208,6 +301,7 @@ int main(int argc, char** argv) {
                 "PoseChecker::collides (isValid) | same collision count |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const auto& [name, p] : state_problems) state_rows(name, p);
+    print_motion_table(omplapp);
   }
   return 0;
 }
