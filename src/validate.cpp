@@ -1285,13 +1285,13 @@ double free_prefix(const PoseChecker& checker, const Pose& q0, const Pose& q1, d
   while (hi - lo > eps) {
     const double mid = 0.5 * (lo + hi);
     const Pose a = interpolate(q0, q1, lo), b = interpolate(q0, q1, mid);
-    // Every later sub-motion lies in [lo, hi], so no robot point moves farther than motion (hi - lo)
-    // over it: a clearance of that much certifies it at once, and the check stops looking there.
     ++checks;
     if (detail::MotionAccess::deep_collision(checker, b)) {  // check's verdict too, found sooner
       hi = mid;
       continue;
     }
+    // Every later sub-motion lies in [lo, hi], so no robot point moves farther than motion (hi - lo)
+    // over it: a clearance of that much certifies it at once, and the check stops looking there.
     const PoseCheck pb = checker.check(b, motion * (hi - lo));
     ++checks;
     if (pb.collision) {
@@ -1386,11 +1386,11 @@ MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& 
   if (motion > 0.0) {
     // The discrete pre-pass: the end pose, the middle and the quarters, by the collision filter alone
     // (MotionAccess::deep_collision: a pose deeper than the tolerance, which no motion certified by an
-    // exact checker holds, so the pre-pass refuses only what the certification below refuses too).  A sampling
-    // planner's motions mostly collide, and nearly all that collide between free ends do so deeply at
-    // one of these poses (docs/ompl.md, "Inside OMPL's planners"): they are refused after a few filter
-    // calls, where the closed-form test would first collect the feature pairs near the whole swept
-    // robot and refine them before giving up.  A pose the filter passes decides nothing.
+    // exact checker holds, so the pre-pass refuses only what the certification below refuses too).
+    // A sampling planner's motions mostly collide, and nearly all that collide between free ends do so
+    // deeply at one of these poses (docs/ompl.md, "Inside OMPL's planners"): they are refused after a
+    // few filter calls, where the closed-form test would first collect the feature pairs near the
+    // whole swept robot and refine them before giving up.  A pose the filter passes decides nothing.
     for (const double t : {1.0, 0.5, 0.25, 0.75}) {
       ++m.checks;
       if (detail::MotionAccess::deep_collision(checker, t == 1.0 ? b : interpolate(a, b, t))) {
