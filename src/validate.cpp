@@ -63,10 +63,11 @@
 // line, position g along it) of the form K + B t + Re[(Z0 + Z1 t) e^{i theta(t)}]; their ranges come from
 // the Bernstein hull of the cubic Hermite interpolant plus its remainder and a rounding margin (see
 // motion_certified), refined by halving where undecided.  A pair is decided when either range misses its
-// window.  An irregular polygon within reach, an irregular robot, more than 2^12 halvings or the pair
+// window.  An irregular polygon within reach, an irregular robot, more than 2^24 halvings or the pair
 // budget leave the interval undecided, and it is bisected as before.
 #include "tightfit/validate.hpp"
 
+#include "detail/motion_test.hpp"
 #include "detail/scene_input.hpp"
 
 #include <algorithm>
@@ -247,6 +248,10 @@ void check_pair(const PairQuery& q, PairResult& out) {
     if (box_gap(segment_box(B[j], B[(j + 1) % m]), q.box_a) <= q.thresh) s.near_b.push_back(static_cast<int>(j));
   }
   int cross_i = -1, cross_j = -1;
+  // Edge pairs farther apart than the nearest pair found so far cannot lower out.dist, and every pair
+  // within tol (the coverage, the crossings, `seen`) is still looked at: the same result, fewer
+  // distances.
+  double thresh = std::max(q.thresh, tol);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a0 = A[i], a1 = A[(i + 1) % n], da = a1 - a0;
     const Box ea = segment_box(a0, a1);
@@ -254,7 +259,7 @@ void check_pair(const PairQuery& q, PairResult& out) {
     for (const int jj : s.near_b) {
       const std::size_t j = static_cast<std::size_t>(jj);
       const Vec2 b0 = B[j], b1 = B[(j + 1) % m], db = b1 - b0;
-      if (box_gap(ea, segment_box(b0, b1)) > q.thresh) continue;
+      if (box_gap(ea, segment_box(b0, b1)) > thresh) continue;
       const double o1 = cross(db, a0 - b0), o2 = cross(db, a1 - b0);
       const double o3 = cross(da, b0 - a0), o4 = cross(da, b1 - a0);
       double d;
@@ -270,6 +275,7 @@ void check_pair(const PairQuery& q, PairResult& out) {
                       point_segment_distance(b0, a0, a1), point_segment_distance(b1, a0, a1)});
       }
       out.dist = std::min(out.dist, d);
+      thresh = std::max(std::min(thresh, out.dist), tol);
       if (d <= tol) {
         double lo, hi;
         if (capsule_interval(a0, da, b0, b1, tol, lo, hi)) s.cover_a.push_back({static_cast<int>(i), lo, hi});
@@ -788,12 +794,18 @@ bool certain(const Probe& pr, const Jet& a, const Jet& b, double h) {
   return (a.f + err < pr.f_lo && b.f - err > pr.f_hi) || (a.f - err > pr.f_hi && b.f + err < pr.f_lo);
 }
 
-constexpr int kMotionMaxDepth = 12;
+/// How far a pair's interval is halved.  An obstacle vertex passing round a robot corner as the robot
+/// comes to rest in contact (wrench's path) meets the band of f and the end of g's window within
+/// 1e-6 of the segment's end, and only intervals that narrow tell the two apart: at 2^-12 the test gave
+/// up there, and bisecting towards the end cost 7 more failed tests and pose checks.  Each further
+/// level evaluates only the pairs still undecided (the pair budget bounds the total).
+constexpr int kMotionMaxDepth = 24;
 
 }  // namespace
 
-bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1, double s, double u, long budget) {
-  const detail::MotionFeatures& mf = checker.motion_features();
+bool detail::motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1, double s, double u,
+                              long budget) {
+  const detail::MotionFeatures& mf = detail::MotionAccess::features(checker);
   if (!mf.robot.regular || !(u > s)) return !(u > s);
   const detail::FeatureRing& robot = mf.robot;
   const double tau = mf.tau;
@@ -890,7 +902,7 @@ bool motion_certified(const PoseChecker& checker, const Pose& q0, const Pose& q1
   };
   if (mf.has_boundary && !add_ring(mf.boundary)) return false;
   thread_local std::vector<int> near;
-  const detail::ObstacleGrid& grid = checker.grid();
+  const detail::ObstacleGrid& grid = detail::MotionAccess::grid(checker);
   const bool some = grid.query(swept, reach, near);
   const std::size_t count = some ? near.size() : mf.obstacles.size();
   for (std::size_t c = 0; c < count; ++c) {
@@ -1016,14 +1028,14 @@ Filter filter_pair(const Polygon& A, const Box& box_a, const Polygon& B, const B
 
 }  // namespace
 
-bool PoseChecker::collides(const Pose& q) const {
+bool PoseChecker::filter(const Pose& q, bool& undecided) const {
   thread_local Polygon a;
   thread_local std::vector<int> near, near_b;
   const Placement at(q);
   a.resize(scene_.robot.size());
   for (std::size_t i = 0; i < a.size(); ++i) a[i] = at(scene_.robot[i]);
   const Box box = bounding_box(a);
-  bool undecided = false;
+  undecided = false;
   if (!scene_.boundary.empty()) {
     const Filter f = filter_pair(a, box, scene_.boundary, boundary_box_, true, tol_, near_b);
     if (f == Filter::collision) return true;
@@ -1038,6 +1050,12 @@ bool PoseChecker::collides(const Pose& q) const {
     if (f == Filter::collision) return true;
     undecided = undecided || f == Filter::near;
   }
+  return false;
+}
+
+bool PoseChecker::collides(const Pose& q) const {
+  bool undecided = false;
+  if (filter(q, undecided)) return true;
   return undecided && check(q, 0.0).collision;
 }
 
@@ -1211,7 +1229,7 @@ SegmentOutcome certify_segment(const PoseChecker& checker, const Pose& q0, const
     if (it.ds + it.dt + 2.0 * tol >= bound) continue;
     if (bound <= tol) continue;  // contact: every pose is within tol of a non-colliding end pose
     // Its start pose is free (checked): the premise of the motion test.
-    if (closed_form && motion_certified(checker, q0, q1, it.s, it.t)) continue;
+    if (closed_form && detail::motion_certified(checker, q0, q1, it.s, it.t)) continue;
     // Sliding contact defeats distance bounds (d = 0 at both ends: intervals of 2 tol).  When rotation
     // moves no point by more than rho, the translation sweep at the mid orientation decides it at once.
     const double rho = 0.5 * radius * std::fabs(dth) * w;
@@ -1263,10 +1281,18 @@ double free_prefix(const PoseChecker& checker, const Pose& q0, const Pose& q1, d
   double unused = kInf;
   const auto never = [] { return false; };
   double lo = 0.0, d_lo = d0;
+  const double motion = std::hypot(q1.x - q0.x, q1.y - q0.y) + radius * std::fabs(q1.theta - q0.theta);
   while (hi - lo > eps) {
     const double mid = 0.5 * (lo + hi);
     const Pose a = interpolate(q0, q1, lo), b = interpolate(q0, q1, mid);
-    const PoseCheck pb = checker.check(b);
+    ++checks;
+    if (detail::MotionAccess::deep_collision(checker, b)) {  // check's verdict too, found sooner
+      hi = mid;
+      continue;
+    }
+    // Every later sub-motion lies in [lo, hi], so no robot point moves farther than motion (hi - lo)
+    // over it: a clearance of that much certifies it at once, and the check stops looking there.
+    const PoseCheck pb = checker.check(b, motion * (hi - lo));
     ++checks;
     if (pb.collision) {
       hi = mid;
@@ -1353,29 +1379,52 @@ MotionCheck check_motion_by_advancement(const PoseChecker& checker, const Pose& 
 MotionCheck check_motion(const PoseChecker& checker, const Pose& a, const Pose& b, bool need_t_free, long max_checks) {
   MotionCheck m;
   const double radius = checker.robot_radius();
-  const PoseCheck ca = checker.check(a);
+  // No robot point moves farther than `motion`: an end clearance of that much certifies the motion at
+  // once, so the end poses are checked with that cap (the same decisions, fewer obstacles looked at).
+  const double motion = std::hypot(b.x - a.x, b.y - a.y) + radius * std::fabs(b.theta - a.theta);
+  double hit = -1.0;  // a parameter where a pose collides, once one is found
+  if (motion > 0.0) {
+    // The discrete pre-pass: the end pose, the middle and the quarters, by the collision filter alone
+    // (MotionAccess::deep_collision: a pose deeper than the tolerance, which no motion certified by an
+    // exact checker holds, so the pre-pass refuses only what the certification below refuses too).
+    // A sampling planner's motions mostly collide, and nearly all that collide between free ends do so
+    // deeply at one of these poses (docs/ompl.md, "Inside OMPL's planners"): they are refused after a
+    // few filter calls, where the closed-form test would first collect the feature pairs near the
+    // whole swept robot and refine them before giving up.  A pose the filter passes decides nothing.
+    for (const double t : {1.0, 0.5, 0.25, 0.75}) {
+      ++m.checks;
+      if (detail::MotionAccess::deep_collision(checker, t == 1.0 ? b : interpolate(a, b, t))) {
+        hit = t;
+        break;
+      }
+    }
+    // Refused: t_free = 0 is the lower bound promised when need_t_free is false, so a is not looked at.
+    if (hit >= 0.0 && !need_t_free) {
+      m.t_free = 0.0;
+      return m;
+    }
+  }
+  const PoseCheck ca = checker.check(a, motion);
   ++m.checks;
   if (ca.collision) {
     m.t_free = 0.0;
     return m;
   }
-  const PoseCheck cb = checker.check(b);
-  ++m.checks;
-  double unused = kInf;
-  SegmentOutcome o;
-  if (cb.collision) {
-    o.collided = true;
-    o.t = 1.0;
-  } else {
-    o = certify_segment(checker, a, b, ca.clearance, cb.clearance, radius, max_checks, unused, [] { return false; });
+  if (hit < 0.0) {
+    const PoseCheck cb = checker.check(b, motion);
+    ++m.checks;
+    double unused = kInf;
+    const SegmentOutcome o = cb.collision ? SegmentOutcome{true, false, 1.0, b, cb.what, 0}
+                                          : certify_segment(checker, a, b, ca.clearance, cb.clearance, radius,
+                                                            max_checks, unused, [] { return false; });
     m.checks += o.checks;
+    if (!o.collided && !o.unresolved) {
+      m.free = true;
+      return m;
+    }
+    hit = o.unresolved ? 1.0 : o.t;
   }
-  if (!o.collided && !o.unresolved) {
-    m.free = true;
-    return m;
-  }
-  m.t_free = need_t_free ? free_prefix(checker, a, b, ca.clearance, o.unresolved ? 1.0 : o.t, radius, max_checks, m.checks)
-                         : 0.0;
+  m.t_free = need_t_free ? free_prefix(checker, a, b, ca.clearance, hit, radius, max_checks, m.checks) : 0.0;
   return m;
 }
 
