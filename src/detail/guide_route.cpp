@@ -27,7 +27,7 @@ PoseLattice build_route_lattice(const Scene& scene, const FreeSpaceCover& cover,
   // Two levels: level 0 grown by the rotation step's sweep as well (a node free there may turn one
   // step in place), level 1 by kRouteFootprintDepth alone.  A point at distance r from the origin
   // turning by dtheta stays within r dtheta / 2 of one of its two ends; r <= R, and the pixel is
-  // about D / 16, so that is about 4 dtheta pixels.
+  // about D / 8, so that is about 2 dtheta pixels.
   const double pixel = route_pixel(scene);
   const double sweep = scene.robot_radius() * (2.0 * M_PI / o.orientations) / 2.0 / pixel;
   o.footprint_depth = kRouteFootprintDepth - sweep;
@@ -169,8 +169,11 @@ std::vector<Pose> lattice_route(const PoseLattice& L, const HeuristicField* fiel
     q.theta = theta;
     route.push_back(q);
   }
-  // The goal's node is the goal's pose rounded to the lattice: end at the goal itself.
-  if (!route.empty()) route.pop_back();
+  // The goal's node is the goal's pose rounded to the lattice: end at the goal itself.  The lattice's
+  // orientations are periodic and the path's theta is not (the path contract): a route that winds
+  // the other way round than start to goal would end in a full turn, so it is no route.
+  if (std::fabs(goal.theta - route.back().theta) > M_PI) return {};
+  route.pop_back();
   route.push_back(goal);
   return route;
 }

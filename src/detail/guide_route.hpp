@@ -49,7 +49,8 @@ PoseLattice build_route_lattice(const Scene& scene, const FreeSpaceCover& cover,
 /// available) as heuristic: the poses of its nodes but the goal's (the robot's origin at the pixel's
 /// centre, theta unwrapped to within half a step of the pose before), then `goal` itself.  An end
 /// whose node is blocked starts from the nearest free node within two pixels instead.  Empty when
-/// there is none, when there is no path, or after `max_expansions`.  Not
+/// there is none, when there is no path, after `max_expansions`, or when the path's turns add up
+/// to the goal's orientation only modulo a full turn.  Not
 /// certified: a free node's pose is free, the steps between nodes are not checked.  Polls
 /// `termination` every 256 expansions and gives up (empty) once it expired.  Measured expansions:
 /// OMPL.app's Barriers 15,409, UniqueSolutionMaze 7,733, the others 148-1,824.
