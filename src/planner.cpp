@@ -557,7 +557,7 @@ class Search {
   std::optional<detail::HeuristicField> field_;
   std::optional<LinearizedCell> target_cell_;  ///< the cell about to_, if not empty
   std::optional<detail::PoseField> pose_field_;
-  std::vector<Pose> route_;  ///< the guide route to the target (detail::guide_route), when one was found
+  std::vector<Pose> route_;  ///< the guide route to the target (detail/guide_route.hpp), when one was found
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /
   /// 458 / 474 / 510.  After 64 the searches that need no help (bend, peg_slot, OMPL.app's Maze and

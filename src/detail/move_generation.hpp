@@ -52,8 +52,8 @@ std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& c
 /// each pose it tries the free waypoint `ahead` on (8 at first, doubled up to 64 after a certified
 /// motion, halved after a failed one), skipping waypoints in collision.  nullopt when the next
 /// waypoint's motion fails, after `max_checks` motion checks, or once `termination` expired (asked
-/// before each motion check).  Every pose returned is free and
-/// every motion certified, whatever the waypoints.
+/// before each motion check).  Every pose returned is free and every motion certified, whatever the
+/// waypoints.
 std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
                                                  const std::vector<Pose>& waypoints, int max_checks = 256,
                                                  const Termination& termination = Termination());
