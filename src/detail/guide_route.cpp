@@ -13,11 +13,7 @@
 namespace tightfit::detail {
 
 double route_pixel(const Scene& scene) {
-  // As build_pose_lattice sizes it: its pixels cover the boundary's box padded by the robot's radius.
-  const Box b = bounding_box(scene.boundary);
-  const double r = scene.robot_radius();
-  const double area = (b.hi.x - b.lo.x + 2 * r) * (b.hi.y - b.lo.y + 2 * r);
-  return std::max(scene.robot_diameter() / kRoutePixelsPerDiameter, std::sqrt(area / static_cast<double>(kRouteMaxPixels)));
+  return lattice_pixel(scene, scene.robot_diameter() / kRoutePixelsPerDiameter, kRouteMaxPixels);
 }
 
 PoseLattice build_route_lattice(const Scene& scene, const FreeSpaceCover& cover, const Termination& termination) {
@@ -38,18 +34,6 @@ PoseLattice build_route_lattice(const Scene& scene, const FreeSpaceCover& cover,
 }
 
 namespace {
-
-/// The node (i, j, k) of pose q: the pixel holding its origin, the nearest orientation; false outside.
-bool node_of(const PoseLattice& L, const Pose& q, int& i, int& j, int& k) {
-  const double fx = (q.x - L.box.lo.x) / L.s, fy = (q.y - L.box.lo.y) / L.s;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < L.nx && fy < L.ny && std::isfinite(q.theta))) return false;
-  i = static_cast<int>(fx);
-  j = static_cast<int>(fy);
-  long kk = std::lround(std::remainder(q.theta, 2.0 * M_PI) / L.dtheta) % L.nk;
-  if (kk < 0) kk += L.nk;
-  k = static_cast<int>(kk);
-  return true;
-}
 
 /// An end near a wall may have its own node blocked (the grown footprint): in place of (i, j, k) the
 /// free node nearest it (squared steps, a pixel or an orientation each) within two pixels and one
@@ -79,17 +63,28 @@ std::vector<Pose> lattice_route(const PoseLattice& L, const HeuristicField* fiel
                                 const Pose& start, const Pose& goal, long max_expansions,
                                 const Termination& termination) {
   if (!L.complete) return {};
-  int si, sj, sk, gi, gj, gk;
-  if (!node_of(L, start, si, sj, sk) || !node_of(L, goal, gi, gj, gk)) return {};
-  if (!nearest_free(L, si, sj, sk) || !nearest_free(L, gi, gj, gk)) return {};
   const long W = L.nx + 2, plane = W * (L.ny + 2);
-  const auto id_of = [&](int i, int j, int k) { return static_cast<long>(L.index(i, j, k)); };
-  const auto pose_of = [&](long id) {
-    const long k = id / plane, j = (id % plane) / W - 1, i = id % W - 1;
-    return Pose{L.box.lo.x + (static_cast<double>(i) + 0.5) * L.s, L.box.lo.y + (static_cast<double>(j) + 0.5) * L.s,
-                static_cast<double>(k) * L.dtheta};
+  // A node's (i, j, k) from its index (PoseLattice::index), and its pose.
+  const auto cell_of = [&](long id, int& i, int& j, int& k) {
+    k = static_cast<int>(id / plane);
+    j = static_cast<int>((id % plane) / W) - 1;
+    i = static_cast<int>(id % W) - 1;
   };
-  const long source = id_of(si, sj, sk), target = id_of(gi, gj, gk);
+  const auto pose_of = [&](long id) {
+    int i, j, k;
+    cell_of(id, i, j, k);
+    return Pose{L.box.lo.x + (i + 0.5) * L.s, L.box.lo.y + (j + 0.5) * L.s, k * L.dtheta};
+  };
+  // The end's node, or the nearest free one.
+  const auto end_node = [&](const Pose& q) -> long {
+    const long id = L.node(q);
+    if (id < 0) return -1;
+    int i, j, k;
+    cell_of(id, i, j, k);
+    return nearest_free(L, i, j, k) ? static_cast<long>(L.index(i, j, k)) : -1;
+  };
+  const long source = end_node(start), target = end_node(goal);
+  if (source < 0 || target < 0) return {};
   const double turn = rotation_weight * L.dtheta;
   const double diag = L.s * std::sqrt(2.0);
   // The heuristic: the 2-D field's distance of the node's pose (the robot point's way round the

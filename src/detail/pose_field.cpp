@@ -67,6 +67,15 @@ std::size_t PoseLattice::index(int i, int j, int k) const {
 
 bool PoseLattice::is_blocked(int i, int j, int k) const { return !free[index(i, j, k)]; }
 
+double lattice_pixel(const Scene& scene, double min_pixel, long max_pixels) {
+  const Box b = bounding_box(scene.boundary);
+  const double radius = scene.robot_radius();
+  const double w = b.hi.x - b.lo.x, h = b.hi.y - b.lo.y;
+  return std::max(min_pixel, std::sqrt((w + 2 * radius) * (h + 2 * radius) / static_cast<double>(std::max(max_pixels, 16L))));
+}
+
+long PoseLattice::node(const Pose& q) const { return lattice_node(box, s, dtheta, nx, ny, nk, q); }
+
 PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
                                const PoseFieldOptions& options) {
   PoseLattice L;
@@ -74,9 +83,7 @@ PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, 
   L.dtheta = 2.0 * M_PI / L.nk;
   const Box b = bounding_box(scene.boundary);
   const double radius = scene.robot_radius();
-  const double w = b.hi.x - b.lo.x, h = b.hi.y - b.lo.y;
-  const double s = std::max(min_pixel, std::sqrt((w + 2 * radius) * (h + 2 * radius) /
-                                                 static_cast<double>(std::max(options.max_pixels, 16L))));
+  const double s = lattice_pixel(scene, min_pixel, options.max_pixels);
   L.s = s;
   // Pad the boundary's box by the robot's radius: a pose near the boundary has its footprint in it.
   const double pad = radius + s;

@@ -88,7 +88,13 @@ struct PoseLattice {
   bool complete = false;             ///< false when options.termination stopped the construction
   std::size_t index(int i, int j, int k) const;
   bool is_blocked(int i, int j, int k) const;
+  /// The index of q's node: the pixel holding q's origin, the orientation nearest q's theta (modulo a
+  /// turn); -1 outside the lattice.  O(1).
+  long node(const Pose& q) const;
 };
+/// The pixel size of a lattice of `scene` (build_pose_lattice): the larger of `min_pixel` and the size
+/// at which the boundary's box, padded by the robot's radius, holds max_pixels pixels.  O(boundary).
+double lattice_pixel(const Scene& scene, double min_pixel, long max_pixels);
 PoseLattice build_pose_lattice(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
                                const PoseFieldOptions& options = {});
 
