@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <new>
 #include <optional>
 #include <queue>
@@ -137,6 +138,14 @@ double seconds_since(Clock::time_point t0) {
 
 using detail::pose_distance;
 
+/// A per-scene part built under a termination (Environment::Built's SharedOnce members): kept only
+/// when its construction completed.
+template <class T>
+std::unique_ptr<const T> complete_or_null(T&& built) {
+  if (!built.complete) return nullptr;
+  return std::make_unique<const T>(std::move(built));
+}
+
 struct Node {
   Pose pose;
   CellName name;  ///< moved into the cell index when the node is expanded
@@ -182,9 +191,12 @@ class Search {
     // Each admission is an exact pose check and a point location, O(robot points) with a large
     // constant: tens of milliseconds for a 20,000-vertex robot, so the termination is polled between.
     if (stopped_before_search(res)) return res;
-    if (!admit(query_.start, PlanStatus::invalid_start, "start", res)) return res;
+    const bool forward = from_ == query_.start;
+    if (!admit(query_.start, PlanStatus::invalid_start, "start", res, forward ? from_clearance_ : to_clearance_))
+      return res;
     if (stopped_before_search(res)) return res;
-    if (!admit(query_.goal, PlanStatus::invalid_goal, "goal", res)) return res;
+    if (!admit(query_.goal, PlanStatus::invalid_goal, "goal", res, forward ? to_clearance_ : from_clearance_))
+      return res;
     if (stopped_before_search(res)) return res;
     if (from_ == to_) {
       res.status = PlanStatus::solved;
@@ -210,9 +222,7 @@ class Search {
       const detail::HeuristicGrid* grid = env_.heuristic_grid.get(term_, [&](const Termination& t) {
         detail::HeuristicFieldOptions go = fo;
         go.termination = t;
-        auto g = std::make_unique<detail::HeuristicGrid>(detail::build_heuristic_grid(scene_, *ctx_.cover, disc_, go));
-        if (!g->complete) g.reset();
-        return std::unique_ptr<const detail::HeuristicGrid>(std::move(g));
+        return complete_or_null(detail::build_heuristic_grid(scene_, *ctx_.cover, disc_, go));
       });
       static const detail::HeuristicGrid kNoGrid;  // incomplete: the field is not available
       field_.emplace(grid != nullptr ? *grid : kNoGrid, disc_, from_, to_, fo);
@@ -258,9 +268,11 @@ class Search {
     return true;
   }
 
-  /// A start or goal pose must be free and every robot point must lie in a region.
-  bool admit(const Pose& q, PlanStatus fail, const char* which, PlanResult& res) {
+  /// A start or goal pose must be free and every robot point must lie in a region; `clearance` gets
+  /// its clearance (the guide route's test of room at the ends).
+  bool admit(const Pose& q, PlanStatus fail, const char* which, PlanResult& res, double& clearance) {
     const PoseCheck pc = checker_.check(q);
+    clearance = pc.clearance;
     std::string why = pc.what;
     if (!pc.collision) {
       const CellName name = cell_name(ctx_, q);
@@ -394,9 +406,7 @@ class Search {
     const detail::PoseLattice* lattice = env_.pose_lattice.get(term_, [&](const Termination& t) {
       detail::PoseFieldOptions lo = po;
       lo.termination = t;
-      auto l = std::make_unique<detail::PoseLattice>(detail::build_pose_lattice(scene_, *ctx_.cover, disc_.radius / 2, lo));
-      if (!l->complete) l.reset();
-      return std::unique_ptr<const detail::PoseLattice>(std::move(l));
+      return complete_or_null(detail::build_pose_lattice(scene_, *ctx_.cover, disc_.radius / 2, lo));
     });
     static const detail::PoseLattice kNoLattice;  // incomplete: the field is not available
     // Falls back to a lattice of this query's own where the scene's misses a passage narrower than a
@@ -485,22 +495,20 @@ class Search {
     return false;
   }
 
-  /// The guide route (detail/guide_route.hpp) from the first expanded cell's pose: true, with route_
-  /// set, when it reaches the target certified.  Only where both ends have a clearance of half the
-  /// route lattice's pixel: nearer a wall the grown footprint blocks every node about the end, so
+  /// The guide route (detail/guide_route.hpp) from the first expanded cell's pose, from_: true, with
+  /// route_ set, when it reaches the target certified.  Only where both ends have a clearance of half
+  /// the route lattice's pixel: nearer a wall the grown footprint blocks every node about the end, so
   /// the tight scenes (an end in a slot) do not pay for the lattice.
   bool try_guide_route(const Pose& base) {
     const double room = 0.5 * detail::route_pixel(scene_);
-    if (checker_.check(base, room).clearance < room || checker_.check(to_, room).clearance < room) return false;
+    if (from_clearance_ < room || to_clearance_ < room) return false;
     const detail::PoseLattice* lattice = env_.route_lattice.get(term_, [&](const Termination& t) {
-      auto l = std::make_unique<detail::PoseLattice>(detail::build_route_lattice(scene_, *ctx_.cover, t));
-      if (!l->complete) l.reset();
-      return std::unique_ptr<const detail::PoseLattice>(std::move(l));
+      return complete_or_null(detail::build_route_lattice(scene_, *ctx_.cover, t));
     });
     if (lattice == nullptr) return false;
     const std::vector<Pose> w = detail::lattice_route(*lattice, field_ && field_->available() ? &*field_ : nullptr,
-                                                      ctx_.radius, base, to_, 50000, term_);
-    auto r = detail::certified_route(checker_, base, w, 256, term_);
+                                                      ctx_.radius, base, to_, detail::kRouteMaxExpansions, term_);
+    auto r = detail::certified_route(checker_, base, w, detail::kRouteMaxMotionChecks, term_);
     if (!r) return false;
     route_ = std::move(*r);
     return true;
@@ -557,6 +565,7 @@ class Search {
   std::optional<detail::HeuristicField> field_;
   std::optional<LinearizedCell> target_cell_;  ///< the cell about to_, if not empty
   std::optional<detail::PoseField> pose_field_;
+  double from_clearance_ = 0.0, to_clearance_ = 0.0;  ///< of from_ and to_, found by admit()
   std::vector<Pose> route_;  ///< the guide route to the target (detail/guide_route.hpp), when one was found
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /

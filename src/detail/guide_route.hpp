@@ -36,6 +36,8 @@ inline constexpr double kRouteFootprintDepth = -0.75;
 inline constexpr double kRoutePixelsPerDiameter = 8.0;
 inline constexpr long kRouteMaxPixels = 1L << 18;
 inline constexpr int kRouteOrientations = 16;
+/// lattice_route's bound on A* expansions.
+inline constexpr long kRouteMaxExpansions = 50000;
 
 /// The pixel of `scene`'s route lattice.  O(1).
 double route_pixel(const Scene& scene);
@@ -55,7 +57,7 @@ PoseLattice build_route_lattice(const Scene& scene, const FreeSpaceCover& cover,
 /// `termination` every 256 expansions and gives up (empty) once it expired.  Measured expansions:
 /// OMPL.app's Barriers 15,409, UniqueSolutionMaze 7,733, the others 148-1,824.
 std::vector<Pose> lattice_route(const PoseLattice& lattice, const HeuristicField* field, double rotation_weight,
-                                const Pose& start, const Pose& goal, long max_expansions = 50000,
+                                const Pose& start, const Pose& goal, long max_expansions = kRouteMaxExpansions,
                                 const Termination& termination = Termination());
 
 }  // namespace tightfit::detail

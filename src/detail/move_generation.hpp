@@ -47,6 +47,9 @@ std::optional<Vec3> goal_ray(const LinearizedCell& cell, const CellContext& ctx,
 std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& checker, const Pose& base,
                                double min_length);
 
+/// certified_route's bound on motion checks.
+inline constexpr int kRouteMaxMotionChecks = 256;
+
 /// A chain of poses from `base` (not included) to the last waypoint (included), each joined to the
 /// one before by a straight motion (linear in x, y, theta) that check_motion certifies free: from
 /// each pose it tries the free waypoint `ahead` on (8 at first, doubled up to 64 after a certified
@@ -55,7 +58,8 @@ std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& c
 /// before each motion check).  Every pose returned is free and every motion certified, whatever the
 /// waypoints.
 std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
-                                                 const std::vector<Pose>& waypoints, int max_checks = 256,
+                                                 const std::vector<Pose>& waypoints,
+                                                 int max_checks = kRouteMaxMotionChecks,
                                                  const Termination& termination = Termination());
 
 }  // namespace tightfit::detail
