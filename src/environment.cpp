@@ -128,6 +128,8 @@ Environment::State::Progress Environment::State::build(const Termination& termin
     return progress;
   }
   b->checker.emplace(scene);
+  b->swing = detail::swing_disc(scene.robot);
+  b->clearance.emplace(scene);
   b->cover_time_s = cover_time_s;
   b->cover = std::move(cover);
   done = std::move(b);

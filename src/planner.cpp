@@ -47,6 +47,7 @@
 #include "detail/pose_metric.hpp"
 #include "detail/scene_input.hpp"
 #include "detail/search_budget.hpp"
+#include "detail/spin_move.hpp"
 #include "tightfit/cell.hpp"
 #include "detail/environment_state.hpp"
 #include "tightfit/cover.hpp"
@@ -146,13 +147,22 @@ std::unique_ptr<const T> complete_or_null(T&& built) {
   return std::make_unique<const T>(std::move(built));
 }
 
+/// A move not yet generated: the f of the child, its pose, and the poses between the parent and it
+/// (a spin's chain; empty for a step inside the parent's cell or a straight certified motion).
+struct Move {
+  double f = 0.0;
+  Pose q;
+  std::vector<Pose> via;
+};
+
 struct Node {
   Pose pose;
+  std::vector<Pose> via;  ///< poses between the parent's pose and this one (Move::via)
   CellName name;  ///< moved into the cell index when the node is expanded
   std::uint64_t digest = 0;  ///< name_digest(name)
-  /// Moves not yet generated, as (f of the child, child pose), best last: a cell is expanded one
-  /// facet at a time, as in the paper's section 4.7, and goes back on the open list after each.
-  std::vector<std::pair<double, Pose>> pending;
+  /// Moves not yet generated, best last: a cell is expanded one facet at a time, as in the paper's
+  /// section 4.7, and goes back on the open list after each.
+  std::vector<Move> pending;
   double g = 0.0;
   double f = 0.0;
   int parent = -1;
@@ -313,7 +323,7 @@ class Search {
   }
 
   /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
-  bool push(const Pose& q, double g, int parent) {
+  bool push(const Pose& q, double g, int parent, std::vector<Pose> via = {}) {
     if (!budget_.admit_node(opened_before_ + static_cast<long>(nodes_.size()))) return false;
     // Explored by a cell under the stricter other-name rule: explored whatever q's name, so q need not
     // be named (identical results; measured: fish 3.09 -> 1.91 s, keyhole_10 0.33 -> 0.10 s).
@@ -324,12 +334,14 @@ class Search {
     if (index_.explores(q, name, digest, parent, careful_)) return false;
     Node n;
     n.pose = q;
+    n.via = std::move(via);
     n.name = std::move(name);
     n.digest = digest;
     n.g = g;
     n.f = g + opt_.heuristic_weight * heuristic(q);
     n.parent = parent;
-    heap_bytes_ += n.name.regions.capacity() * sizeof(int) + n.name.guards.capacity() * sizeof(Guard);
+    heap_bytes_ += n.name.regions.capacity() * sizeof(int) + n.name.guards.capacity() * sizeof(Guard) +
+                   n.via.capacity() * sizeof(Pose);
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back(std::move(n));
     open_.push({nodes_.back().f, g, id});
@@ -424,9 +436,9 @@ class Search {
         continue;
       }
       if (n.pending.empty()) continue;
-      for (auto& [f, q] : n.pending) f = n.g + pose_distance(n.pose, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q);
+      for (Move& m : n.pending) m.f = n.g + move_length(n.pose, m) + opt_.heuristic_weight * heuristic(m.q);
       sort_pending(n.pending);
-      open_.push({n.pending.back().first, n.g, static_cast<int>(i)});
+      open_.push({n.pending.back().f, n.g, static_cast<int>(i)});
     }
   }
 
@@ -447,12 +459,19 @@ class Search {
   }
 
   /// Best (smallest f) last; ties by pose so that the order is deterministic.
-  static void sort_pending(std::vector<std::pair<double, Pose>>& pending) {
-    std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
-      if (a.first != b.first) return a.first > b.first;
-      return std::tie(a.second.x, a.second.y, a.second.theta) >
-             std::tie(b.second.x, b.second.y, b.second.theta);
+  static void sort_pending(std::vector<Move>& pending) {
+    std::sort(pending.begin(), pending.end(), [](const Move& a, const Move& b) {
+      if (a.f != b.f) return a.f > b.f;
+      return std::tie(a.q.x, a.q.y, a.q.theta) > std::tie(b.q.x, b.q.y, b.q.theta);
     });
+  }
+
+  /// The length (in x, y, R theta) of a move from `base`: through its chain, if it has one.
+  double move_length(const Pose& base, const Move& m) const {
+    double length = 0.0;
+    Pose at = base;
+    for (const Pose& p : m.via) length += pose_distance(at, p, ctx_.radius), at = p;
+    return length + pose_distance(at, m.q, ctx_.radius);
   }
 
   /// Builds the node's cell, files it, and lists its moves (detail/move_generation.hpp), each
@@ -471,8 +490,10 @@ class Search {
     if (closed_ == 1 && try_guide_route(base)) return true;
 
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
-    auto add = [&](const Pose& q) {
-      pending.push_back({g + pose_distance(base, q, ctx_.radius) + opt_.heuristic_weight * heuristic(q), q});
+    auto add = [&](const Pose& q, std::vector<Pose> via = {}) {
+      Move m{0.0, q, std::move(via)};
+      m.f = g + move_length(base, m) + opt_.heuristic_weight * heuristic(q);
+      pending.push_back(std::move(m));
     };
     for (const Vec3& x : detail::cell_moves(cell, ctx_, to_)) {
       const double lambda = cell.step_fraction(x);
@@ -490,9 +511,27 @@ class Search {
     // feeder 410 -> 391, rail 415 -> 382.
     if (field_)
       if (auto q = detail::guide_move(*field_, checker_, base, 1.5 * ctx_.radius)) add(*q);
+    if (!rotates_fully(cell)) {
+      detail::SpinOptions so;
+      so.theta_lo = theta_lo_, so.theta_hi = theta_hi_;
+      for (detail::SpinChain& chain : detail::spin_chains(*env_.clearance, env_.swing, checker_, base, so)) {
+        const Pose q = chain.back();
+        chain.pop_back();
+        add(q, std::move(chain));
+      }
+    }
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     sort_pending(pending);
     return false;
+  }
+
+  /// Whether the cell reaches both ends of its rotation range (to within a thousandth): where it does
+  /// not, the walls stop its turn, and a spin move (detail/spin_move.hpp) may turn further.
+  bool rotates_fully(const LinearizedCell& cell) const {
+    const double end = 0.999 * ctx_.radius * ctx_.alpha_max;
+    double lo = 0.0, hi = 0.0;
+    for (const Vec3& v : cell.polytope().vertices) lo = std::min(lo, v[2]), hi = std::max(hi, v[2]);
+    return lo <= -end && hi >= end;
   }
 
   /// The guide route (detail/guide_route.hpp) from the first expanded cell's pose, from_: true, with
@@ -519,22 +558,25 @@ class Search {
   void generate_next(int id) {
     auto& pending = nodes_[static_cast<std::size_t>(id)].pending;
     while (!pending.empty()) {
-      const auto [f, q] = pending.back();
+      Move m = std::move(pending.back());
       pending.pop_back();
       const Pose base = nodes_[static_cast<std::size_t>(id)].pose;
-      const double g = nodes_[static_cast<std::size_t>(id)].g;
-      if (push(q, g + pose_distance(base, q, ctx_.radius), id)) break;
+      const double g = nodes_[static_cast<std::size_t>(id)].g + move_length(base, m);
+      if (push(m.q, g, id, std::move(m.via))) break;
     }
     const Node& n = nodes_[static_cast<std::size_t>(id)];
-    if (!n.pending.empty()) open_.push({n.pending.back().first, n.g, id});
+    if (!n.pending.empty()) open_.push({n.pending.back().f, n.g, id});
   }
 
   /// The path to node `id`, then to the target: by the guide route when the node found one, else by
   /// one step (the target lies in the node's cell or the node in the target's).
   std::vector<Pose> trace(int id) const {
     std::vector<Pose> path;
-    for (int i = id; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
-      path.push_back(nodes_[static_cast<std::size_t>(i)].pose);
+    for (int i = id; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent) {
+      const Node& n = nodes_[static_cast<std::size_t>(i)];
+      path.push_back(n.pose);
+      path.insert(path.end(), n.via.rbegin(), n.via.rend());
+    }
     std::reverse(path.begin(), path.end());
     if (route_.empty()) path.push_back(to_);
     path.insert(path.end(), route_.begin(), route_.end());

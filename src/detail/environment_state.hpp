@@ -12,6 +12,7 @@
 #include "detail/heuristic_field.hpp"
 #include "detail/pose_field.hpp"
 #include "detail/shared_once.hpp"
+#include "detail/spin_move.hpp"
 #include "tightfit/cell.hpp"
 #include "tightfit/cover.hpp"
 #include "tightfit/environment.hpp"
@@ -25,6 +26,8 @@ struct Environment::Built {
   CellContext context;           ///< make_context's: robot points and convex pieces, cell sizes
   detail::InscribedDisc disc;    ///< the heuristic field's robot point and erosion
   std::optional<PoseChecker> checker;
+  detail::SwingDisc swing;                        ///< the spin moves' disc (spin_move.hpp)
+  std::optional<detail::PointClearance> clearance;  ///< the spin moves' room test
   double cover_time_s = 0.0;
   /// The query-independent parts of the search's two fields, built by the first query that needs
   /// each (the pose lattice only once a search has closed 64 cells), under its termination.

@@ -94,7 +94,8 @@ TEST_F(CliLimits, MaxNodesStopsWithLimitAndTheCountsSoFar) {
 
 TEST_F(CliLimits, MaxMemoryStopsWithLimitNamingIt) {
   const std::string out = path("out.json");
-  const CliRun r = run({"plan", scene("fish"), "-o", out, "--max-memory-mb", "1"});
+  // infeasible.json has no path, so its search holds more than 1 MiB whatever the moves.
+  const CliRun r = run({"plan", scene("infeasible"), "-o", out, "--max-memory-mb", "1"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const json p = read_json(out);
   EXPECT_EQ(p.at("status"), "limit");
