@@ -71,7 +71,7 @@ double PointClearance::operator()(Vec2 p) const {
 }
 
 WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double reach, double resolution,
-                              double enough) {
+                              double enough, double need) {
   WidestPoint best{c, clearance(c)};
   static const Vec2 kDirections[8] = {{1, 0}, {0.7071067811865476, 0.7071067811865476}, {0, 1},
                                       {-0.7071067811865476, 0.7071067811865476}, {-1, 0},
@@ -85,33 +85,67 @@ WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double re
       const double k = clearance(q);
       if (k > next.clearance) next = {q, k};
     }
-    if (next.clearance > best.clearance) best = next;
-    else step *= 0.5;
+    if (next.clearance > best.clearance) {
+      best = next;
+    } else {
+      step *= 0.5;
+      // Short of `need` by more than twice the step: the moves left are small, give up.
+      if (best.clearance + 2.0 * step < need) break;
+    }
   }
   return best;
 }
 
-std::vector<SpinChain> spin_chains(const PointClearance& clearance, const SwingDisc& disc, const PoseChecker& checker,
+std::optional<SpinSite> SpinSites::near(const PointClearance& clearance, const SwingDisc& disc, Vec2 c,
+                                        double reach) {
+  const double r = disc.radius;
+  for (const SpinSite& s : sites_)
+    if (norm(s.point - c) <= reach) return s;
+  // Cheap refusal first: the clearance is 1-Lipschitz, so nowhere within reach is it more than
+  // clearance(c) + reach.
+  const double here = clearance(c);
+  if (here < 0.0 || here + reach <= r) return std::nullopt;
+  // Wider than r by 1 % of r is margin enough for large turn steps; the search stops there.
+  const WidestPoint w = widest_point_near(clearance, c, reach, 1e-4 * r, 1.01 * r, r);
+  if (!(w.clearance - r > 1e-9 * r)) return std::nullopt;
+  // The same pocket found again from farther off: keep one site for it.
+  for (const SpinSite& s : sites_)
+    if (norm(s.point - w.point) <= 0.05 * r) return s;
+  sites_.push_back({w.point, w.clearance});
+  return sites_.back();
+}
+
+std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, const PoseChecker& checker,
                                    const Pose& base, const SpinOptions& options) {
   std::vector<SpinChain> chains;
   const double r = disc.radius;
   const Vec2 m = disc.centre;
   const Vec2 c = place(base, m);
-  const double reach = options.reach * r;
-  // Cheap refusal first: the clearance is 1-Lipschitz, so nowhere within reach is it more than
-  // clearance(c) + reach.
-  const double here = clearance(c);
-  if (here < 0.0 || here + reach <= r) return chains;
-  // Wider than r by 1 % of r is margin enough for large turn steps; the search stops there.
-  const WidestPoint w = widest_point_near(clearance, c, reach, 1e-6 * r, 1.01 * r);
-  const double margin = w.clearance - r;
-  if (!(margin > 1e-9 * r)) return chains;
-  // The robot with m at the widest point, theta unchanged.
+  const double margin = site.clearance - r;
+  if (!(margin > 0.0)) return chains;
+  const WidestPoint w{site.point, site.clearance};
+  // The robot with m at the widest point, theta unchanged: reached by a straight translation, or
+  // failing that by one along the robot's own x axis and then its y axis, or the other way round
+  // (a key whose tip is still in the slot it came down must first leave the slot along it).
   const Vec2 shift = w.point - c;
   const Pose centred{base.x + shift.x, base.y + shift.y, base.theta};
-  if (shift.x != 0.0 || shift.y != 0.0) {
+  const auto free = [&](const Pose& a, const Pose& b) {
     double swept = 0.0;
-    if (!checker.translation_free(base, centred, base.theta, 0.0, 0.0, swept)) return chains;
+    return checker.translation_free(a, b, base.theta, 0.0, 0.0, swept);
+  };
+  std::vector<Pose> approach;  // the poses before `centred`, after base
+  if ((shift.x != 0.0 || shift.y != 0.0) && !free(base, centred)) {
+    const Vec2 u = rotate(Vec2{1.0, 0.0}, base.theta), v = perp(u);
+    bool found = false;
+    for (const Vec2 first : {dot(shift, u) * u, dot(shift, v) * v}) {
+      const Pose corner{base.x + first.x, base.y + first.y, base.theta};
+      if (free(base, corner) && free(corner, centred)) {
+        approach.push_back(corner);
+        found = true;
+        break;
+      }
+    }
+    if (!found) return chains;
   }
   // Turn steps: between two turned poses the straight motion strays from the turn by at most
   // |m| (1 - cos(step / 2)); keep that within half the margin.
@@ -129,6 +163,7 @@ std::vector<SpinChain> spin_chains(const PointClearance& clearance, const SwingD
       const double theta = base.theta + turn;
       if (theta < options.theta_lo || theta > options.theta_hi) break;
       SpinChain chain;
+      chain = approach;
       if (shift.x != 0.0 || shift.y != 0.0) chain.push_back(centred);
       const int n = static_cast<int>(std::ceil(std::fabs(turn) / step));
       for (int j = 1; j <= n; ++j) chain.push_back(turned(base.theta + turn * j / n));

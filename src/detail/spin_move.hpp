@@ -11,8 +11,9 @@
 //
 // A spin move, from a pose whose cell cannot turn as far as its rotation range: find the point c*
 // of widest clearance near the swing disc's centre (a pattern search, within `reach` of it); if the
-// disc of radius r about c* is free with a margin, translate the robot to put m at c* (certified by
-// the swept area) and turn about c* to each of a fan of orientations.  Straight motions in (x, y,
+// disc of radius r about c* is free with a margin, translate the robot to put m at c* (straight, or
+// along the robot's axes one after the other; certified by the swept area) and turn about c* to
+// each of a fan of orientations.  Straight motions in (x, y,
 // theta) between turned poses leave the exact turn by at most |m| (1 - cos(step / 2)), so steps
 // that keep this below the margin keep the robot inside the free disc: the spin is certified by
 // construction.
@@ -63,7 +64,27 @@ struct WidestPoint {
   double clearance = -1.0;
 };
 WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double reach, double resolution,
-                              double enough);
+                              double enough, double need = -INFINITY);
+
+/// A point where the swing disc fits: its clearance exceeds the disc's radius.
+struct SpinSite {
+  Vec2 point;
+  double clearance = 0.0;
+};
+
+/// The spin sites one search has found, so that a pocket's centre is searched for once: a round
+/// cavity's pattern search takes tens of clearance queries, and every cell in the cavity asks.
+class SpinSites {
+ public:
+  /// A site within `reach` of c: a known one, or else the widest point near c when its clearance
+  /// exceeds `disc.radius` by a margin (1e-9 of it).  nullopt when there is none.  O(sites) for a
+  /// known one; else widest_point_near's cost.
+  std::optional<SpinSite> near(const PointClearance& clearance, const SwingDisc& disc, Vec2 c, double reach);
+  std::size_t size() const { return sites_.size(); }
+
+ private:
+  std::vector<SpinSite> sites_;
+};
 
 /// One spin: the poses after `base` (excluded) to the turned pose (included), each joined to the one
 /// before by a straight motion that keeps the robot free.
@@ -72,18 +93,17 @@ using SpinChain = std::vector<Pose>;
 struct SpinOptions {
   /// Orientations of the fan: base.theta + k 2 pi / turns, k = +-1 .. +-turns / 2.
   int turns = 16;
-  /// The pattern search's reach, as a fraction of the swing radius.
+  /// How far from the swing disc's centre a site is looked for, as a fraction of the swing radius.
   double reach = 0.25;
   /// Orientations allowed (the search's bound on theta, which is not wrapped).
   double theta_lo = -INFINITY, theta_hi = INFINITY;
 };
 
-/// The spins from `base` (see the file comment): empty when the swing disc does not fit within reach
-/// of its centre, or when the translation to its widest point is not free.  Every motion of every
-/// chain is free for the whole robot (the translation by PoseChecker::translation_free, the turn
-/// by the disc's margin).  O(edges log(reach / resolution)) for the search, plus one swept-area
-/// check, plus O(turns x steps) poses.
-std::vector<SpinChain> spin_chains(const PointClearance& clearance, const SwingDisc& disc, const PoseChecker& checker,
+/// The spins from `base` about `site` (see the file comment): empty when no translation, straight or
+/// along the robot's axes, puts the disc's centre on the site free of the walls.  Every motion of
+/// every chain is free for the whole robot (the translation by PoseChecker::translation_free, the
+/// turn by the site's margin).  At most five swept-area checks, plus O(turns x steps) poses.
+std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, const PoseChecker& checker,
                                    const Pose& base, const SpinOptions& options = {});
 
 }  // namespace tightfit::detail

@@ -121,7 +121,16 @@ void expect_certified(const Scene& s, const Pose& base, std::size_t expect_chain
   const PoseChecker checker(s);
   const detail::PointClearance clearance(s);
   const detail::SwingDisc disc = detail::swing_disc(s.robot);
-  const std::vector<detail::SpinChain> chains = detail::spin_chains(clearance, disc, checker, base);
+  detail::SpinSites sites;
+  const auto site = sites.near(clearance, disc, place(base, disc.centre), 0.25 * disc.radius);
+  ASSERT_TRUE(site.has_value()) << "no spin site near the base pose";
+  EXPECT_GT(site->clearance, disc.radius);
+  // A second query nearby gets the same site, found once.
+  const auto again = sites.near(clearance, disc, place(base, disc.centre) + Vec2{1e-3, 0.0}, 0.25 * disc.radius);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->point, site->point);
+  EXPECT_EQ(sites.size(), 1u);
+  const std::vector<detail::SpinChain> chains = detail::spin_chains(*site, disc, checker, base);
   ASSERT_EQ(chains.size(), expect_chains);
   std::vector<double> turns;
   for (const detail::SpinChain& chain : chains) {
@@ -161,11 +170,12 @@ TEST(SpinMove, ChainsAreCertifiedInTheKeyholeCavityAtHalfAPercent) {
   const double theta = -M_PI / 2;
   const Vec2 o = centre.point + Vec2{0.004, 0.0} - rotate(disc.centre, theta);
   expect_certified(s, {o.x, o.y, theta}, 16);
-  // In the slot, far above the cavity, there is no spin.
+  // In the slot, far above the cavity, there is no site within reach.
   const PoseChecker checker(s);
   const Pose in_slot{o.x, o.y + 2.0, theta};
   ASSERT_FALSE(checker.check(in_slot).collision);
-  EXPECT_TRUE(detail::spin_chains(clearance, disc, checker, in_slot).empty());
+  detail::SpinSites sites;
+  EXPECT_FALSE(sites.near(clearance, disc, place(in_slot, disc.centre), 0.25 * disc.radius).has_value());
 }
 
 }  // namespace
