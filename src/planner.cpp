@@ -234,6 +234,7 @@ class Search {
         go.termination = t;
         return complete_or_null(detail::build_heuristic_grid(scene_, *ctx_.cover, disc_, go));
       });
+      grid_ = grid;
       static const detail::HeuristicGrid kNoGrid;  // incomplete: the field is not available
       field_.emplace(grid != nullptr ? *grid : kNoGrid, disc_, from_, to_, fo);
       res.stats.field_time_s = seconds_since(t0);
@@ -309,51 +310,7 @@ class Search {
   ///
   /// Once the pose field is built (build_pose_field), its detour -- lattice distance minus the same
   /// in the open, rotation included -- replaces the disc's, with the same R dead zone.
-  ///
-  /// Near a spin site (detail/spin_move.hpp) h is also at most the way there: the distance from the
-  /// swing disc's centre to the site, plus the turn (weighted R, as g) to an orientation, plus this
-  /// h at the site so turned (site_heuristic).  Every orientation is reachable at a site, so a site
-  /// short of the goal's side of a cavity leads the search there, rather than into the cells where
-  /// the robot jams trying to turn short of it.
   double heuristic(const Pose& q) const {
-    double h = field_heuristic(q);
-    if (sites_.empty()) return h;
-    const Vec2 c = place(q, env_.swing.centre);
-    for (const SiteHeuristic& s : sites_) {
-      const double d = norm(c - s.point);
-      if (d > env_.swing.radius) continue;
-      for (const auto& [theta, at_site] : s.turned) h = std::min(h, d + ctx_.radius * std::fabs(q.theta - theta) + at_site);
-    }
-    return h;
-  }
-
-  /// A spin site and field_heuristic at the site turned to each of a fan of orientations over the
-  /// search's range of theta.
-  struct SiteHeuristic {
-    Vec2 point;
-    std::vector<std::pair<double, double>> turned;  ///< (theta, field_heuristic there)
-  };
-
-  SiteHeuristic site_heuristic(Vec2 point) const {
-    SiteHeuristic s{point, {}};
-    constexpr int kTurns = 32;
-    const double step = 2.0 * M_PI / kTurns;
-    for (double theta = to_.theta - std::floor((to_.theta - theta_lo_) / step) * step; theta <= theta_hi_; theta += step) {
-      const Vec2 o = point - rotate(env_.swing.centre, theta);
-      s.turned.push_back({theta, field_heuristic({o.x, o.y, theta})});
-    }
-    return s;
-  }
-
-  /// Records a spin site found by the spin moves; the search re-keys the open list by the new h once
-  /// the expansion that found it is done.
-  void add_site(Vec2 point) {
-    sites_.push_back(site_heuristic(point));
-    rekey_ = true;
-  }
-
-  /// The heuristic fields' part of h (see heuristic()).
-  double field_heuristic(const Pose& q) const {
     const double euclid = pose_distance(q, to_, 2.0 * ctx_.radius);
     if (pose_field_ && pose_field_->available()) {
       const double d = pose_field_->distance(q);
@@ -364,6 +321,17 @@ class Search {
     const double geo = field_->distance(q);
     if (!std::isfinite(geo)) return euclid + field_->max_distance();
     return euclid + std::max(0.0, geo - field_->octile(q) - ctx_.radius);
+  }
+
+  /// The scene's spin sites, built by the first search that asks (detail/spin_move.hpp, from the
+  /// heuristic grid).  Asked at the first cell that cannot turn fully: a search that never meets one
+  /// (open space, where the first expansion's guide route solves it) never pays for them.
+  void find_sites() {
+    sites_asked_ = true;
+    if (grid_ == nullptr) return;
+    spin_sites_ = env_.spin_sites.get(term_, [&](const Termination& t) {
+      return complete_or_null(detail::find_spin_sites(*grid_, env_.swing, *env_.clearance, t));
+    });
   }
 
   /// Adds a node unless an expanded cell already explores its pose; returns whether it was added.
@@ -434,7 +402,6 @@ class Search {
         }
       }
       generate_next(top.id);
-      if (rekey_) rekey(), rekey_ = false;
     }
     if (budget_.node_limit_hit()) {
       res.status = PlanStatus::limit;
@@ -472,12 +439,6 @@ class Search {
                                                      lattice != nullptr ? *lattice : kNoLattice, from_, to_, po));
     res.stats.field_time_s += seconds_since(t0);
     if (!pose_field_->available()) return;
-    for (SiteHeuristic& site : sites_) site = site_heuristic(site.point);
-    rekey();
-  }
-
-  /// Every open node and pending move keyed afresh by heuristic(), after h changed.
-  void rekey() {
     open_ = {};
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       Node& n = nodes_[i];
@@ -576,11 +537,12 @@ class Search {
     so.theta_lo = theta_lo_, so.theta_hi = theta_hi_;
     const Pose& base = cell.base();
     const Vec2 c = place(base, env_.swing.centre);
-    const std::size_t known = spin_sites_.size();
-    const auto site = spin_sites_.near(*env_.clearance, env_.swing, c, so.reach * env_.swing.radius);
-    if (!site) return;
-    if (spin_sites_.size() > known) add_site(site->point);
-    std::vector<detail::SpinChain> chains = detail::spin_chains(*site, env_.swing, checker_, base, so);
+    if (!sites_asked_) find_sites();
+    if (spin_sites_ == nullptr) return;
+    // The nearest site the robot can be centred on.
+    std::vector<detail::SpinChain> chains;
+    for (const detail::SpinSite* site : detail::sites_near(*spin_sites_, c, so.reach * env_.swing.radius))
+      if (!(chains = detail::spin_chains(*site, env_.swing, checker_, base, so)).empty()) break;
     for (detail::SpinChain& chain : chains) {
       const Pose q = chain.back();
       chain.pop_back();
@@ -671,9 +633,9 @@ class Search {
   std::optional<LinearizedCell> target_cell_;  ///< the cell about to_, if not empty
   std::optional<detail::PoseField> pose_field_;
   double from_clearance_ = 0.0, to_clearance_ = 0.0;  ///< of from_ and to_, found by admit()
-  detail::SpinSites spin_sites_;  ///< the pockets where the swing disc fits, found so far
-  std::vector<SiteHeuristic> sites_;  ///< their part of h, one for each of spin_sites_
-  bool rekey_ = false;  ///< h changed during the last expansion (add_site)
+  const detail::HeuristicGrid* grid_ = nullptr;  ///< the heuristic field's grid, when complete
+  const detail::SpinSites* spin_sites_ = nullptr;  ///< the scene's, once a spin move asked (find_sites)
+  bool sites_asked_ = false;
   std::vector<Pose> route_;  ///< the guide route to the target (detail/guide_route.hpp), when one was found
   /// Measured (closed cells) building it after 1 / 48 / 64 / 100 closed cells: fish 283 / 319 / 337 /
   /// 373, keyhole_5 123 / 159 / 181 / 227, Barriers 546 / 578 / 594 / 630, UniqueSolutionMaze 411 /

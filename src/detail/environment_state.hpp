@@ -36,6 +36,9 @@ struct Environment::Built {
   /// The guide route's conservative lattice (guide_route.hpp), built by the first query whose ends
   /// have room for it.
   mutable detail::SharedOnce<detail::PoseLattice> route_lattice;
+  /// The spin moves' sites (spin_move.hpp), built by the first search that meets a cell the walls
+  /// stop turning.
+  mutable detail::SharedOnce<detail::SpinSites> spin_sites;
 };
 
 struct Environment::State {

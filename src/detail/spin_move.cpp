@@ -54,19 +54,37 @@ SwingDisc swing_disc(const Polygon& polygon) {
 }
 
 PointClearance::PointClearance(const Scene& scene) : scene_(scene) {
-  auto add = [&](const Polygon& poly) {
-    for (std::size_t i = 0; i < poly.size(); ++i) edges_.push_back({poly[i], poly[(i + 1) % poly.size()]});
-  };
-  add(scene.boundary);
-  for (const Polygon& o : scene.obstacles) add(o);
+  for (const Polygon& o : scene.obstacles) boxes_.push_back(bounding_box(o));
 }
+
+namespace {
+double ring_distance(const Polygon& poly, Vec2 p, double d) {
+  for (std::size_t i = 0; i < poly.size(); ++i) d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+double box_distance(const Box& b, Vec2 p) {
+  const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x}), dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y});
+  return std::hypot(dx, dy);
+}
+}  // namespace
 
 double PointClearance::operator()(Vec2 p) const {
   if (point_in_polygon(scene_.boundary, p) <= 0) return -1.0;
-  for (const Polygon& o : scene_.obstacles)
+  double d = ring_distance(scene_.boundary, p, INFINITY);
+  // An obstacle whose box is no nearer than d can neither hold p nor bring an edge nearer.
+  for (std::size_t k = 0; k < boxes_.size(); ++k) {
+    if (box_distance(boxes_[k], p) >= d) continue;
+    const Polygon& o = scene_.obstacles[k];
     if (point_in_polygon(o, p) >= 0) return -1.0;
-  double d = INFINITY;
-  for (const Edge& e : edges_) d = std::min(d, point_segment_distance(p, e.a, e.b));
+    d = ring_distance(o, p, d);
+  }
+  return d;
+}
+
+double PointClearance::distance(Vec2 p) const {
+  double d = ring_distance(scene_.boundary, p, INFINITY);
+  for (std::size_t k = 0; k < boxes_.size(); ++k)
+    if (box_distance(boxes_[k], p) < d) d = ring_distance(scene_.obstacles[k], p, d);
   return d;
 }
 
@@ -82,7 +100,8 @@ WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double re
     for (const Vec2& d : kDirections) {
       const Vec2 q = best.point + step * d;
       if (norm(q - c) > reach) continue;
-      const double k = clearance(q);
+      // Within the clearance of a free point q is free: its distance alone decides.
+      const double k = step < best.clearance ? clearance.distance(q) : clearance(q);
       if (k > next.clearance) next = {q, k};
     }
     if (next.clearance > best.clearance) {
@@ -96,23 +115,111 @@ WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double re
   return best;
 }
 
-std::optional<SpinSite> SpinSites::near(const PointClearance& clearance, const SwingDisc& disc, Vec2 c,
-                                        double reach) {
-  const double r = disc.radius;
-  for (const SpinSite& s : sites_)
-    if (norm(s.point - c) <= reach) return s;
-  // Cheap refusal first: the clearance is 1-Lipschitz, so nowhere within reach is it more than
-  // clearance(c) + reach.
-  const double here = clearance(c);
-  if (here < 0.0 || here + reach <= r) return std::nullopt;
-  // Wider than r by 1 % of r is margin enough for large turn steps; the search stops there.
-  const WidestPoint w = widest_point_near(clearance, c, reach, 1e-4 * r, 1.01 * r, r);
-  if (!(w.clearance - r > 1e-9 * r)) return std::nullopt;
-  // The same pocket found again from farther off: keep one site for it.
-  for (const SpinSite& s : sites_)
-    if (norm(s.point - w.point) <= 0.05 * r) return s;
-  sites_.push_back({w.point, w.clearance});
-  return sites_.back();
+namespace {
+
+/// Felzenszwalb and Huttenlocher's squared distance transform of a sampled function in one dimension,
+/// in place over f[0], f[stride], ... f[(n - 1) stride].  O(n).
+void distance_transform_1d(double* f, int n, std::ptrdiff_t stride, std::vector<double>& d, std::vector<int>& v,
+                           std::vector<double>& z) {
+  d.resize(static_cast<std::size_t>(n));
+  v.resize(static_cast<std::size_t>(n));
+  z.resize(static_cast<std::size_t>(n) + 1);
+  int k = 0;
+  v[0] = 0;
+  z[0] = -INFINITY;
+  z[1] = INFINITY;
+  const auto at = [&](int q) { return f[q * stride]; };
+  for (int q = 1; q < n; ++q) {
+    double x = 0.0;
+    while (true) {  // z[0] = -inf ends the loop at k = 0 at the latest
+      const int p = v[static_cast<std::size_t>(k)];
+      x = ((at(q) + double(q) * q) - (at(p) + double(p) * p)) / (2.0 * (q - p));
+      if (x > z[static_cast<std::size_t>(k)]) break;
+      --k;
+    }
+    ++k;
+    v[static_cast<std::size_t>(k)] = q;
+    z[static_cast<std::size_t>(k)] = x;
+    z[static_cast<std::size_t>(k) + 1] = INFINITY;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[static_cast<std::size_t>(k) + 1] < q) ++k;
+    const int p = v[static_cast<std::size_t>(k)];
+    d[static_cast<std::size_t>(q)] = double(q - p) * (q - p) + at(p);
+  }
+  for (int q = 0; q < n; ++q) f[q * stride] = d[static_cast<std::size_t>(q)];
+}
+
+}  // namespace
+
+SpinSites find_spin_sites(const HeuristicGrid& grid, const SwingDisc& disc, const PointClearance& clearance,
+                          const Termination& termination) {
+  SpinSites out;
+  const int nx = grid.nx, ny = grid.ny;
+  if (nx <= 0 || ny <= 0) {
+    out.complete = true;
+    return out;
+  }
+  // Squared distance, in cells, from each cell's centre to the nearest blocked cell's centre.  A
+  // blocked cell meets the forbidden set and the forbidden set's nearest point lies in a blocked
+  // cell, so this distance times s is within s / sqrt(2) of the true clearance at the centre.
+  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  const double big = 4.0 * (double(nx) * nx + double(ny) * ny);
+  std::vector<double> f(n);
+  for (std::size_t k = 0; k < n; ++k) f[k] = grid.blocked[k] ? 0.0 : big;
+  std::vector<double> d;
+  std::vector<int> v;
+  std::vector<double> z;
+  for (int i = 0; i < nx; ++i) distance_transform_1d(&f[static_cast<std::size_t>(i)], ny, nx, d, v, z);
+  if (termination.expired()) return out;
+  for (int j = 0; j < ny; ++j) distance_transform_1d(&f[static_cast<std::size_t>(j) * nx], nx, 1, d, v, z);
+  if (termination.expired()) return out;
+  // Pockets: 8-connected cells where the disc may fit (the clearance of a point is within s / sqrt(2)
+  // of its cell centre's, which is within s / sqrt(2) of the cell's distance); each searched from
+  // its widest cell.
+  const double r = disc.radius, s = grid.s;
+  const double need = (r - 1.5 * s) / s;
+  const double need2 = need > 0.0 ? need * need : 0.0;
+  std::vector<char> seen(n, 0);
+  std::vector<std::size_t> stack;
+  for (std::size_t k0 = 0; k0 < n; ++k0) {
+    if (seen[k0] || grid.blocked[k0] || f[k0] < need2) continue;
+    std::size_t best = k0;
+    seen[k0] = 1;
+    stack.assign(1, k0);
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      if (f[k] > f[best]) best = k;
+      const int i = static_cast<int>(k % static_cast<std::size_t>(nx)), j = static_cast<int>(k / static_cast<std::size_t>(nx));
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int a = i + di, b = j + dj;
+          if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+          const std::size_t m = static_cast<std::size_t>(b) * nx + static_cast<std::size_t>(a);
+          if (seen[m] || grid.blocked[m] || f[m] < need2) continue;
+          seen[m] = 1;
+          stack.push_back(m);
+        }
+    }
+    const Vec2 c{grid.box.lo.x + (static_cast<double>(best % static_cast<std::size_t>(nx)) + 0.5) * s,
+                 grid.box.lo.y + (static_cast<double>(best / static_cast<std::size_t>(nx)) + 0.5) * s};
+    const WidestPoint w = widest_point_near(clearance, c, 3.0 * s, 1e-3 * r, INFINITY, r);
+    if (w.clearance - r > 1e-9 * r) out.sites.push_back({w.point, w.clearance});
+    if (termination.expired()) return out;
+  }
+  out.complete = true;
+  return out;
+}
+
+std::vector<const SpinSite*> sites_near(const SpinSites& sites, Vec2 c, double reach) {
+  std::vector<const SpinSite*> near;
+  for (const SpinSite& s : sites.sites)
+    if (norm(s.point - c) <= reach) near.push_back(&s);
+  std::sort(near.begin(), near.end(),
+            [&](const SpinSite* a, const SpinSite* b) { return norm(a->point - c) < norm(b->point - c); });
+  return near;
 }
 
 std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, const PoseChecker& checker,
@@ -123,37 +230,19 @@ std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, 
   const Vec2 c = place(base, m);
   const double margin = site.clearance - r;
   if (!(margin > 0.0)) return chains;
-  const WidestPoint w{site.point, site.clearance};
-  // The robot with m at the widest point, theta unchanged: reached by a straight translation, or
-  // failing that by one along the robot's own x axis and then its y axis, or the other way round
-  // (a key whose tip is still in the slot it came down must first leave the slot along it).
-  const Vec2 shift = w.point - c;
+  // The robot with m on the site, theta unchanged, by a straight translation.
+  const Vec2 shift = site.point - c;
   const Pose centred{base.x + shift.x, base.y + shift.y, base.theta};
-  const auto free = [&](const Pose& a, const Pose& b) {
-    double swept = 0.0;
-    return checker.translation_free(a, b, base.theta, 0.0, 0.0, swept);
-  };
-  std::vector<Pose> approach;  // the poses before `centred`, after base
-  if ((shift.x != 0.0 || shift.y != 0.0) && !free(base, centred)) {
-    const Vec2 u = rotate(Vec2{1.0, 0.0}, base.theta), v = perp(u);
-    bool found = false;
-    for (const Vec2 first : {dot(shift, u) * u, dot(shift, v) * v}) {
-      const Pose corner{base.x + first.x, base.y + first.y, base.theta};
-      if (free(base, corner) && free(corner, centred)) {
-        approach.push_back(corner);
-        found = true;
-        break;
-      }
-    }
-    if (!found) return chains;
-  }
+  const bool moved = shift.x != 0.0 || shift.y != 0.0;
+  double swept = 0.0;
+  if (moved && !checker.translation_free(base, centred, base.theta, 0.0, 0.0, swept)) return chains;
   // Turn steps: between two turned poses the straight motion strays from the turn by at most
   // |m| (1 - cos(step / 2)); keep that within half the margin.
   const double lever = norm(m);
   double step = M_PI / 4;
   while (lever * (1.0 - std::cos(0.5 * step)) > 0.5 * margin) step *= 0.5;
   const auto turned = [&](double theta) {
-    const Vec2 o = w.point - rotate(m, theta);
+    const Vec2 o = site.point - rotate(m, theta);
     return Pose{o.x, o.y, theta};
   };
   const int half = std::max(1, options.turns / 2);
@@ -163,8 +252,7 @@ std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, 
       const double theta = base.theta + turn;
       if (theta < options.theta_lo || theta > options.theta_hi) break;
       SpinChain chain;
-      chain = approach;
-      if (shift.x != 0.0 || shift.y != 0.0) chain.push_back(centred);
+      if (moved) chain.push_back(centred);
       const int n = static_cast<int>(std::ceil(std::fabs(turn) / step));
       for (int j = 1; j <= n; ++j) chain.push_back(turned(base.theta + turn * j / n));
       chains.push_back(std::move(chain));

@@ -9,21 +9,22 @@
 // against a gap g), and each point that crosses an artificial wall of the cover ends the cell.  A
 // quarter turn at a 0.5 % gap took hundreds to thousands of cells (docs/planner.md, "Spin moves").
 //
-// A spin move, from a pose whose cell cannot turn as far as its rotation range: find the point c*
-// of widest clearance near the swing disc's centre (a pattern search, within `reach` of it); if the
-// disc of radius r about c* is free with a margin, translate the robot to put m at c* (straight, or
-// along the robot's axes one after the other; certified by the swept area) and turn about c* to
-// each of a fan of orientations.  Straight motions in (x, y,
-// theta) between turned poses leave the exact turn by at most |m| (1 - cos(step / 2)), so steps
-// that keep this below the margin keep the robot inside the free disc: the spin is certified by
-// construction.
+// The scene's spin sites are found once: the pockets of free space where the swing disc fits, from
+// a distance transform of the heuristic field's grid, each refined to its widest point c* by a
+// pattern search on the exact clearance (find_spin_sites).  A spin move, from a pose whose cell
+// cannot turn as far as its rotation range: for the sites within reach of the swing disc's centre,
+// nearest first, translate the robot straight to put m at c* (certified by the swept area) and turn
+// about c* to each of a fan of orientations.  Straight motions in (x, y, theta) between turned
+// poses leave the exact turn by at most |m| (1 - cos(step / 2)), so steps that keep this below the
+// disc's margin keep the robot inside the free disc: the spin is certified by construction.
 #pragma once
 
-#include <optional>
 #include <vector>
 
+#include "detail/heuristic_field.hpp"
 #include "tightfit/geometry.hpp"
 #include "tightfit/scene.hpp"
+#include "tightfit/termination.hpp"
 #include "tightfit/validate.hpp"
 
 namespace tightfit::detail {
@@ -38,20 +39,21 @@ struct SwingDisc {
 SwingDisc swing_disc(const Polygon& polygon);
 
 /// The distance from points to the forbidden set of a scene (its obstacles and the outside of its
-/// boundary): exact, O(edges) a query.
+/// boundary): exact.  O(boundary edges + obstacles) a query, plus the edges of the obstacles whose
+/// boxes are nearer than the nearest edge found.
 class PointClearance {
  public:
   explicit PointClearance(const Scene& scene);
   /// The distance from p to the nearest obstacle or boundary edge when p is free (inside the
   /// boundary, outside every obstacle); -1 when it is not.
   double operator()(Vec2 p) const;
+  /// The distance from p to the nearest obstacle or boundary edge, for a p known to be free (within
+  /// the clearance of a free point): the same as operator() without its containment tests.
+  double distance(Vec2 p) const;
 
  private:
-  struct Edge {
-    Vec2 a, b;
-  };
   const Scene& scene_;
-  std::vector<Edge> edges_;
+  std::vector<Box> boxes_;  ///< of the obstacles
 };
 
 /// The free point within `reach` of `c` where the clearance is largest, by a pattern search from c
@@ -72,19 +74,22 @@ struct SpinSite {
   double clearance = 0.0;
 };
 
-/// The spin sites one search has found, so that a pocket's centre is searched for once: a round
-/// cavity's pattern search takes tens of clearance queries, and every cell in the cavity asks.
-class SpinSites {
- public:
-  /// A site within `reach` of c: a known one, or else the widest point near c when its clearance
-  /// exceeds `disc.radius` by a margin (1e-9 of it).  nullopt when there is none.  O(sites) for a
-  /// known one; else widest_point_near's cost.
-  std::optional<SpinSite> near(const PointClearance& clearance, const SwingDisc& disc, Vec2 c, double reach);
-  std::size_t size() const { return sites_.size(); }
-
- private:
-  std::vector<SpinSite> sites_;
+/// The scene's spin sites: for each connected pocket of the heuristic grid where the swing disc
+/// may fit (a grid distance transform from the blocked cells, within 1.5 cells of the disc's
+/// radius), its widest point (widest_point_near from the pocket's best cell, exact), kept when the
+/// disc fits there with a margin of 1e-9 of its radius.  Every site is exact; a pocket narrower
+/// than the grid can tell may be missed (spin moves are extra moves: the search does not need
+/// them).  O(N) for the N grid cells, plus a pattern search per pocket.  Built once per scene
+/// (environment_state.hpp).
+struct SpinSites {
+  std::vector<SpinSite> sites;
+  bool complete = false;  ///< false when the termination stopped the construction
 };
+SpinSites find_spin_sites(const HeuristicGrid& grid, const SwingDisc& disc, const PointClearance& clearance,
+                          const Termination& termination = Termination());
+
+/// The sites within `reach` of c, nearest first.  O(sites log sites).
+std::vector<const SpinSite*> sites_near(const SpinSites& sites, Vec2 c, double reach);
 
 /// One spin: the poses after `base` (excluded) to the turned pose (included), each joined to the one
 /// before by a straight motion that keeps the robot free.
@@ -93,16 +98,18 @@ using SpinChain = std::vector<Pose>;
 struct SpinOptions {
   /// Orientations of the fan: base.theta + k 2 pi / turns, k = +-1 .. +-turns / 2.
   int turns = 16;
-  /// How far from the swing disc's centre a site is looked for, as a fraction of the swing radius.
-  double reach = 0.25;
+  /// How far from the swing disc's centre a site may be, as a multiple of the swing radius: a key
+  /// whose bow has just left the slot it came down bow first is 1.5 radii above the cavity's centre,
+  /// and still straight (keyhole_0.5: closed cells 377 with a reach of 1 or less, 118 with 2).
+  double reach = 2.0;
   /// Orientations allowed (the search's bound on theta, which is not wrapped).
   double theta_lo = -INFINITY, theta_hi = INFINITY;
 };
 
-/// The spins from `base` about `site` (see the file comment): empty when no translation, straight or
-/// along the robot's axes, puts the disc's centre on the site free of the walls.  Every motion of
-/// every chain is free for the whole robot (the translation by PoseChecker::translation_free, the
-/// turn by the site's margin).  At most five swept-area checks, plus O(turns x steps) poses.
+/// The spins from `base` about `site` (see the file comment): empty when the straight translation
+/// that puts the disc's centre on the site is not free.  Every motion of every chain is free for the
+/// whole robot (the translation by PoseChecker::translation_free, the turn by the site's margin).
+/// One swept-area check, plus O(turns x steps) poses.
 std::vector<SpinChain> spin_chains(const SpinSite& site, const SwingDisc& disc, const PoseChecker& checker,
                                    const Pose& base, const SpinOptions& options = {});
 

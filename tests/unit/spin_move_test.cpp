@@ -1,13 +1,16 @@
 // Spin moves (src/detail/spin_move.hpp): the swing disc is the smallest enclosing circle (against a
 // brute force over pairs and triples), point clearance is the exact distance to the forbidden set,
-// the pattern search finds a round pocket's centre, and every motion of every spin chain is
-// certified by the exact motion test, in the shipped keyhole's cavity at 0.5 %.
+// the pattern search finds a round pocket's centre, the scene's sites are its pockets, and every
+// motion of every spin chain is certified by the exact motion test, in the shipped keyhole's
+// cavity at 0.5 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "detail/heuristic_field.hpp"
 #include "detail/spin_move.hpp"
+#include "tightfit/cover.hpp"
 #include "tightfit/scene.hpp"
 #include "tightfit/validate.hpp"
 
@@ -94,6 +97,7 @@ TEST(SpinMove, PointClearanceIsTheDistanceToTheForbiddenSet) {
       for (std::size_t e = 0; e < poly->size(); ++e)
         d = std::min(d, point_segment_distance(p, (*poly)[e], (*poly)[(e + 1) % poly->size()]));
     EXPECT_DOUBLE_EQ(k, d);
+    EXPECT_DOUBLE_EQ(clearance.distance(p), d);
   }
   EXPECT_GT(free, 100);
   EXPECT_GT(forbidden, 100);
@@ -116,21 +120,52 @@ TEST(SpinMove, PatternSearchFindsTheCentreOfARoundPocket) {
   EXPECT_NEAR(w.point.x, 1.3, 1e-6);
 }
 
+detail::SpinSites scene_sites(const Scene& s) {
+  const FreeSpaceCover cover(s);
+  const detail::HeuristicGrid grid = detail::build_heuristic_grid(s, cover, detail::inscribed_disc(s.robot));
+  const detail::SpinSites sites = detail::find_spin_sites(grid, detail::swing_disc(s.robot), detail::PointClearance(s));
+  EXPECT_TRUE(sites.complete);
+  return sites;
+}
+
+TEST(SpinMove, SitesAreThePocketsWhereTheSwingDiscFits) {
+  Scene s = pocket_scene();
+  s.obstacles.clear();
+  const detail::SpinSites sites = scene_sites(s);
+  ASSERT_EQ(sites.sites.size(), 1u);
+  EXPECT_NEAR(sites.sites[0].point.x, 1.0, 1e-3);
+  EXPECT_NEAR(sites.sites[0].point.y, -1.0, 1e-3);
+  // A robot wider than the pocket has no site.
+  for (Vec2& v : s.robot) v = 2.5 * v;
+  EXPECT_TRUE(scene_sites(s).sites.empty());
+  // The keyhole at 0.5 %: the cavity's centre (the origin) and the two rooms, each exact.
+  const Scene k = load_scene(std::string(TIGHTFIT_SCENES_DIR) + "/keyhole_0.5.json");
+  const detail::SpinSites key = scene_sites(k);
+  const detail::SwingDisc disc = detail::swing_disc(k.robot);
+  const detail::PointClearance clearance(k);
+  ASSERT_EQ(key.sites.size(), 3u);
+  for (const detail::SpinSite& site : key.sites) {
+    EXPECT_DOUBLE_EQ(site.clearance, clearance(site.point));
+    EXPECT_GT(site.clearance, disc.radius);
+  }
+  const auto near = detail::sites_near(key, {0.0, 0.5}, 3.0 * disc.radius);
+  ASSERT_FALSE(near.empty());
+  EXPECT_LT(norm(near.front()->point), 1e-3) << "the nearest site is not the cavity's centre";
+  for (std::size_t i = 1; i < near.size(); ++i)
+    EXPECT_LE(norm(near[i - 1]->point - Vec2{0.0, 0.5}), norm(near[i]->point - Vec2{0.0, 0.5}));
+}
+
 /// Every motion of every chain passes the exact motion test, and the chain ends turned as asked.
 void expect_certified(const Scene& s, const Pose& base, std::size_t expect_chains) {
   const PoseChecker checker(s);
   const detail::PointClearance clearance(s);
   const detail::SwingDisc disc = detail::swing_disc(s.robot);
-  detail::SpinSites sites;
-  const auto site = sites.near(clearance, disc, place(base, disc.centre), 0.25 * disc.radius);
-  ASSERT_TRUE(site.has_value()) << "no spin site near the base pose";
-  EXPECT_GT(site->clearance, disc.radius);
-  // A second query nearby gets the same site, found once.
-  const auto again = sites.near(clearance, disc, place(base, disc.centre) + Vec2{1e-3, 0.0}, 0.25 * disc.radius);
-  ASSERT_TRUE(again.has_value());
-  EXPECT_EQ(again->point, site->point);
-  EXPECT_EQ(sites.size(), 1u);
-  const std::vector<detail::SpinChain> chains = detail::spin_chains(*site, disc, checker, base);
+  const detail::SpinSites sites = scene_sites(s);
+  const auto near = detail::sites_near(sites, place(base, disc.centre), 2.0 * disc.radius);
+  ASSERT_FALSE(near.empty()) << "no spin site near the base pose";
+  const detail::SpinSite& site = *near.front();
+  EXPECT_GT(site.clearance, disc.radius);
+  const std::vector<detail::SpinChain> chains = detail::spin_chains(site, disc, checker, base);
   ASSERT_EQ(chains.size(), expect_chains);
   std::vector<double> turns;
   for (const detail::SpinChain& chain : chains) {
@@ -170,12 +205,11 @@ TEST(SpinMove, ChainsAreCertifiedInTheKeyholeCavityAtHalfAPercent) {
   const double theta = -M_PI / 2;
   const Vec2 o = centre.point + Vec2{0.004, 0.0} - rotate(disc.centre, theta);
   expect_certified(s, {o.x, o.y, theta}, 16);
-  // In the slot, far above the cavity, there is no site within reach.
+  // Straight up the entry slot the key is centred on the cavity by one translation down it.
   const PoseChecker checker(s);
   const Pose in_slot{o.x, o.y + 2.0, theta};
   ASSERT_FALSE(checker.check(in_slot).collision);
-  detail::SpinSites sites;
-  EXPECT_FALSE(sites.near(clearance, disc, place(in_slot, disc.centre), 0.25 * disc.radius).has_value());
+  expect_certified(s, in_slot, 16);
 }
 
 }  // namespace
