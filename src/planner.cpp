@@ -523,7 +523,10 @@ class Search {
     // feeder 410 -> 391, rail 415 -> 382.
     if (field_)
       if (auto q = detail::guide_move(*field_, checker_, base, 1.5 * ctx_.radius)) add(*q);
-    if (!rotates_fully(cell)) add_spin_moves(cell, add);
+    if (!rotates_fully(cell)) {
+      add_spin_moves(cell, add);
+      add_continuation(id, add);
+    }
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     sort_pending(pending);
     return false;
@@ -548,6 +551,25 @@ class Search {
       chain.pop_back();
       add(q, std::move(chain));
     }
+  }
+
+  /// The continuation (detail/move_generation.hpp) of the motion that led to node `id`: where the
+  /// walls stop the cell's turn they curve, or the passage is tight, and the motion that carried the
+  /// robot into the cell often carries it on.  Only from cells the walls stop turning: in the open
+  /// the cells are long already, and measured without the gate peg_slot_0.5 took 35 -> 42 cells,
+  /// infeasible.json 2,576 -> 2,819.  At least two repetitions, or it is no more than a cell's step.
+  template <class Add>
+  void add_continuation(int id, Add& add) {
+    const Node& n = nodes_[static_cast<std::size_t>(id)];
+    if (n.parent < 0) return;
+    const Pose from = n.via.empty() ? nodes_[static_cast<std::size_t>(n.parent)].pose : n.via.back();
+    if (pose_distance(from, n.pose, ctx_.radius) < 10.0 * min_step_) return;
+    std::vector<Pose> chain =
+        detail::continued_motion(checker_, from, n.pose, detail::kContinuationRepeats, theta_lo_, theta_hi_);
+    if (chain.size() < 2) return;
+    const Pose last = chain.back();
+    chain.pop_back();
+    add(last, std::move(chain));
   }
 
   /// Whether the cell reaches both ends of its rotation range (to within a thousandth): where it does

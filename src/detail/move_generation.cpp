@@ -80,6 +80,24 @@ std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& c
   return std::nullopt;
 }
 
+std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from, const Pose& to, int repeats,
+                                   double theta_lo, double theta_hi) {
+  // The rigid motion T with T(from) = to: x -> to + Rot(dtheta) (x - from) on the origin's position,
+  // theta -> theta + dtheta.
+  const double dtheta = to.theta - from.theta, c = std::cos(dtheta), s = std::sin(dtheta);
+  std::vector<Pose> chain;
+  Pose at = to;
+  for (int k = 0; k < repeats; ++k) {
+    const double dx = at.x - from.x, dy = at.y - from.y;
+    const Pose next{to.x + c * dx - s * dy, to.y + s * dx + c * dy, at.theta + dtheta};
+    if (next.theta < theta_lo || next.theta > theta_hi) break;
+    if (!check_motion(checker, at, next).free) break;
+    chain.push_back(next);
+    at = next;
+  }
+  return chain;
+}
+
 std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
                                                  const std::vector<Pose>& waypoints, int max_checks,
                                                  const Termination& termination) {

@@ -13,6 +13,8 @@
 // * The guide move: a long translation along the heuristic field's 2-D guide, certified for the
 //   whole polygon by its swept area.  A cell spans at most +-R of translation; in an open room this
 //   move replaces tens of cells.
+// * The continuation: the motion that led into the cell, repeated while the exact motion test
+//   certifies it (continued_motion below).
 // * The guide route (guide_route.hpp): the whole way to the goal along a route of the conservative
 //   lattice, pulled straight into certified motions (certified_route below).  Tried at the first
 //   expansion: where it passes, A* needs no more cells.
@@ -46,6 +48,21 @@ std::optional<Vec3> goal_ray(const LinearizedCell& cell, const CellContext& ctx,
 /// swept-area checks.
 std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& checker, const Pose& base,
                                double min_length);
+
+/// continued_motion's bound on repetitions.
+inline constexpr int kContinuationRepeats = 16;
+
+/// The continuation move: the rigid motion that took the robot from `from` to `to` (a turn by
+/// to.theta - from.theta about its fixed point, or a translation) applied again and again, each
+/// repetition a straight motion (linear in x, y, theta) that check_motion certifies free: the poses
+/// after `to` up to the last certified one, at most `repeats`, none beyond [theta_lo, theta_hi].
+/// Where the walls curve, the cells along them are short (a cell slides along an arc only as far as
+/// its linearized constraints stay inside the arc's chords), and the motion that carried the robot
+/// into a cell carries it on: the cart round its rail, the wrench along its bent pipe.  O(repeats)
+/// motion checks.
+std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from, const Pose& to,
+                                   int repeats = kContinuationRepeats, double theta_lo = -INFINITY,
+                                   double theta_hi = INFINITY);
 
 /// certified_route's bound on motion checks.
 inline constexpr int kRouteMaxMotionChecks = 256;

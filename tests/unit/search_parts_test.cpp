@@ -286,5 +286,76 @@ TEST(MoveGeneration, TheGuideMoveGoesFarAndIsFreeForThePolygon) {
   EXPECT_FALSE(detail::guide_move(none, checker, s.start, 0.0).has_value());
 }
 
+/// A channel 0.4 wide between circles of radius 4.8 and 5.2 (64-gons), blocked by a wall across it
+/// at the polar angle 0.5; a 0.4 x 0.2 block in it, long side along the channel.
+Scene channel_scene() {
+  Scene s;
+  s.name = "channel";
+  s.robot = rect(-0.2, -0.1, 0.2, 0.1);
+  s.boundary_given = true;
+  Polygon inner;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * M_PI * i / 64;
+    s.boundary.push_back({5.2 * std::cos(a), 5.2 * std::sin(a)});
+    inner.push_back({4.8 * std::cos(a), 4.8 * std::sin(a)});
+  }
+  s.obstacles.push_back(inner);
+  s.obstacles.push_back({{4.6 * std::cos(0.5), 4.6 * std::sin(0.5)},
+                         {4.6 * std::cos(0.5) + 0.1, 4.6 * std::sin(0.5) - 0.15},
+                         {5.4 * std::cos(0.5) + 0.1, 5.4 * std::sin(0.5) - 0.15},
+                         {5.4 * std::cos(0.5), 5.4 * std::sin(0.5)}});
+  s.start = {5.0, 0.0, M_PI / 2};
+  s.goal = s.start;
+  return s;
+}
+
+Pose on_channel(double angle) { return {5.0 * std::cos(angle), 5.0 * std::sin(angle), M_PI / 2 + angle}; }
+
+TEST(MoveGeneration, TheContinuationFollowsTheArcUntilTheWall) {
+  const Scene s = channel_scene();
+  const PoseChecker checker(s);
+  ASSERT_FALSE(checker.check(on_channel(0.0)).collision);
+  // A turn by 0.02 about the channel's centre, repeated: every pose on the arc, 0.02 further on each
+  // time, each motion certified, and the last short of the wall.
+  const std::vector<Pose> chain = detail::continued_motion(checker, on_channel(-0.02), on_channel(0.0));
+  ASSERT_EQ(chain.size(), static_cast<std::size_t>(detail::kContinuationRepeats));
+  std::vector<Pose> path{on_channel(0.0)};
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const Pose want = on_channel(0.02 * static_cast<double>(k + 1));
+    EXPECT_NEAR(chain[k].x, want.x, 1e-9);
+    EXPECT_NEAR(chain[k].y, want.y, 1e-9);
+    EXPECT_NEAR(chain[k].theta, want.theta, 1e-12);
+    path.push_back(chain[k]);
+  }
+  Scene seg = s;
+  seg.start = path.front();
+  seg.goal = path.back();
+  EXPECT_TRUE(validate_path(seg, path).valid);
+  // Longer steps reach the wall: the chain stops at the last pose before it.
+  const std::vector<Pose> far = detail::continued_motion(checker, on_channel(-0.1), on_channel(0.0), 100);
+  ASSERT_FALSE(far.empty());
+  EXPECT_LT(far.size(), 5u);
+  EXPECT_LT(far.back().theta - M_PI / 2, 0.5);
+  EXPECT_FALSE(check_motion(checker, far.back(), on_channel(far.back().theta - M_PI / 2 + 0.1)).free);
+  // The theta bound, and a motion that leaves the channel at once, give nothing.
+  EXPECT_TRUE(detail::continued_motion(checker, on_channel(-0.02), on_channel(0.0), 16, -INFINITY, M_PI / 2 + 0.01).empty());
+  const Pose outwards{5.05, 0.0, M_PI / 2};
+  EXPECT_TRUE(detail::continued_motion(checker, on_channel(0.0), outwards).empty());
+}
+
+TEST(MoveGeneration, TheContinuationOfATranslationGoesStraight) {
+  const Scene s = test_scene();
+  const PoseChecker checker(s);
+  const Pose a = s.start, b{s.start.x + 0.05, s.start.y, s.start.theta};
+  ASSERT_FALSE(checker.check(b).collision);
+  const std::vector<Pose> chain = detail::continued_motion(checker, a, b, 8);
+  ASSERT_FALSE(chain.empty());
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    EXPECT_NEAR(chain[k].x, b.x + 0.05 * static_cast<double>(k + 1), 1e-12);
+    EXPECT_EQ(chain[k].y, b.y);
+    EXPECT_EQ(chain[k].theta, b.theta);
+  }
+}
+
 }  // namespace
 }  // namespace tightfit
