@@ -129,6 +129,7 @@ Environment::State::Progress Environment::State::build(const Termination& termin
   }
   b->checker.emplace(scene);
   b->swing = detail::swing_disc(scene.robot);
+  b->arcs = detail::arc_centres(scene);
   b->clearance.emplace(scene);
   b->cover_time_s = cover_time_s;
   b->cover = std::move(cover);

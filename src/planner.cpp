@@ -526,6 +526,7 @@ class Search {
     if (!rotates_fully(cell)) {
       add_spin_moves(cell, add);
       add_continuation(id, add);
+      add_arc_moves(base, add);
     }
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     sort_pending(pending);
@@ -570,6 +571,28 @@ class Search {
     const Pose last = chain.back();
     chain.pop_back();
     add(last, std::move(chain));
+  }
+
+  /// Arc moves (detail/move_generation.hpp): about each centre of curvature of the walls whose arc
+  /// is at least the robot's radius and passes within 2R of the robot's origin, a turn each way,
+  /// repeated while certified; each step moves a point of the robot at most R / 8.  An arc smaller
+  /// than the robot is a pocket to turn in, not a wall to follow (the spin moves serve those).
+  template <class Add>
+  void add_arc_moves(const Pose& base, Add& add) {
+    const double R = ctx_.radius;
+    for (const detail::ArcCentre& a : env_.arcs) {
+      const double d = norm(Vec2{base.x, base.y} - a.centre);
+      if (a.r_hi < R || d < a.r_lo - 2.0 * R || d > a.r_hi + 2.0 * R) continue;
+      const double step = 0.125 * R / (d + R);
+      for (const double sign : {-1.0, 1.0}) {
+        std::vector<Pose> chain =
+            detail::arc_motion(checker_, base, a.centre, sign * step, detail::kContinuationRepeats, theta_lo_, theta_hi_);
+        if (chain.size() < 2) continue;
+        const Pose last = chain.back();
+        chain.pop_back();
+        add(last, std::move(chain));
+      }
+    }
   }
 
   /// Whether the cell reaches both ends of its rotation range (to within a thousandth): where it does

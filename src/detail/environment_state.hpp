@@ -10,6 +10,7 @@
 
 #include "detail/guide_route.hpp"
 #include "detail/heuristic_field.hpp"
+#include "detail/move_generation.hpp"
 #include "detail/pose_field.hpp"
 #include "detail/shared_once.hpp"
 #include "detail/spin_move.hpp"
@@ -26,6 +27,7 @@ struct Environment::Built {
   CellContext context;           ///< make_context's: robot points and convex pieces, cell sizes
   detail::InscribedDisc disc;    ///< the heuristic field's robot point and erosion
   std::optional<PoseChecker> checker;
+  std::vector<detail::ArcCentre> arcs;  ///< the arc moves' centres (move_generation.hpp)
   detail::SwingDisc swing;                        ///< the spin moves' disc (spin_move.hpp)
   std::optional<detail::PointClearance> clearance;  ///< the spin moves' room test
   double cover_time_s = 0.0;

@@ -98,6 +98,60 @@ std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from,
   return chain;
 }
 
+namespace {
+bool circumcircle(Vec2 a, Vec2 b, Vec2 c, Vec2& o, double& r) {
+  const Vec2 ab = b - a, ac = c - a;
+  const double d = 2.0 * cross(ab, ac);
+  if (d == 0.0) return false;
+  const Vec2 u{(ac.y * dot(ab, ab) - ab.y * dot(ac, ac)) / d, (ab.x * dot(ac, ac) - ac.x * dot(ab, ab)) / d};
+  o = a + u;
+  r = norm(u);
+  return true;
+}
+}  // namespace
+
+std::vector<ArcCentre> arc_centres(const Scene& scene) {
+  std::vector<ArcCentre> out;
+  const double D = scene.robot_diameter(), tol = 1e-6 * std::max(1.0, D);
+  auto ring = [&](const Polygon& p) {
+    const std::size_t n = p.size();
+    if (n < 6) return;
+    // Five consecutive vertices on one circle (three triples with one circumcentre), each edge
+    // turning by less than 30 degrees: an arc, not a rectangle's corners (which are concyclic too).
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec2 o[3];
+      double r[3];
+      bool ok = true;
+      for (std::size_t k = 0; k < 3 && ok; ++k)
+        ok = circumcircle(p[(i + k) % n], p[(i + k + 1) % n], p[(i + k + 2) % n], o[k], r[k]) && r[k] <= 100.0 * D &&
+             norm(p[(i + k + 1) % n] - p[(i + k) % n]) < r[k] * 0.5;  // chord < r/2: a turn under 29 degrees
+      if (!ok || norm(o[0] - o[1]) > tol || norm(o[1] - o[2]) > tol) continue;
+      bool known = false;
+      for (ArcCentre& a : out)
+        if (norm(a.centre - o[0]) <= tol) {
+          a.r_lo = std::min(a.r_lo, r[0]), a.r_hi = std::max(a.r_hi, r[0]), known = true;
+          break;
+        }
+      if (!known) out.push_back({o[0], r[0], r[0]});
+    }
+  };
+  ring(scene.boundary);
+  for (const Polygon& o : scene.obstacles) ring(o);
+  return out;
+}
+
+std::vector<Pose> arc_motion(const PoseChecker& checker, const Pose& base, Vec2 centre, double step, int repeats,
+                             double theta_lo, double theta_hi) {
+  const Vec2 o{base.x, base.y};
+  const Vec2 t = centre + rotate(o - centre, step);
+  const Pose first{t.x, t.y, base.theta + step};
+  if (first.theta < theta_lo || first.theta > theta_hi || !check_motion(checker, base, first).free) return {};
+  std::vector<Pose> chain{first};
+  const std::vector<Pose> more = continued_motion(checker, base, first, repeats - 1, theta_lo, theta_hi);
+  chain.insert(chain.end(), more.begin(), more.end());
+  return chain;
+}
+
 std::optional<std::vector<Pose>> certified_route(const PoseChecker& checker, const Pose& base,
                                                  const std::vector<Pose>& waypoints, int max_checks,
                                                  const Termination& termination) {

@@ -14,7 +14,8 @@
 //   whole polygon by its swept area.  A cell spans at most +-R of translation; in an open room this
 //   move replaces tens of cells.
 // * The continuation: the motion that led into the cell, repeated while the exact motion test
-//   certifies it (continued_motion below).
+//   certifies it (continued_motion below); the arc move: a turn about a centre of curvature of the
+//   walls, repeated the same way (arc_motion below).
 // * The guide route (guide_route.hpp): the whole way to the goal along a route of the conservative
 //   lattice, pulled straight into certified motions (certified_route below).  Tried at the first
 //   expansion: where it passes, A* needs no more cells.
@@ -63,6 +64,26 @@ inline constexpr int kContinuationRepeats = 16;
 std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from, const Pose& to,
                                    int repeats = kContinuationRepeats, double theta_lo = -INFINITY,
                                    double theta_hi = INFINITY);
+
+/// A centre of curvature of the scene's walls: where five consecutive vertices of an obstacle or the
+/// boundary lie on one circle (three triples with one circumcentre, to 1e-6 of the robot's
+/// diameter), each edge turning by less than 30 degrees, its centre, with the least and greatest
+/// radius of the walls about it.  A polygon of fewer than six vertices has none (a rectangle's four
+/// corners are concyclic).
+struct ArcCentre {
+  Vec2 centre;
+  double r_lo = 0.0, r_hi = 0.0;
+};
+/// O(vertices).
+std::vector<ArcCentre> arc_centres(const Scene& scene);
+
+/// The arc move: the robot turned about `centre` by `step` (signed), again and again while
+/// check_motion certifies each straight motion, from `base`: the poses after base, at most
+/// `repeats`, none beyond [theta_lo, theta_hi].  A cart sliding round a rail follows the rail's
+/// centre of curvature; the cells there are short at any clearance (see continued_motion), and
+/// their steps need not be concentric for the continuation to carry on.  O(repeats) motion checks.
+std::vector<Pose> arc_motion(const PoseChecker& checker, const Pose& base, Vec2 centre, double step, int repeats,
+                             double theta_lo, double theta_hi);
 
 /// certified_route's bound on motion checks.
 inline constexpr int kRouteMaxMotionChecks = 256;

@@ -343,6 +343,44 @@ TEST(MoveGeneration, TheContinuationFollowsTheArcUntilTheWall) {
   EXPECT_TRUE(detail::continued_motion(checker, on_channel(0.0), outwards).empty());
 }
 
+TEST(MoveGeneration, ArcCentresAreTheWallsCentresOfCurvature) {
+  const Scene s = channel_scene();
+  const std::vector<detail::ArcCentre> arcs = detail::arc_centres(s);
+  ASSERT_EQ(arcs.size(), 1u) << "the channel's two walls share their centre; the end wall has none";
+  EXPECT_NEAR(arcs[0].centre.x, 0.0, 1e-9);
+  EXPECT_NEAR(arcs[0].centre.y, 0.0, 1e-9);
+  EXPECT_NEAR(arcs[0].r_lo, 4.8, 1e-9);
+  EXPECT_NEAR(arcs[0].r_hi, 5.2, 1e-9);
+  // Rectangles (four concyclic corners) and a hexagon's 60-degree turns are no arcs.
+  Scene boxes = test_scene();
+  boxes.obstacles.push_back({{10, 0}, {11, 0}, {11.5, 0.87}, {11, 1.73}, {10, 1.73}, {9.5, 0.87}});
+  EXPECT_TRUE(detail::arc_centres(boxes).empty());
+}
+
+TEST(MoveGeneration, TheArcMoveFollowsTheWallsUntilTheWall) {
+  const Scene s = channel_scene();
+  const PoseChecker checker(s);
+  // From a pose on the channel, turns of 0.03 about its centre: exact on the arc, certified, and
+  // stopped short of the end wall at the polar angle 0.5.
+  const std::vector<Pose> chain = detail::arc_motion(checker, on_channel(0.0), {0.0, 0.0}, 0.03, 100, -INFINITY, INFINITY);
+  ASSERT_GE(chain.size(), 10u);
+  std::vector<Pose> path{on_channel(0.0)};
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const Pose want = on_channel(0.03 * static_cast<double>(k + 1));
+    EXPECT_NEAR(chain[k].x, want.x, 1e-9);
+    EXPECT_NEAR(chain[k].y, want.y, 1e-9);
+    path.push_back(chain[k]);
+  }
+  EXPECT_LT(chain.back().theta - M_PI / 2, 0.5);
+  Scene seg = s;
+  seg.start = path.front();
+  seg.goal = path.back();
+  EXPECT_TRUE(validate_path(seg, path).valid);
+  // The turn after the last collides with the end wall.
+  const Pose last = chain.back();
+  EXPECT_FALSE(check_motion(checker, last, on_channel(last.theta - M_PI / 2 + 0.03)).free);
+}
+
 TEST(MoveGeneration, TheContinuationOfATranslationGoesStraight) {
   const Scene s = test_scene();
   const PoseChecker checker(s);
