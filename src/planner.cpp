@@ -148,7 +148,8 @@ std::unique_ptr<const T> complete_or_null(T&& built) {
 }
 
 /// A move not yet generated: the f of the child, its pose, and the poses between the parent and it
-/// (a spin's chain; empty for a step inside the parent's cell or a straight certified motion).
+/// (the chain of a spin, continuation or arc move; empty for a step inside the parent's cell or one
+/// straight certified motion).
 struct Move {
   double f = 0.0;
   Pose q;
@@ -505,6 +506,7 @@ class Search {
     auto add = [&](const Pose& q, std::vector<Pose> via = {}) {
       Move m{0.0, q, std::move(via)};
       m.f = g + move_length(base, m) + opt_.heuristic_weight * heuristic(q);
+      heap_bytes_ += m.via.capacity() * sizeof(Pose);
       pending.push_back(std::move(m));
     };
     for (const Vec3& x : detail::cell_moves(cell, ctx_, to_)) {
@@ -566,7 +568,7 @@ class Search {
     const Pose from = n.via.empty() ? nodes_[static_cast<std::size_t>(n.parent)].pose : n.via.back();
     if (pose_distance(from, n.pose, ctx_.radius) < 10.0 * min_step_) return;
     std::vector<Pose> chain =
-        detail::continued_motion(checker_, from, n.pose, detail::kContinuationRepeats, theta_lo_, theta_hi_);
+        detail::continued_motion(checker_, from, n.pose, detail::kContinuationRepeats, theta_lo_, theta_hi_, term_);
     if (chain.size() < 2) return;
     const Pose last = chain.back();
     chain.pop_back();
@@ -586,7 +588,8 @@ class Search {
       const double step = 0.125 * R / (d + R);
       for (const double sign : {-1.0, 1.0}) {
         std::vector<Pose> chain =
-            detail::arc_motion(checker_, base, a.centre, sign * step, detail::kContinuationRepeats, theta_lo_, theta_hi_);
+            detail::arc_motion(checker_, base, a.centre, sign * step, detail::kContinuationRepeats, theta_lo_, theta_hi_,
+                               term_);
         if (chain.size() < 2) continue;
         const Pose last = chain.back();
         chain.pop_back();
@@ -596,7 +599,7 @@ class Search {
   }
 
   /// Whether the cell reaches both ends of its rotation range (to within a thousandth): where it does
-  /// not, the walls stop its turn, and a spin move (detail/spin_move.hpp) may turn further.
+  /// not, the walls stop its turn, and the spin, continuation and arc moves are tried there.
   bool rotates_fully(const LinearizedCell& cell) const {
     const double end = 0.999 * ctx_.radius * ctx_.alpha_max;
     double lo = 0.0, hi = 0.0;

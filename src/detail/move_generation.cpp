@@ -81,7 +81,7 @@ std::optional<Pose> guide_move(const HeuristicField& field, const PoseChecker& c
 }
 
 std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from, const Pose& to, int repeats,
-                                   double theta_lo, double theta_hi) {
+                                   double theta_lo, double theta_hi, const Termination& termination) {
   // The rigid motion T with T(from) = to: x -> to + Rot(dtheta) (x - from) on the origin's position,
   // theta -> theta + dtheta.
   const double dtheta = to.theta - from.theta, c = std::cos(dtheta), s = std::sin(dtheta);
@@ -90,7 +90,7 @@ std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from,
   for (int k = 0; k < repeats; ++k) {
     const double dx = at.x - from.x, dy = at.y - from.y;
     const Pose next{to.x + c * dx - s * dy, to.y + s * dx + c * dy, at.theta + dtheta};
-    if (next.theta < theta_lo || next.theta > theta_hi) break;
+    if (next.theta < theta_lo || next.theta > theta_hi || termination.expired()) break;
     if (!check_motion(checker, at, next).free) break;
     chain.push_back(next);
     at = next;
@@ -141,13 +141,14 @@ std::vector<ArcCentre> arc_centres(const Scene& scene) {
 }
 
 std::vector<Pose> arc_motion(const PoseChecker& checker, const Pose& base, Vec2 centre, double step, int repeats,
-                             double theta_lo, double theta_hi) {
+                             double theta_lo, double theta_hi, const Termination& termination) {
   const Vec2 o{base.x, base.y};
   const Vec2 t = centre + rotate(o - centre, step);
   const Pose first{t.x, t.y, base.theta + step};
-  if (first.theta < theta_lo || first.theta > theta_hi || !check_motion(checker, base, first).free) return {};
+  if (first.theta < theta_lo || first.theta > theta_hi || termination.expired()) return {};
+  if (!check_motion(checker, base, first).free) return {};
   std::vector<Pose> chain{first};
-  const std::vector<Pose> more = continued_motion(checker, base, first, repeats - 1, theta_lo, theta_hi);
+  const std::vector<Pose> more = continued_motion(checker, base, first, repeats - 1, theta_lo, theta_hi, termination);
   chain.insert(chain.end(), more.begin(), more.end());
   return chain;
 }

@@ -56,14 +56,15 @@ inline constexpr int kContinuationRepeats = 16;
 /// The continuation move: the rigid motion that took the robot from `from` to `to` (a turn by
 /// to.theta - from.theta about its fixed point, or a translation) applied again and again, each
 /// repetition a straight motion (linear in x, y, theta) that check_motion certifies free: the poses
-/// after `to` up to the last certified one, at most `repeats`, none beyond [theta_lo, theta_hi].
+/// after `to` up to the last certified one, at most `repeats`, none beyond [theta_lo, theta_hi];
+/// `termination` is asked before each motion check.
 /// Where the walls curve, the cells along them are short (a cell slides along an arc only as far as
 /// its linearized constraints stay inside the arc's chords), and the motion that carried the robot
 /// into a cell carries it on: the cart round its rail, the wrench along its bent pipe.  O(repeats)
 /// motion checks.
 std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from, const Pose& to,
                                    int repeats = kContinuationRepeats, double theta_lo = -INFINITY,
-                                   double theta_hi = INFINITY);
+                                   double theta_hi = INFINITY, const Termination& termination = Termination());
 
 /// A centre of curvature of the scene's walls: where five consecutive vertices of an obstacle or the
 /// boundary lie on one circle (three triples with one circumcentre, to 1e-6 of the robot's
@@ -83,7 +84,7 @@ std::vector<ArcCentre> arc_centres(const Scene& scene);
 /// centre of curvature; the cells there are short at any clearance (see continued_motion), and
 /// their steps need not be concentric for the continuation to carry on.  O(repeats) motion checks.
 std::vector<Pose> arc_motion(const PoseChecker& checker, const Pose& base, Vec2 centre, double step, int repeats,
-                             double theta_lo, double theta_hi);
+                             double theta_lo, double theta_hi, const Termination& termination = Termination());
 
 /// certified_route's bound on motion checks.
 inline constexpr int kRouteMaxMotionChecks = 256;
