@@ -22,7 +22,10 @@
 //    the robot does not;
 //  * the search runs from the goal when the goal is the tight end (search_from_goal below);
 //  * the first expansion tries one certified route the whole way, found on a conservative (x, y,
-//    theta) lattice (detail/guide_route.hpp): in open space it replaces every cell.
+//    theta) lattice (detail/guide_route.hpp): in open space it replaces every cell;
+//  * a cell the walls stop turning also gives chains of certified motions: turns about a spin site
+//    where the robot's swing disc fits (detail/spin_move.hpp), the motion that led into it
+//    repeated, and turns about the walls' centres of curvature (detail/move_generation.hpp).
 // The search's parts -- the fields, the cell index, move generation and the budget -- are units of
 // their own in src/detail/, each with its unit test.
 #include "tightfit/planner.hpp"

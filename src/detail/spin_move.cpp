@@ -206,7 +206,7 @@ SpinSites find_spin_sites(const HeuristicGrid& grid, const SwingDisc& disc, cons
     const Vec2 c{grid.box.lo.x + (static_cast<double>(best % static_cast<std::size_t>(nx)) + 0.5) * s,
                  grid.box.lo.y + (static_cast<double>(best / static_cast<std::size_t>(nx)) + 0.5) * s};
     const WidestPoint w = widest_point_near(clearance, c, 3.0 * s, 1e-3 * r, INFINITY, r);
-    if (w.clearance - r > 1e-9 * r) out.sites.push_back({w.point, w.clearance});
+    if (w.clearance - r > kSpinMinMargin * r) out.sites.push_back({w.point, w.clearance});
     if (termination.expired()) return out;
   }
   out.complete = true;

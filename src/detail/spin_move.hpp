@@ -74,12 +74,16 @@ struct SpinSite {
   double clearance = 0.0;
 };
 
+/// The least margin of a spin site, as a fraction of the swing disc's radius: a thinner one makes
+/// the turn steps, and so the chains, long (at 1e-3 a half turn takes at most about 50 steps).
+inline constexpr double kSpinMinMargin = 1e-3;
+
 /// The scene's spin sites: for each connected pocket of the heuristic grid where the swing disc
 /// may fit (a grid distance transform from the blocked cells, within 1.5 cells of the disc's
 /// radius), its widest point (widest_point_near from the pocket's best cell, exact), kept when the
-/// disc fits there with a margin of 1e-9 of its radius.  Every site is exact; a pocket narrower
-/// than the grid can tell may be missed (spin moves are extra moves: the search does not need
-/// them).  O(N) for the N grid cells, plus a pattern search per pocket.  Built once per scene
+/// disc fits there with a margin of kSpinMinMargin of its radius.  Every site is exact; a pocket
+/// narrower than the grid can tell may be missed (spin moves are extra moves: the search does not
+/// need them).  O(N) for the N grid cells, plus a pattern search per pocket.  Built once per scene
 /// (environment_state.hpp).
 struct SpinSites {
   std::vector<SpinSite> sites;
