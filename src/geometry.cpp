@@ -336,6 +336,22 @@ Vec2 line_intersection(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return a + t * r;
 }
 
+bool circumcircle(Vec2 a, Vec2 b, Vec2 c, Vec2& centre, double& radius) {
+  const Vec2 ab = b - a, ac = c - a;
+  const double d = 2.0 * cross(ab, ac);
+  if (d == 0.0) return false;
+  const Vec2 u{(ac.y * dot(ab, ab) - ab.y * dot(ac, ac)) / d, (ab.x * dot(ac, ac) - ac.x * dot(ab, ab)) / d};
+  centre = a + u;
+  radius = norm(u);
+  return true;
+}
+
+double box_gap(const Box& a, const Box& b) {
+  const double gx = std::max(a.lo.x - b.hi.x, b.lo.x - a.hi.x);
+  const double gy = std::max(a.lo.y - b.hi.y, b.lo.y - a.hi.y);
+  return std::max({gx, gy, 0.0});
+}
+
 Polygon place(const Pose& q, const Polygon& robot) {
   Polygon out;
   out.reserve(robot.size());

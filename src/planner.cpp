@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <new>
@@ -529,19 +530,24 @@ class Search {
     if (field_)
       if (auto q = detail::guide_move(*field_, checker_, base, 1.5 * ctx_.radius)) add(*q);
     if (!rotates_fully(cell)) {
-      add_spin_moves(cell, add);
-      add_continuation(id, add);
-      add_arc_moves(base, add);
+      std::vector<std::vector<Pose>> chains;
+      add_spin_moves(cell, chains);
+      add_continuation(id, chains);
+      add_arc_moves(base, chains);
+      for (std::vector<Pose>& chain : chains) {  // each ends at the child; the rest is its via
+        const Pose q = chain.back();
+        chain.pop_back();
+        add(q, std::move(chain));
+      }
     }
     heap_bytes_ += pending.capacity() * sizeof(pending[0]);
     sort_pending(pending);
     return false;
   }
 
-  /// Spin moves (detail/spin_move.hpp) from a cell the walls stop turning: where the swing disc fits
-  /// near the cell's base, the fan of turns about that site.
-  template <class Add>
-  void add_spin_moves(const LinearizedCell& cell, Add& add) {
+  /// Spin moves (detail/spin_move.hpp) from a cell the walls stop turning, appended to `chains`:
+  /// where the swing disc fits near the cell's base, the fan of turns about that site.
+  void add_spin_moves(const LinearizedCell& cell, std::vector<std::vector<Pose>>& chains) {
     detail::SpinOptions so;
     so.theta_lo = theta_lo_, so.theta_hi = theta_hi_;
     const Pose& base = cell.base();
@@ -549,13 +555,11 @@ class Search {
     if (!sites_asked_) find_sites();
     if (spin_sites_ == nullptr) return;
     // The nearest site the robot can be centred on.
-    std::vector<detail::SpinChain> chains;
-    for (const detail::SpinSite* site : detail::sites_near(*spin_sites_, c, so.reach * env_.swing.radius))
-      if (!(chains = detail::spin_chains(*site, env_.swing, checker_, base, so)).empty()) break;
-    for (detail::SpinChain& chain : chains) {
-      const Pose q = chain.back();
-      chain.pop_back();
-      add(q, std::move(chain));
+    for (const detail::SpinSite* site : detail::sites_near(*spin_sites_, c, so.reach * env_.swing.radius)) {
+      std::vector<detail::SpinChain> fan = detail::spin_chains(*site, env_.swing, checker_, base, so);
+      if (fan.empty()) continue;
+      std::move(fan.begin(), fan.end(), std::back_inserter(chains));
+      return;
     }
   }
 
@@ -564,26 +568,23 @@ class Search {
   /// robot into the cell often carries it on.  Only from cells the walls stop turning: in the open
   /// the cells are long already, and measured without the gate peg_slot_0.5 took 35 -> 42 cells,
   /// infeasible.json 2,576 -> 2,819.  At least two repetitions, or it is no more than a cell's step.
-  template <class Add>
-  void add_continuation(int id, Add& add) {
+  /// Appended to `chains`.
+  void add_continuation(int id, std::vector<std::vector<Pose>>& chains) {
     const Node& n = nodes_[static_cast<std::size_t>(id)];
     if (n.parent < 0) return;
     const Pose from = n.via.empty() ? nodes_[static_cast<std::size_t>(n.parent)].pose : n.via.back();
     if (pose_distance(from, n.pose, ctx_.radius) < 10.0 * min_step_) return;
     std::vector<Pose> chain =
         detail::continued_motion(checker_, from, n.pose, detail::kContinuationRepeats, theta_lo_, theta_hi_, term_);
-    if (chain.size() < 2) return;
-    const Pose last = chain.back();
-    chain.pop_back();
-    add(last, std::move(chain));
+    if (chain.size() >= 2) chains.push_back(std::move(chain));
   }
 
   /// Arc moves (detail/move_generation.hpp): about each centre of curvature of the walls whose arc
   /// is at least the robot's radius and passes within 2R of the robot's origin, a turn each way,
   /// repeated while certified; each step moves a point of the robot at most R / 8.  An arc smaller
   /// than the robot is a pocket to turn in, not a wall to follow (the spin moves serve those).
-  template <class Add>
-  void add_arc_moves(const Pose& base, Add& add) {
+  /// Appended to `chains`.
+  void add_arc_moves(const Pose& base, std::vector<std::vector<Pose>>& chains) {
     const double R = ctx_.radius;
     for (const detail::ArcCentre& a : env_.arcs) {
       const double d = norm(Vec2{base.x, base.y} - a.centre);
@@ -593,10 +594,7 @@ class Search {
         std::vector<Pose> chain =
             detail::arc_motion(checker_, base, a.centre, sign * step, detail::kContinuationRepeats, theta_lo_, theta_hi_,
                                term_);
-        if (chain.size() < 2) continue;
-        const Pose last = chain.back();
-        chain.pop_back();
-        add(last, std::move(chain));
+        if (chain.size() >= 2) chains.push_back(std::move(chain));
       }
     }
   }

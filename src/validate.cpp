@@ -90,13 +90,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Lower bound of the distance between two boxes (the larger axis gap): cheap, and safe for pruning.
-double box_gap(const Box& a, const Box& b) {
-  const double gx = std::max(a.lo.x - b.hi.x, b.lo.x - a.hi.x);
-  const double gy = std::max(a.lo.y - b.hi.y, b.lo.y - a.hi.y);
-  return std::max({gx, gy, 0.0});
-}
-
 bool in_box(const Box& b, Vec2 p) {
   return p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y;
 }

@@ -120,6 +120,12 @@ double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
 double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 /// Intersection point of the lines through [a,b] and [c,d]; precondition: not parallel.
 Vec2 line_intersection(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+/// The circle through a, b and c: its centre and radius; false (nothing set) when they are exactly
+/// collinear.  O(1).
+bool circumcircle(Vec2 a, Vec2 b, Vec2 c, Vec2& centre, double& radius);
+/// A lower bound of the distance between two boxes (the larger axis gap, 0 when they meet): cheap,
+/// and safe for pruning.  O(1).
+double box_gap(const Box& a, const Box& b);
 
 /// Places every vertex of `robot` at pose q.
 Polygon place(const Pose& q, const Polygon& robot);

@@ -98,18 +98,6 @@ std::vector<Pose> continued_motion(const PoseChecker& checker, const Pose& from,
   return chain;
 }
 
-namespace {
-bool circumcircle(Vec2 a, Vec2 b, Vec2 c, Vec2& o, double& r) {
-  const Vec2 ab = b - a, ac = c - a;
-  const double d = 2.0 * cross(ab, ac);
-  if (d == 0.0) return false;
-  const Vec2 u{(ac.y * dot(ab, ab) - ab.y * dot(ac, ac)) / d, (ab.x * dot(ac, ac) - ac.x * dot(ab, ab)) / d};
-  o = a + u;
-  r = norm(u);
-  return true;
-}
-}  // namespace
-
 std::vector<ArcCentre> arc_centres(const Scene& scene) {
   std::vector<ArcCentre> out;
   const double D = scene.robot_diameter(), tol = 1e-6 * std::max(1.0, D);

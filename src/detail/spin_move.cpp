@@ -17,18 +17,14 @@ struct Circle {
 
 Circle diameter_circle(Vec2 a, Vec2 b) { return {0.5 * (a + b), 0.5 * norm(b - a)}; }
 
-Circle circumcircle(Vec2 a, Vec2 b, Vec2 c) {
-  const Vec2 ab = b - a, ac = c - a;
-  const double d = 2.0 * cross(ab, ac);
-  if (d == 0.0) {  // collinear: the circle on the farthest pair
-    Circle best = diameter_circle(a, b);
-    for (const Circle& k : {diameter_circle(a, c), diameter_circle(b, c)})
-      if (k.r > best.r) best = k;
-    return best;
-  }
-  const double ab2 = dot(ab, ab), ac2 = dot(ac, ac);
-  const Vec2 o{(ac.y * ab2 - ab.y * ac2) / d, (ab.x * ac2 - ac.x * ab2) / d};
-  return {a + o, norm(o)};
+/// The circle through three points; for collinear ones, the circle on the farthest pair.
+Circle three_point_circle(Vec2 a, Vec2 b, Vec2 c) {
+  Circle k;
+  if (circumcircle(a, b, c, k.c, k.r)) return k;
+  k = diameter_circle(a, b);
+  for (const Circle& o : {diameter_circle(a, c), diameter_circle(b, c)})
+    if (o.r > k.r) k = o;
+  return k;
 }
 
 }  // namespace
@@ -45,7 +41,7 @@ SwingDisc swing_disc(const Polygon& polygon) {
       if (k.holds(p[j])) continue;
       k = diameter_circle(p[i], p[j]);
       for (std::size_t l = 0; l < j; ++l)
-        if (!k.holds(p[l])) k = circumcircle(p[i], p[j], p[l]);
+        if (!k.holds(p[l])) k = three_point_circle(p[i], p[j], p[l]);
     }
   }
   SwingDisc d{k.c, 0.0};
@@ -62,10 +58,6 @@ double ring_distance(const Polygon& poly, Vec2 p, double d) {
   for (std::size_t i = 0; i < poly.size(); ++i) d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
   return d;
 }
-double box_distance(const Box& b, Vec2 p) {
-  const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x}), dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y});
-  return std::hypot(dx, dy);
-}
 }  // namespace
 
 double PointClearance::operator()(Vec2 p) const {
@@ -73,7 +65,7 @@ double PointClearance::operator()(Vec2 p) const {
   double d = ring_distance(scene_.boundary, p, INFINITY);
   // An obstacle whose box is no nearer than d can neither hold p nor bring an edge nearer.
   for (std::size_t k = 0; k < boxes_.size(); ++k) {
-    if (box_distance(boxes_[k], p) >= d) continue;
+    if (box_gap(boxes_[k], Box{p, p}) >= d) continue;
     const Polygon& o = scene_.obstacles[k];
     if (point_in_polygon(o, p) >= 0) return -1.0;
     d = ring_distance(o, p, d);
@@ -84,7 +76,7 @@ double PointClearance::operator()(Vec2 p) const {
 double PointClearance::distance(Vec2 p) const {
   double d = ring_distance(scene_.boundary, p, INFINITY);
   for (std::size_t k = 0; k < boxes_.size(); ++k)
-    if (box_distance(boxes_[k], p) < d) d = ring_distance(scene_.obstacles[k], p, d);
+    if (box_gap(boxes_[k], Box{p, p}) < d) d = ring_distance(scene_.obstacles[k], p, d);
   return d;
 }
 
@@ -206,7 +198,7 @@ SpinSites find_spin_sites(const HeuristicGrid& grid, const SwingDisc& disc, cons
     const Vec2 c{grid.box.lo.x + (static_cast<double>(best % static_cast<std::size_t>(nx)) + 0.5) * s,
                  grid.box.lo.y + (static_cast<double>(best / static_cast<std::size_t>(nx)) + 0.5) * s};
     const WidestPoint w = widest_point_near(clearance, c, 3.0 * s, 1e-3 * r, INFINITY, r);
-    if (w.clearance - r > kSpinMinMargin * r) out.sites.push_back({w.point, w.clearance});
+    if (w.clearance - r > kSpinMinMargin * r) out.sites.push_back(w);
     if (termination.expired()) return out;
   }
   out.complete = true;

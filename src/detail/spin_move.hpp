@@ -68,11 +68,8 @@ struct WidestPoint {
 WidestPoint widest_point_near(const PointClearance& clearance, Vec2 c, double reach, double resolution,
                               double enough, double need = -INFINITY);
 
-/// A point where the swing disc fits: its clearance exceeds the disc's radius.
-struct SpinSite {
-  Vec2 point;
-  double clearance = 0.0;
-};
+/// A point where the swing disc fits: a widest point whose clearance exceeds the disc's radius.
+using SpinSite = WidestPoint;
 
 /// The least margin of a spin site, as a fraction of the swing disc's radius: a thinner one makes
 /// the turn steps, and so the chains, long (at 1e-3 a half turn takes at most about 50 steps).
