@@ -52,6 +52,7 @@
 #include "detail/scene_input.hpp"
 #include "detail/search_budget.hpp"
 #include "detail/spin_move.hpp"
+#include "detail/tight_end.hpp"
 #include "tightfit/cell.hpp"
 #include "detail/environment_state.hpp"
 #include "tightfit/cover.hpp"
@@ -749,44 +750,19 @@ PlanResult CellPlanner::solve(const Termination& termination) {
 }
 
 namespace {
-/// Volume of a bounded convex polytope (the sum of the pyramids from its vertex centroid over its
-/// facets, each facet fanned from its first vertex).  O(V + sum of facet sizes).
-double polytope_volume(const Polytope& P) {
-  if (P.empty()) return 0.0;
-  Vec3 c{0.0, 0.0, 0.0};
-  for (const Vec3& v : P.vertices)
-    for (int k = 0; k < 3; ++k) c[k] += v[k] / static_cast<double>(P.vertices.size());
-  auto sub = [&c](const Vec3& v) { return Vec3{v[0] - c[0], v[1] - c[1], v[2] - c[2]}; };
-  double volume = 0.0;
-  for (const Polytope::Facet& f : P.facets) {
-    const Vec3 a = sub(P.vertices[static_cast<std::size_t>(f.vertices[0])]);
-    for (std::size_t i = 1; i + 1 < f.vertices.size(); ++i) {
-      const Vec3 b = sub(P.vertices[static_cast<std::size_t>(f.vertices[i])]);
-      const Vec3 d = sub(P.vertices[static_cast<std::size_t>(f.vertices[i + 1])]);
-      volume += std::fabs(a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
-                          a[2] * (b[0] * d[1] - b[1] * d[0])) / 6.0;
-    }
-  }
-  return volume;
-}
 
 /// Insertion tasks are tight at one end: a cart that wraps a rail can hardly move but along it.  A*
 /// from the loose end reaches the tight mouth with a wide front and floods it; from the tight end the
-/// first cells are forced along the slot, and once out the open space is easy.  The measure of
-/// tightness is the volume of the linearized cell at each end (how far the robot can move there):
-/// the search runs from the goal when the goal's cell is less than a thousandth of the start's.
-/// Measured (volume ratio goal / start): the curved rails, shipped and generated, 1e-6 to 8e-5;
-/// every other scene of the corpus, OMPL.app's seven and the generated keyholes 0.028 or more.
-/// Closed cells, forward -> from the goal: curved_rail 2 / 1 / 0.5 % limit at 20 s (2,417 / 1,396
-/// / 3,057) -> 132 / 143 / 148; generated curved rails at 10 % limit at 10 s -> solved; shipped
-/// curved_rail_10 57 -> 95.  Clearance, the first measure tried, does not separate them: the
-/// keyhole's goal in its chamber has 11 % of D, the curved rail's at 10 % has 5 %, and the keyhole
-/// from its goal takes 7,881+ cells against 568.
+/// first cells are forced along the slot, and once out the open space is easy.  The search runs from
+/// the goal when the start's mean reach (detail/tight_end.hpp: how far the robot translates before
+/// contact, averaged over directions, up to 2 R) is more than kTightEndRatio times the goal's.
+/// Measured in docs/planner.md ("Searching from the tight end").
 ///
 /// The two cells are kept: the search's target cell is one of them.  Each costs O(robot points)
 /// with a large constant (tens of milliseconds for a 20,000-vertex robot), so the termination is
 /// polled between them; expired, or with an end in collision, no cell is built and the search
-/// (which polls and admits the ends itself) says why.
+/// (which polls and admits the ends itself) says why.  The reaches cost at most 2 x 56 translation
+/// checks, the start's only where the goal's leaves room for the ratio.
 struct EndCells {
   std::optional<LinearizedCell> start, goal;
   bool from_goal = false;
@@ -801,9 +777,10 @@ EndCells search_from_goal(const PoseChecker& checker, const CellContext& ctx, co
   ends.start.emplace(ctx, query.start);
   if (termination.expired()) return ends;
   ends.goal.emplace(ctx, query.goal);
-  const double at_start = polytope_volume(ends.start->polytope());
-  const double at_goal = polytope_volume(ends.goal->polytope());
-  ends.from_goal = at_goal > 0.0 && at_goal < 1e-3 * at_start;
+  const double cap = 2.0 * ctx.radius;
+  const double at_goal = detail::mean_reach(checker, query.goal, cap, termination);
+  if (detail::kTightEndRatio * at_goal >= cap) return ends;  // the start cannot reach farther than cap
+  ends.from_goal = detail::mean_reach(checker, query.start, cap, termination) > detail::kTightEndRatio * at_goal;
   return ends;
 }
 
