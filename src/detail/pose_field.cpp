@@ -333,6 +333,31 @@ PoseField::PoseField(const PoseLattice& lattice, const Pose& start, const Pose& 
   max_distance_ = far * (s_ / kUnit);
 }
 
+bool component_holds(const PoseLattice& lattice, const Pose& q, long least) {
+  const long seed = lattice.node(q);
+  if (seed < 0) return false;
+  if (least <= 1) return true;
+  const std::size_t W = static_cast<std::size_t>(lattice.nx) + 2, plane = W * (static_cast<std::size_t>(lattice.ny) + 2);
+  const std::size_t n = static_cast<std::size_t>(lattice.nk) * plane, last_plane = n - plane;
+  const std::size_t wrap = static_cast<std::size_t>(lattice.nk - 1) * plane;
+  std::vector<char> seen(n, 0);
+  std::vector<std::size_t> queue{static_cast<std::size_t>(seed)};
+  seen[static_cast<std::size_t>(seed)] = 1;
+  // A padding node is never free, so no step needs a bounds check (as in PoseField's relaxation).
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t id = queue[head];
+    const std::size_t next[10] = {id - W - 1, id - W, id - W + 1, id - 1, id + 1, id + W - 1, id + W, id + W + 1,
+                                  id >= last_plane ? id - wrap : id + plane, id < plane ? id + wrap : id - plane};
+    for (const std::size_t m : next) {
+      if (seen[m] || !lattice.free[m]) continue;
+      seen[m] = 1;
+      queue.push_back(m);
+      if (static_cast<long>(queue.size()) >= least) return true;
+    }
+  }
+  return false;
+}
+
 PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, double min_pixel,
                                const PoseLattice& lattice, const Pose& start, const Pose& goal,
                                const PoseFieldOptions& options) {
@@ -342,7 +367,7 @@ PoseField pose_field_for_query(const Scene& scene, const FreeSpaceCover& cover, 
   // more; the goal's is the field's own, the start's costs one more run over its component.
   const double least = PoseFieldOptions::kGradedMinShare * static_cast<double>(lattice.nx) * lattice.ny * lattice.nk;
   if (static_cast<double>(field.reached_nodes()) < least) return field;
-  if (static_cast<double>(PoseField(lattice, start, start, options).reached_nodes()) < least) return field;
+  if (!component_holds(lattice, start, static_cast<long>(std::ceil(least)))) return field;
   PoseFieldOptions graded = options;
   graded.depth_levels = PoseFieldOptions::kGradedLevels;
   return PoseField(build_pose_lattice(scene, cover, min_pixel, graded), start, goal, graded);

@@ -141,6 +141,13 @@ class PoseField {
   double node_distance(int i, int j, int k) const;
 };
 
+/// Whether the component of `lattice` that q's node opens into holds `least`
+/// nodes or more: q's node (free or not) and the free nodes joined to it by PoseField's steps (8
+/// translations, a turn by one orientation either way), the nodes PoseField(lattice, q, q) would
+/// reach.  A breadth-first search that stops at `least` nodes: O(least), where the field costs
+/// O(component).  False when q is outside the lattice.
+bool component_holds(const PoseLattice& lattice, const Pose& q, long least);
+
 /// The query's field on the scene's `lattice` (of one level, built with `min_pixel` and `options`).
 /// When that does not connect start and goal although each lies in a component of it that holds
 /// kGradedMinShare of its nodes or more (a passage narrower than a pixel's optimism between two

@@ -193,6 +193,31 @@ TEST(PoseField, AQueryLatticeOfDeeperFootprintsBridgesAGapThePixelsClose) {
   EXPECT_FALSE(detail::pose_field_for_query(closed, closed_cover, min_pixel, closed_lat, closed.start, closed.goal, o).available());
 }
 
+TEST(PoseField, ComponentHoldsAgreesWithTheFieldsReach) {
+  // The bounded search against the field's own count of the nodes it reaches from q, on both sides of
+  // a wall with a gap the bar passes upright (one component) and of a closed wall (two), at
+  // thresholds below, at and above the component's size.
+  const Polygon bar = rect(-2, -0.6, 2, 0.6);
+  for (const double gap_hi : {12.0, 9.4}) {
+    const Scene s = box_scene(20, 20, {rect(0, 9, 9.0, 11), rect(gap_hi, 9, 20, 11)}, bar, {10.5, 4, M_PI / 2},
+                              {10.5, 16, M_PI / 2});
+    const FreeSpaceCover cover(s);
+    detail::PoseFieldOptions o;
+    o.rotation_weight = s.robot_radius();
+    const detail::PoseLattice lat =
+        detail::build_pose_lattice(s, cover, detail::inscribed_disc(s.robot).radius / 2, o);
+    ASSERT_TRUE(lat.complete);
+    for (const Pose& q : {s.start, s.goal, Pose{1.0, 1.0, 0.3}, Pose{0.5, 19.5, 0.0}}) {
+      const long size = detail::PoseField(lat, q, q, o).reached_nodes();
+      for (const long least : {1L, size / 2, size, size + 1, 4 * size + 10})
+        EXPECT_EQ(detail::component_holds(lat, q, least), size >= least)
+            << "gap to " << gap_hi << ", q (" << q.x << ", " << q.y << ", " << q.theta << "), size " << size
+            << ", least " << least;
+    }
+    EXPECT_FALSE(detail::component_holds(lat, {-100.0, 0.0, 0.0}, 1));  // outside the lattice
+  }
+}
+
 TEST(PoseField, StopsWhenAsked) {
   const Scene s = box_scene(30, 20, {}, kBar, {5, 5, 0}, {24, 14, 1.0});
   const FreeSpaceCover cover(s);
