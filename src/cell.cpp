@@ -667,18 +667,24 @@ inline double curvature_bound(const ConstraintSource& s, double alpha, double ep
 }
 /// f(1) >= f(0) - (|eps| + lever |alpha|): no robot point moves farther, nor does an obstacle vertex
 /// relative to the turning robot.  With the chord bound losing at most M / 8, a constraint with that
-/// much slack holds along the whole step -- the verdict the exact test would give.
-inline bool holds_by_motion(const ConstraintSource& s, double alpha, double eps, double M) {
-  return s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= 0.0;
+/// much slack holds along the whole step -- the verdict the exact test would give.  `margin` is
+/// holds' margin at the step's end (see there).
+inline bool holds_by_motion(const ConstraintSource& s, double alpha, double eps, double M, double margin) {
+  return s.slack0 - (eps + s.lever * alpha) - M / 8.0 >= margin;
 }
 }  // namespace
 
 bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, double alpha, double eps,
                            bool quick) const {
   const double M = curvature_bound(s, alpha, eps);
-  if (quick && holds_by_motion(s, alpha, eps, M)) return true;
+  if (quick && holds_by_motion(s, alpha, eps, M, ctx_->tol)) return true;
   const double f0 = std::max(s.slack0, 0.0);
   const double f1 = exact_value(s, at);
+  // The step's end is a pose of the path, which the validator checks with no tolerance at all: it
+  // must keep a margin of tol, far above the rounding of f, or a search that slides into a contact
+  // ends on a pose that penetrates by 1e-12 (scripts/make_user_scenes.py --seed 205, keyhole 0 at
+  // 0.5 %: certification failed).  Between the ends the validator allows 1e-9 D, and -tol is kept.
+  if (f1 < ctx_->tol) return false;
   // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
   const double t = M > 0.0 ? std::clamp((f0 - f1 + M / 2.0) / M, 0.0, 1.0) : (f1 < f0 ? 1.0 : 0.0);
   const double low = (1.0 - t) * f0 + t * f1 - t * (1.0 - t) * M / 2.0;
@@ -704,7 +710,7 @@ bool LinearizedCell::certified(const Vec3& x) const {
   // cosine for all the constraints it does not.
   std::optional<Placement> at;
   for (const ConstraintSource& s : sources_) {
-    if (pruned_ && holds_by_motion(s, alpha, eps, curvature_bound(s, alpha, eps))) continue;
+    if (pruned_ && holds_by_motion(s, alpha, eps, curvature_bound(s, alpha, eps), ctx_->tol)) continue;
     if (!at) at.emplace(pose_at(x));
     if (!holds(s, *at, alpha, eps, false)) return false;
   }

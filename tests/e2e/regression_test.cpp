@@ -46,7 +46,10 @@ TEST(Regression, EverySceneEndsWithItsExpectedStatus) {
     if (meta.contains("expect")) expect = meta["expect"].is_array() ? meta["expect"].get<std::vector<std::string>>()
                                                                  : std::vector<std::string>{meta["expect"].get<std::string>()};
     const Scene scene = load_scene(file.string());
-    const PlannerOptions options = options_from_scene(scene);
+    PlannerOptions options = options_from_scene(scene);
+    // "raw_path": certify the search's own path, as `tightfit plan --raw-path` does: shortening can
+    // skip the pose that exposed the bug.
+    if (meta.value("raw_path", false)) options.shorten = false;
     CellPlanner planner(scene, options);
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult r = planner.solve();
