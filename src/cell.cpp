@@ -613,28 +613,30 @@ bool LinearizedCell::build_pruned(const std::vector<detail::CellCandidate>& cand
 bool LinearizedCell::crossable_at(std::size_t f) const {
   const int c = polytope_.facets[f].constraint;
   if (c < 0) return true;  // the cell's own rotation or translation range
-  const ConstraintSource& s = source(c);
-  const Pose q = pose_at(polytope_.facet_centroid(f));
+  return !contact_at(source(c), Placement(pose_at(polytope_.facet_centroid(f))));
+}
+
+bool LinearizedCell::contact_at(const ConstraintSource& s, const Placement& at) const {
   if (s.kind == ConstraintSource::Kind::point_in_region) {
     // A wall can be part obstacle, part artificial: decide where the point meets it.
-    if (!s.artificial) return false;
+    if (!s.artificial) return true;
     const Region& r = ctx_->cover->regions()[static_cast<std::size_t>(s.region)];
     // The margin keeps the real point a little short of the wall: look at its foot on the wall line.
     const HalfPlane& h = r.edges[static_cast<std::size_t>(s.region_edge)];
-    Vec2 p = place(q, ctx_->points[static_cast<std::size_t>(s.point)]);
+    Vec2 p = at(ctx_->points[static_cast<std::size_t>(s.point)]);
     p = p - h.eval(p) * h.normal;
     for (const auto& [a, b] : r.artificial[static_cast<std::size_t>(s.region_edge)])
-      if (point_segment_distance(p, a, b) <= ctx_->locate_tol) return true;
-    return false;
+      if (point_segment_distance(p, a, b) <= ctx_->locate_tol) return false;
+    return true;
   }
   // A guard is crossed where the obstacle vertex meets the line beyond the piece's edge.
   const Polygon& piece = ctx_->pieces[static_cast<std::size_t>(s.guard.piece)];
   const std::size_t e = static_cast<std::size_t>(s.guard.edge);
   const Vec2 o = ctx_->cover->obstacle_vertices()[static_cast<std::size_t>(s.guard.vertex)];
-  const Vec2 ro = rotate(o - Vec2{q.x, q.y}, -q.theta);
+  const Vec2 ro = at.unrotate(o - at.t);
   const Vec2 a = piece[e], t = piece[(e + 1) % piece.size()] - a;
   const double along = dot(ro - a, t) / dot(t, t);
-  return along < 0.0 || along > 1.0;
+  return along >= 0.0 && along <= 1.0;
 }
 
 Vec3 LinearizedCell::step_to(const Pose& q) const {
@@ -680,11 +682,14 @@ bool LinearizedCell::holds(const ConstraintSource& s, const Placement& at, doubl
   if (quick && holds_by_motion(s, alpha, eps, M, ctx_->tol)) return true;
   const double f0 = std::max(s.slack0, 0.0);
   const double f1 = exact_value(s, at);
-  // The step's end is a pose of the path, which the validator checks with no tolerance at all: it
-  // must keep a margin of tol, far above the rounding of f, or a search that slides into a contact
-  // ends on a pose that penetrates by 1e-12 (scripts/make_user_scenes.py --seed 205, keyhole 0 at
-  // 0.5 %: certification failed).  Between the ends the validator allows 1e-9 D, and -tol is kept.
-  if (f1 < ctx_->tol) return false;
+  // The step's end is a pose of the path, which the validator checks with no tolerance at all: where
+  // the constraint is a contact (an obstacle wall, a guard along the piece's edge), it must keep a
+  // margin of tol, far above the rounding of f, or a search that slides into the contact ends on a
+  // pose that penetrates by 1e-12 (scripts/make_user_scenes.py --seed 205, keyhole 0 at 0.5 %:
+  // certification failed).  An artificial wall or a guard's extension is no contact: a step to a
+  // facet there ends on it, and the point or vertex migrates.  Between the ends the validator allows
+  // 1e-9 D, and -tol is kept.
+  if (f1 < ctx_->tol && contact_at(s, at)) return false;
   // min over t in [0,1] of (1-t) f0 + t f1 - t (1-t) M / 2, a convex quadratic in t.
   const double t = M > 0.0 ? std::clamp((f0 - f1 + M / 2.0) / M, 0.0, 1.0) : (f1 < f0 ? 1.0 : 0.0);
   const double low = (1.0 - t) * f0 + t * f1 - t * (1.0 - t) * M / 2.0;

@@ -197,6 +197,10 @@ class LinearizedCell {
   bool in_range(const Vec3& x) const;  ///< within the cell's rotation and translation range
   bool certified(const Vec3& x) const;
   bool crossable_at(std::size_t f) const;  ///< facet_is_crossable, computed
+  /// Whether the constraint's zero set at `at` is a contact with an obstacle: an obstacle wall where
+  /// the point meets it, or a guard where the vertex meets the piece's edge itself (not an artificial
+  /// wall, not the edge's extension).
+  bool contact_at(const ConstraintSource& s, const Placement& at) const;
   void index_rows();                         ///< fills rows_ from constraints_
   bool inside_rows(const Vec3& x) const;     ///< every row a.x <= b + tol
   /// The range, then every constraint the name implies, rows and exact values, as an unpruned cell
