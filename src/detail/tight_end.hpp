@@ -32,8 +32,9 @@ double mean_reach(const PoseChecker& checker, const Pose& q, double cap, const T
 /// The tight-end rule: search from the goal when the start's mean reach (cap 2 R) is more than
 /// kTightEndRatio times the goal's.  Measured: every curved rail, shipped and generated
 /// (scripts/make_user_scenes.py, seeds 5, 13, 41, 101-110 and 2026, at 10 % and 0.5 %; 111 scenes)
-/// has a start / goal ratio of 4.1 or more; every other scene of the corpus, OMPL.app's seven and
-/// the generated keyholes, mazes and open rooms (169 scenes) 1.9 or less.
+/// has a start / goal ratio of 4.1 or more; every other scene (the corpus, OMPL.app's seven and the
+/// generated keyholes, mazes and open rooms: 169 scenes) 1.9 or less.  The 640 keyholes and curved
+/// rails of seeds 101-110, 201-210 and 301-320 (bench/unseen_families.py) all plan within 0.9 s.
 inline constexpr double kTightEndRatio = 3.0;
 
 }  // namespace tightfit::detail
