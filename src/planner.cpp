@@ -758,13 +758,13 @@ namespace {
 /// contact, averaged over directions, up to 2 R) is more than kTightEndRatio times the goal's.
 /// Measured in docs/planner.md ("Searching from the tight end").
 ///
-/// The two cells are kept: the search's target cell is one of them.  Each costs O(robot points)
-/// with a large constant (tens of milliseconds for a 20,000-vertex robot), so the termination is
-/// polled between them; expired, or with an end in collision, no cell is built and the search
+/// The cell about the end the search goes to is built here, once the direction is known: the
+/// search's target cell.  It costs O(robot points) with a large constant (tens of milliseconds for a
+/// 20,000-vertex robot); expired, or with an end in collision, no cell is built and the search
 /// (which polls and admits the ends itself) says why.  The reaches cost at most 2 x 56 translation
-/// checks, the start's only where the goal's leaves room for the ratio.
+/// checks, polled before each, the start's only where the goal's leaves room for the ratio.
 struct EndCells {
-  std::optional<LinearizedCell> start, goal;
+  std::optional<LinearizedCell> target;  ///< about the goal, or about the start when from_goal
   bool from_goal = false;
 };
 
@@ -774,13 +774,13 @@ EndCells search_from_goal(const PoseChecker& checker, const CellContext& ctx, co
   if (termination.expired() || checker.check(query.start).collision || checker.check(query.goal).collision) {
     return ends;
   }
-  ends.start.emplace(ctx, query.start);
-  if (termination.expired()) return ends;
-  ends.goal.emplace(ctx, query.goal);
   const double cap = 2.0 * ctx.radius;
   const double at_goal = detail::mean_reach(checker, query.goal, cap, termination);
-  if (detail::kTightEndRatio * at_goal >= cap) return ends;  // the start cannot reach farther than cap
-  ends.from_goal = detail::mean_reach(checker, query.start, cap, termination) > detail::kTightEndRatio * at_goal;
+  // The start cannot reach farther than cap: with the goal's reach a third of it, forward.
+  if (detail::kTightEndRatio * at_goal < cap)
+    ends.from_goal = detail::mean_reach(checker, query.start, cap, termination) > detail::kTightEndRatio * at_goal;
+  if (termination.expired()) return ends;
+  ends.target.emplace(ctx, ends.from_goal ? query.start : query.goal);
   return ends;
 }
 
@@ -874,7 +874,7 @@ PlanResult Environment::plan(const Query& query, const Termination& termination)
       EndCells ends = search_from_goal(*env->checker, env->context, query, termination);
       const bool from_goal = ends.from_goal;
       Search search(*env, scene, options, termination, query, from_goal ? query.goal : query.start,
-                    from_goal ? query.start : query.goal, std::move(from_goal ? ends.start : ends.goal));
+                    from_goal ? query.start : query.goal, std::move(ends.target));
       res = search.run();
       if (from_goal) std::reverse(res.path.begin(), res.path.end());
       res.stats.searched_from_goal = from_goal;
